@@ -1,0 +1,65 @@
+//! Controllers: sampled laws that read the plant's state and outputs and return its input.
+//!
+//! A controller keeps its own state and its own nominal model parameters, separate from the
+//! simulated plant's, so a perturbed plant can be run against a nominal controller. The engine
+//! calls [`Controller::update`] at the controller's rate and holds the command in between
+//! (zero-order hold).
+
+use nalgebra::SVector;
+
+use crate::SimError;
+use crate::plant::{Outputs, Plant};
+use crate::signal::SignalInfo;
+
+pub mod open_loop;
+pub mod passive;
+pub mod skyhook;
+
+pub use open_loop::{OpenLoop, Waveform};
+pub use passive::Passive;
+pub use skyhook::Skyhook;
+
+/// What a controller sees at one sample.
+#[derive(Debug)]
+pub struct Context<'a, const N: usize, P: Plant<N>> {
+    /// Simulation time, s.
+    pub t: f64,
+    /// Time since the previous update, s (the sample period; 0 at the first update).
+    pub dt: f64,
+    /// Full plant state (the papers assume full-state measurement).
+    pub x: &'a SVector<f64, N>,
+    /// Plant outputs measured with the command held since the previous sample.
+    pub y: &'a Outputs,
+    /// Road under the wheels (for reference models driven by the same road).
+    pub road: &'a P::Road,
+}
+
+/// A control law for plant `P`.
+pub trait Controller<const N: usize, P: Plant<N>> {
+    /// The command to hold until the next sample.
+    fn update(&mut self, cx: &Context<'_, N, P>) -> Result<P::Input, SimError>;
+
+    /// For a pure function of time (open-loop waveforms): the command at `t`, which the engine
+    /// then evaluates inside the integrator instead of holding it.
+    fn command_at(&self, _t: f64) -> Option<P::Input> {
+        None
+    }
+
+    /// Internal signals logged in `/control` (after the command).
+    fn signals(&self) -> &'static [SignalInfo] {
+        &[]
+    }
+
+    /// Current values of [`Controller::signals`], written into `out` (same length).
+    fn signal_values(&self, _out: &mut [f64]) {}
+
+    /// Body acceleration of the controller's reference model, m/s², where it has one.
+    fn reference_accel(&self) -> Option<f64> {
+        None
+    }
+
+    /// Force the controller wants the actuator to produce, N, where it has one.
+    fn desired_force(&self) -> Option<f64> {
+        None
+    }
+}

@@ -1,0 +1,120 @@
+//! Plant models: the vehicle and its actuator as a first-order ODE x' = f(x, u, road).
+//!
+//! Sign conventions (seed notes, "Notation"): heights up positive from static equilibrium;
+//! suspension travel = z_s − z_u (positive in extension); tyre deflection = z_u − z_r
+//! (negative when the tyre is compressed); actuator force F acts up on the body and down on
+//! the wheel.
+
+use nalgebra::SVector;
+
+use crate::SimError;
+use crate::signal::{InputVector, SignalInfo};
+
+pub mod hydraulic;
+pub mod params;
+pub mod quarter_car;
+
+pub use hydraulic::HydraulicQuarterCar;
+pub use params::{HydraulicParams, QuarterCarParams};
+pub use quarter_car::QuarterCar;
+
+/// Road height and vertical velocity under one wheel.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RoadSample {
+    /// Height z_r, m.
+    pub height: f64,
+    /// Vertical velocity z_r', m/s.
+    pub velocity: f64,
+}
+
+/// Most corners a plant can have (full car).
+pub const MAX_CORNERS: usize = 4;
+
+/// What the metrics and controllers read at one suspension corner.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CornerOutputs {
+    /// Suspension travel z_s − z_u, m.
+    pub susp_travel: f64,
+    /// Suspension velocity z_s' − z_u', m/s.
+    pub susp_velocity: f64,
+    /// Tyre deflection z_u − z_r, m.
+    pub tyre_deflection: f64,
+    /// Dynamic tyre force k_t (z_u − z_r) + b_t (z_u' − z_r'), N (static load excluded).
+    pub tyre_force: f64,
+    /// Static tyre load at this corner, N.
+    pub static_load: f64,
+    /// Actuator force on the body at this corner, N.
+    pub actuator_force: f64,
+}
+
+/// Body and corner outputs of a plant at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Outputs {
+    /// Sprung-mass (body heave) acceleration z_s'', m/s².
+    pub sprung_accel: f64,
+    /// Sprung-mass velocity z_s', m/s.
+    pub sprung_velocity: f64,
+    /// Body pitch acceleration, rad/s² (0 for a quarter car).
+    pub pitch_accel: f64,
+    /// Body roll acceleration, rad/s² (0 for a quarter and a half car).
+    pub roll_accel: f64,
+    /// Corners in use: 1 (quarter car) to [`MAX_CORNERS`].
+    pub n_corners: usize,
+    /// Per-corner outputs; entries past `n_corners` are zero.
+    pub corners: [CornerOutputs; MAX_CORNERS],
+}
+
+impl Outputs {
+    /// The corners in use.
+    pub fn corners(&self) -> &[CornerOutputs] {
+        &self.corners[..self.n_corners]
+    }
+}
+
+/// A vehicle model with `N` states.
+///
+/// Implementations are plain data (parameters) and pure functions, so one plant can be shared by
+/// many runs and compiled without `std`.
+pub trait Plant<const N: usize> {
+    /// What the controller commands (a force in N, a valve command in m, one per corner, …).
+    type Input: InputVector;
+    /// Road input: one [`RoadSample`] for a quarter car, one per wheel for multi-corner models.
+    type Road: Copy + Default;
+
+    /// Names, units and meaning of the states, in state-vector order.
+    fn states(&self) -> &'static [SignalInfo; N];
+    /// Names and units of the input components.
+    fn inputs(&self) -> &'static [SignalInfo];
+
+    /// State derivative x' = f(x, u, road).
+    fn derivative(&self, x: &SVector<f64, N>, u: &Self::Input, road: &Self::Road) -> SVector<f64, N>;
+
+    /// Outputs at state `x` under input `u` (cheap: no square roots or trig).
+    fn outputs(&self, x: &SVector<f64, N>, u: &Self::Input, road: &Self::Road) -> Outputs;
+
+    /// Whether `outputs` depends on the input directly (an ideal force does, a valve command
+    /// reaches the body only through the pressure state).
+    fn input_feedthrough(&self) -> bool;
+
+    /// Static equilibrium for the road under the wheels at the start.
+    fn equilibrium(&self, road: &Self::Road) -> SVector<f64, N>;
+
+    /// Checks that `x` is finite and inside the model's physical invariants.
+    fn check(&self, time: f64, x: &SVector<f64, N>) -> Result<(), SimError> {
+        check_finite(time, x, self.states())
+    }
+}
+
+/// Error for the first non-finite state of `x`.
+pub fn check_finite<const N: usize>(
+    time: f64,
+    x: &SVector<f64, N>,
+    states: &[SignalInfo; N],
+) -> Result<(), SimError> {
+    for (i, v) in x.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(SimError::NonFinite { time, state: states[i].name, value: *v });
+        }
+    }
+    Ok(())
+}

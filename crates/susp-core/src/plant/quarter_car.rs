@@ -1,0 +1,96 @@
+//! Linear 2-DOF quarter car with an ideal actuator force.
+//!
+//! ```text
+//! m_s z_s'' = −k_s (z_s − z_u) − b_s (z_s' − z_u') + F
+//! m_u z_u'' =  k_s (z_s − z_u) + b_s (z_s' − z_u') − k_t (z_u − z_r) − b_t (z_u' − z_r') − F
+//! ```
+//!
+//! States x = (z_s, z_s', z_u, z_u') in m and m/s; input F in N (up on the body, down on the
+//! wheel). Source: the common model of seeds 000 and 001 (seed notes, "Mechanics").
+
+use nalgebra::SVector;
+
+use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
+use crate::GRAVITY;
+use crate::signal::SignalInfo;
+
+/// The linear quarter car.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuarterCar {
+    /// Parameters.
+    pub p: QuarterCarParams,
+}
+
+/// State names of the quarter car (shared by the hydraulic plant's first four states).
+pub const CAR_STATES: [SignalInfo; 4] = [
+    SignalInfo::new("z_s", "m", "sprung-mass height from equilibrium"),
+    SignalInfo::new("z_s_dot", "m/s", "sprung-mass velocity"),
+    SignalInfo::new("z_u", "m", "unsprung-mass height from equilibrium"),
+    SignalInfo::new("z_u_dot", "m/s", "unsprung-mass velocity"),
+];
+
+const FORCE_INPUT: [SignalInfo; 1] =
+    [SignalInfo::new("force", "N", "actuator force, up on the body and down on the wheel")];
+
+/// Sprung and unsprung accelerations of the 2-DOF mechanics under actuator force `f`, m/s².
+#[inline(always)]
+pub(crate) fn car_accels(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> (f64, f64) {
+    let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
+    let susp = p.ks * (zs - zu) + p.bs * (vs - vu);
+    let tyre = p.kt * (zu - road.height) + p.bt * (vu - road.velocity);
+    ((f - susp) / p.ms, (susp - tyre - f) / p.mu)
+}
+
+/// Outputs of one quarter-car corner.
+#[inline(always)]
+pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> Outputs {
+    let (a_s, _) = car_accels(p, x, f, road);
+    let mut corners = [CornerOutputs::default(); MAX_CORNERS];
+    corners[0] = CornerOutputs {
+        susp_travel: x[0] - x[2],
+        susp_velocity: x[1] - x[3],
+        tyre_deflection: x[2] - road.height,
+        tyre_force: p.kt * (x[2] - road.height) + p.bt * (x[3] - road.velocity),
+        static_load: (p.ms + p.mu) * GRAVITY,
+        actuator_force: f,
+    };
+    Outputs {
+        sprung_accel: a_s,
+        sprung_velocity: x[1],
+        pitch_accel: 0.0,
+        roll_accel: 0.0,
+        n_corners: 1,
+        corners,
+    }
+}
+
+impl Plant<4> for QuarterCar {
+    type Input = f64;
+    type Road = RoadSample;
+
+    fn states(&self) -> &'static [SignalInfo; 4] {
+        &CAR_STATES
+    }
+    fn inputs(&self) -> &'static [SignalInfo] {
+        &FORCE_INPUT
+    }
+
+    #[inline]
+    fn derivative(&self, x: &SVector<f64, 4>, u: &f64, road: &RoadSample) -> SVector<f64, 4> {
+        let (a_s, a_u) = car_accels(&self.p, x.as_slice(), *u, road);
+        SVector::from([x[1], a_s, x[3], a_u])
+    }
+
+    #[inline]
+    fn outputs(&self, x: &SVector<f64, 4>, u: &f64, road: &RoadSample) -> Outputs {
+        car_outputs(&self.p, x.as_slice(), *u, road)
+    }
+
+    fn input_feedthrough(&self) -> bool {
+        true
+    }
+
+    fn equilibrium(&self, road: &RoadSample) -> SVector<f64, 4> {
+        SVector::from([road.height, 0.0, road.height, 0.0])
+    }
+}
