@@ -1,1 +1,335 @@
-fn main() {}
+//! `susp`: run, check and list active-suspension scenarios.
+//!
+//! Exit codes: 0 success, 2 bad usage or an invalid scenario, 1 a simulation or log failure.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand};
+use susp_core::engine::{self, Hooks, McapRecorder, Recorder};
+use susp_core::metrics::{MetricSet, MetricValue};
+use susp_core::scenario::Scenario;
+
+mod list;
+
+/// Vehicle active-suspension simulator: a scenario file in, metrics and an MCAP log out.
+#[derive(Debug, Parser)]
+#[command(name = "susp", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run scenarios, print their metrics and write MCAP logs.
+    ///
+    /// The log of each scenario goes to `<name>.mcap` in the current directory (`name` is the
+    /// scenario's `name` key), unless -o, --out-dir or --no-log says otherwise. Open it in
+    /// Foxglove and plot e.g. `/plant.sprung_accel`.
+    Run {
+        /// Scenario files (TOML).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Log file for a single scenario (default: ./<name>.mcap).
+        #[arg(short, long, value_name = "OUT.mcap", conflicts_with_all = ["out_dir", "no_log"])]
+        output: Option<PathBuf>,
+        /// Directory for the logs (<name>.mcap each).
+        #[arg(long, value_name = "DIR", conflicts_with = "no_log")]
+        out_dir: Option<PathBuf>,
+        /// Print the metrics as JSON: {"name", "metrics"} (a list for several files).
+        #[arg(long)]
+        json: bool,
+        /// Write no log.
+        #[arg(long)]
+        no_log: bool,
+    },
+    /// Validate scenarios without running them.
+    Check {
+        /// Scenario files (TOML).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// List models, presets, controllers, roads and metrics with their keys and units.
+    List {
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>, ExitCode> {
+    let mut out = Vec::new();
+    let mut failed = false;
+    for f in files {
+        match Scenario::from_file(f) {
+            Ok(s) => out.push(s),
+            Err(e) => {
+                eprintln!("error: {e}");
+                failed = true;
+            }
+        }
+    }
+    if failed {
+        Err(ExitCode::from(2))
+    } else {
+        Ok(out)
+    }
+}
+
+/// A progress bar on stderr once a run has taken a second, when stderr is a terminal.
+struct Progress {
+    start: Instant,
+    bar: Option<indicatif::ProgressBar>,
+    label: String,
+    enabled: bool,
+}
+
+impl Progress {
+    fn new(label: &str) -> Self {
+        Self {
+            start: Instant::now(),
+            bar: None,
+            label: label.to_owned(),
+            enabled: std::io::stderr().is_terminal(),
+        }
+    }
+    fn update(&mut self, fraction: f64) -> bool {
+        if self.enabled && self.bar.is_none() && self.start.elapsed().as_secs_f64() > 1.0 {
+            let bar = indicatif::ProgressBar::new(1000);
+            bar.set_message(self.label.clone());
+            self.bar = Some(bar);
+        }
+        if let Some(b) = &self.bar {
+            b.set_position((fraction * 1000.0) as u64);
+        }
+        true
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+fn log_path(
+    scn: &Scenario,
+    output: &Option<PathBuf>,
+    out_dir: &Option<PathBuf>,
+    no_log: bool,
+) -> Option<PathBuf> {
+    if no_log {
+        return None;
+    }
+    if let Some(o) = output {
+        return Some(o.clone());
+    }
+    let file = format!("{}.mcap", scn.name);
+    Some(match out_dir {
+        Some(d) => d.join(file),
+        None => PathBuf::from(file),
+    })
+}
+
+fn run_one(scn: &Scenario, log: Option<&Path>) -> Result<MetricSet, String> {
+    let mut mcap = match log {
+        Some(p) => Some(
+            McapRecorder::create(p, engine::log_metadata(scn))
+                .map_err(|e| format!("cannot create log: {e}"))?,
+        ),
+        None => None,
+    };
+    let mut recorders: Vec<&mut dyn Recorder> = Vec::new();
+    if let Some(m) = mcap.as_mut() {
+        recorders.push(m);
+    }
+    let mut progress = Progress::new(&scn.name);
+    let mut cb = |f: f64| progress.update(f);
+    let mut hooks = Hooks {
+        progress: Some(&mut cb),
+    };
+    engine::run(scn, &mut recorders, &mut hooks).map_err(|e| match log {
+        Some(p) => format!("{e} (partial log: {})", p.display()),
+        None => e.to_string(),
+    })
+}
+
+fn metric_json(m: &MetricSet) -> serde_json::Value {
+    let mut obj = serde_json::Map::new();
+    for x in m.as_slice() {
+        let v = match x.value {
+            MetricValue::Real(r) => serde_json::json!(r),
+            MetricValue::Bool(b) => serde_json::json!(b),
+            MetricValue::Count(c) => serde_json::json!(c),
+        };
+        obj.insert(x.name.into(), v);
+    }
+    serde_json::Value::Object(obj)
+}
+
+fn fmt_value(v: &MetricValue) -> String {
+    match v {
+        MetricValue::Real(r) => format!("{r:.6}"),
+        MetricValue::Bool(b) => b.to_string(),
+        MetricValue::Count(c) => c.to_string(),
+    }
+}
+
+/// A metrics table with one column per scenario; rows are every metric any run reported.
+fn table(names: &[&str], sets: &[&MetricSet]) -> String {
+    let mut rows: Vec<(&str, &str)> = Vec::new();
+    for s in sets {
+        for m in s.as_slice() {
+            if !rows.iter().any(|(n, _)| *n == m.name) {
+                rows.push((m.name, m.unit));
+            }
+        }
+    }
+    let cells: Vec<Vec<String>> = rows
+        .iter()
+        .map(|(n, _)| {
+            sets.iter()
+                .map(|s| s.get(n).map_or("-".into(), |v| fmt_value(&v)))
+                .collect()
+        })
+        .collect();
+    let w0 = rows.iter().map(|(n, _)| n.len()).max().unwrap_or(6).max(6);
+    let widths: Vec<usize> = (0..sets.len())
+        .map(|j| {
+            cells
+                .iter()
+                .map(|r| r[j].len())
+                .chain([names[j].len()])
+                .max()
+                .unwrap_or(8)
+        })
+        .collect();
+    let mut out = format!("{:<w0$}", "metric");
+    for (j, n) in names.iter().enumerate() {
+        out += &format!("  {:>w$}", n, w = widths[j]);
+    }
+    out += "  unit\n";
+    for (i, (n, unit)) in rows.iter().enumerate() {
+        out += &format!("{n:<w0$}");
+        for (j, c) in cells[i].iter().enumerate() {
+            out += &format!("  {:>w$}", c, w = widths[j]);
+        }
+        out += &format!("  {unit}\n");
+    }
+    out
+}
+
+fn cmd_run(
+    files: &[PathBuf],
+    output: Option<PathBuf>,
+    out_dir: Option<PathBuf>,
+    json: bool,
+    no_log: bool,
+) -> ExitCode {
+    if output.is_some() && files.len() > 1 {
+        eprintln!("error: -o/--output names one log; use --out-dir for several scenarios");
+        return ExitCode::from(2);
+    }
+    let scenarios = match load_all(files) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    if let Some(d) = &out_dir
+        && let Err(e) = std::fs::create_dir_all(d)
+    {
+        eprintln!("error: cannot create {}: {e}", d.display());
+        return ExitCode::from(2);
+    }
+    let mut results = Vec::new();
+    let mut failed = false;
+    for scn in &scenarios {
+        let log = log_path(scn, &output, &out_dir, no_log);
+        match run_one(scn, log.as_deref()) {
+            Ok(m) => {
+                if let Some(p) = &log
+                    && !json
+                {
+                    eprintln!("{}: log written to {}", scn.name, p.display());
+                }
+                results.push((scn.name.as_str(), m));
+            }
+            Err(e) => {
+                let file = scn.file.as_deref().unwrap_or("<scenario>");
+                eprintln!("error: {file}: {e}");
+                failed = true;
+            }
+        }
+    }
+    if json {
+        let items: Vec<serde_json::Value> = results
+            .iter()
+            .map(|(n, m)| serde_json::json!({"name": n, "metrics": metric_json(m)}))
+            .collect();
+        let doc = if files.len() == 1 && items.len() == 1 {
+            items[0].clone()
+        } else {
+            serde_json::Value::Array(items)
+        };
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&doc).expect("JSON of plain values")
+        );
+    } else if !results.is_empty() {
+        let names: Vec<&str> = results.iter().map(|(n, _)| *n).collect();
+        let sets: Vec<&MetricSet> = results.iter().map(|(_, m)| m).collect();
+        print!("{}", table(&names, &sets));
+    }
+    if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match cli.command {
+        Command::Run {
+            files,
+            output,
+            out_dir,
+            json,
+            no_log,
+        } => cmd_run(&files, output, out_dir, json, no_log),
+        Command::Check { files } => match load_all(&files) {
+            Ok(s) => {
+                for scn in s {
+                    println!("{}: ok ({})", scn.file.as_deref().unwrap_or(""), scn.name);
+                }
+                ExitCode::SUCCESS
+            }
+            Err(code) => code,
+        },
+        Command::List { json } => {
+            list::print(json);
+            ExitCode::SUCCESS
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    #[test]
+    fn cli_definition_is_consistent() {
+        super::Cli::command().debug_assert();
+    }
+}

@@ -17,7 +17,9 @@ pub enum SimError {
         value: f64,
     },
     /// A physical invariant of the model was violated.
-    #[error("invariant violated at t = {time:.6} s: |{state}| = {value:.6e} {unit} reaches the bound {bound:.6e} {unit} ({what})")]
+    #[error(
+        "invariant violated at t = {time:.6} s: |{state}| = {value:.6e} {unit} reaches the bound {bound:.6e} {unit} ({what})"
+    )]
     Invariant {
         /// Simulation time, s.
         time: f64,
@@ -33,7 +35,9 @@ pub enum SimError {
         what: &'static str,
     },
     /// The adaptive integrator's step fell below the smallest allowed size.
-    #[error("step size underflow at t = {time:.6} s: h = {h:.3e} s (the problem is too stiff or discontinuous for rtol/atol)")]
+    #[error(
+        "step size underflow at t = {time:.6} s: h = {h:.3e} s (the problem is too stiff or discontinuous for rtol/atol)"
+    )]
     StepUnderflow {
         /// Simulation time, s.
         time: f64,

@@ -48,8 +48,23 @@ pub struct OpenLoop<I> {
 
 impl<I: InputVector> OpenLoop<I> {
     /// A waveform generator.
-    pub fn new(waveform: Waveform, amplitude: f64, offset: f64, frequency: f64, start: f64, sampled: bool) -> Self {
-        Self { waveform, amplitude, offset, frequency, start, sampled, _input: PhantomData }
+    pub fn new(
+        waveform: Waveform,
+        amplitude: f64,
+        offset: f64,
+        frequency: f64,
+        start: f64,
+        sampled: bool,
+    ) -> Self {
+        Self {
+            waveform,
+            amplitude,
+            offset,
+            frequency,
+            start,
+            sampled,
+            _input: PhantomData,
+        }
     }
 
     /// The scalar command at `t`.
@@ -59,7 +74,9 @@ impl<I: InputVector> OpenLoop<I> {
             + match self.waveform {
                 Waveform::Constant => self.amplitude,
                 Waveform::Step if active => self.amplitude,
-                Waveform::Sine if active => self.amplitude * sin(TAU * self.frequency * (t - self.start)),
+                Waveform::Sine if active => {
+                    self.amplitude * sin(TAU * self.frequency * (t - self.start))
+                }
                 _ => 0.0,
             }
     }

@@ -34,7 +34,4 @@ impl Controller<4, QuarterCar> for Skyhook {
     fn signal_values(&self, out: &mut [f64]) {
         out[0] = self.force;
     }
-    fn desired_force(&self) -> Option<f64> {
-        Some(self.force)
-    }
 }

@@ -62,20 +62,37 @@ pub struct Trial<const N: usize> {
 }
 
 /// One Dormand–Prince step of size `h` from (t, x) with k1 = f(t, x), no step control.
-pub fn trial<const N: usize, F>(f: &mut F, t: f64, x: &SVector<f64, N>, h: f64, k1: &SVector<f64, N>) -> Trial<N>
+pub fn trial<const N: usize, F>(
+    f: &mut F,
+    t: f64,
+    x: &SVector<f64, N>,
+    h: f64,
+    k1: &SVector<f64, N>,
+) -> Trial<N>
 where
     F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
 {
     let k2 = f(t + C2 * h, &(x + k1 * (h * A21)));
     let k3 = f(t + C3 * h, &(x + (k1 * A31 + k2 * A32) * h));
     let k4 = f(t + C4 * h, &(x + (k1 * A41 + k2 * A42 + k3 * A43) * h));
-    let k5 = f(t + C5 * h, &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h));
-    let k6 = f(t + h, &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h));
+    let k5 = f(
+        t + C5 * h,
+        &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+    );
+    let k6 = f(
+        t + h,
+        &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+    );
     let x_new = x + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
     let k7 = f(t + h, &x_new);
     let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
     let dense5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
-    Trial { x: x_new, err, k7, dense5 }
+    Trial {
+        x: x_new,
+        err,
+        k7,
+        dense5,
+    }
 }
 
 /// Adaptive Dormand–Prince integrator state (tolerances, step size, FSAL stage, dense output).
@@ -139,27 +156,48 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Initial step guess (Hairer's `hinit`, simplified to one explicit Euler probe).
-    fn initial_step<F>(&self, f: &mut F, t: f64, x: &SVector<f64, N>, k1: &SVector<f64, N>, h_max: f64) -> f64
+    fn initial_step<F>(
+        &self,
+        f: &mut F,
+        t: f64,
+        x: &SVector<f64, N>,
+        k1: &SVector<f64, N>,
+        h_max: f64,
+    ) -> f64
     where
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
     {
         let zero = SVector::zeros();
         let d0 = self.norm(x, x, x);
         let d1 = self.norm(k1, x, x);
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
         let h0 = h0.min(h_max);
         let x1 = x + k1 * h0;
         let k2 = f(t + h0, &x1);
         let d2 = self.norm(&(k2 - k1), &zero, &zero) / h0;
         let dm = d1.max(d2);
-        let h1 = if dm <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { powf(0.01 / dm, 0.2) };
+        let h1 = if dm <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            powf(0.01 / dm, 0.2)
+        };
         (100.0 * h0).min(h1).min(h_max)
     }
 
     /// Advances from (t, x) by one accepted step no longer than `h_max`, retrying with smaller
     /// steps as needed. Returns the new time and state; [`Dopri5::dense`] then interpolates
     /// inside the step.
-    pub fn step<F>(&mut self, f: &mut F, t: f64, x: &SVector<f64, N>, h_max: f64) -> Result<(f64, SVector<f64, N>), SimError>
+    pub fn step<F>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        x: &SVector<f64, N>,
+        h_max: f64,
+    ) -> Result<(f64, SVector<f64, N>), SimError>
     where
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
     {
@@ -184,7 +222,10 @@ impl<const N: usize> Dopri5<N> {
                 self.err_old = err;
                 self.steps += 1;
                 if self.steps > self.max_steps {
-                    return Err(SimError::TooManySteps { time: t, steps: self.steps });
+                    return Err(SimError::TooManySteps {
+                        time: t,
+                        steps: self.steps,
+                    });
                 }
                 let dx = tr.x - x;
                 let bspl = k1 * h - dx;
@@ -198,7 +239,11 @@ impl<const N: usize> Dopri5<N> {
                 self.k1 = Some(tr.k7);
                 return Ok((t + h, tr.x));
             }
-            let fac = if err.is_finite() { (0.9 * powf(err, -0.2)).clamp(0.2, 1.0) } else { 0.2 };
+            let fac = if err.is_finite() {
+                (0.9 * powf(err, -0.2)).clamp(0.2, 1.0)
+            } else {
+                0.2
+            };
             h *= fac;
             self.h = h;
         }

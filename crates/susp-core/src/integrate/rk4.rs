@@ -11,7 +11,13 @@ use nalgebra::SVector;
 /// One RK4 step from (t, x) of size h, given k1 = f(t, x) (the engine has already evaluated it
 /// to read the plant's outputs, so it is not computed twice).
 #[inline(always)]
-pub fn rk4_step<const N: usize, F>(f: &mut F, t: f64, x: &SVector<f64, N>, h: f64, k1: &SVector<f64, N>) -> SVector<f64, N>
+pub fn rk4_step<const N: usize, F>(
+    f: &mut F,
+    t: f64,
+    x: &SVector<f64, N>,
+    h: f64,
+    k1: &SVector<f64, N>,
+) -> SVector<f64, N>
 where
     F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
 {

@@ -49,26 +49,78 @@ const fn info(name: &'static str, unit: &'static str, doc: &'static str) -> Metr
 
 /// Every metric the accumulator can report, in report order.
 pub const METRICS: &[MetricInfo] = &[
-    info("sprung_accel_rms", "m/s^2", "RMS of the body (heave) acceleration z_s''"),
+    info(
+        "sprung_accel_rms",
+        "m/s^2",
+        "RMS of the body (heave) acceleration z_s''",
+    ),
     info("sprung_accel_peak", "m/s^2", "max |z_s''|"),
-    info("sprung_accel_wk_rms", "m/s^2", "RMS of the ISO 2631-1 Wk-weighted body acceleration a_w"),
+    info(
+        "sprung_accel_wk_rms",
+        "m/s^2",
+        "RMS of the ISO 2631-1 Wk-weighted body acceleration a_w",
+    ),
     info("vdv", "m/s^1.75", "vibration dose value (∫ a_w⁴ dt)^(1/4)"),
-    info("mtvv", "m/s^2", "maximum transient vibration value: max 1 s running RMS of a_w"),
+    info(
+        "mtvv",
+        "m/s^2",
+        "maximum transient vibration value: max 1 s running RMS of a_w",
+    ),
     info("crest_factor", "", "max |a_w| / RMS(a_w)"),
     info("susp_travel_rms", "m", "RMS of z_s − z_u (largest corner)"),
     info("susp_travel_peak", "m", "max |z_s − z_u| (over corners)"),
-    info("travel_limit_exceeded", "", "whether max |z_s − z_u| exceeded [limits] travel"),
-    info("tyre_deflection_rms", "m", "RMS of z_u − z_r (largest corner)"),
-    info("tyre_load_ratio_rms", "", "RMS of dynamic tyre force / static tyre load (largest corner)"),
-    info("actuator_force_rms", "N", "RMS actuator force (largest corner)"),
+    info(
+        "travel_limit_exceeded",
+        "",
+        "whether max |z_s − z_u| exceeded [limits] travel",
+    ),
+    info(
+        "tyre_deflection_rms",
+        "m",
+        "RMS of z_u − z_r (largest corner)",
+    ),
+    info(
+        "tyre_load_ratio_rms",
+        "",
+        "RMS of dynamic tyre force / static tyre load (largest corner)",
+    ),
+    info(
+        "actuator_force_rms",
+        "N",
+        "RMS actuator force (largest corner)",
+    ),
     info("actuator_force_peak", "N", "max |F| (over corners)"),
     info("control_energy", "N^2 s", "∫ F² dt summed over corners"),
-    info("actuator_work", "J", "∫ |F (z_s' − z_u')| dt summed over corners"),
-    info("reference_tracking_rms", "m/s^2", "RMS of plant − reference-model body acceleration (controllers with a reference model)"),
-    info("force_tracking_rms", "N", "RMS of actual − desired actuator force (force-tracking controllers)"),
-    info("force_tracking_rel", "", "force_tracking_rms / RMS of the desired force"),
-    info("pitch_accel_rms", "rad/s^2", "RMS body pitch acceleration (multi-corner models)"),
-    info("roll_accel_rms", "rad/s^2", "RMS body roll acceleration (full car)"),
+    info(
+        "actuator_work",
+        "J",
+        "∫ |F (z_s' − z_u')| dt summed over corners",
+    ),
+    info(
+        "reference_tracking_rms",
+        "m/s^2",
+        "RMS of plant − reference-model body acceleration (controllers with a reference model)",
+    ),
+    info(
+        "force_tracking_rms",
+        "N",
+        "RMS of actual − desired actuator force (force-tracking controllers)",
+    ),
+    info(
+        "force_tracking_rel",
+        "",
+        "force_tracking_rms / RMS of the desired force",
+    ),
+    info(
+        "pitch_accel_rms",
+        "rad/s^2",
+        "RMS body pitch acceleration (multi-corner models)",
+    ),
+    info(
+        "roll_accel_rms",
+        "rad/s^2",
+        "RMS body roll acceleration (full car)",
+    ),
 ];
 
 /// Most metrics one report holds.
@@ -94,10 +146,20 @@ pub struct MetricSet {
 
 impl MetricSet {
     fn new() -> Self {
-        Self { items: [Metric { name: "", unit: "", value: MetricValue::Real(0.0) }; MAX_METRICS], len: 0 }
+        Self {
+            items: [Metric {
+                name: "",
+                unit: "",
+                value: MetricValue::Real(0.0),
+            }; MAX_METRICS],
+            len: 0,
+        }
     }
     fn push(&mut self, name: &'static str, value: MetricValue) {
-        let unit = METRICS.iter().find(|m| m.name == name).map_or("", |m| m.unit);
+        let unit = METRICS
+            .iter()
+            .find(|m| m.name == name)
+            .map_or("", |m| m.unit);
         if self.len < MAX_METRICS {
             self.items[self.len] = Metric { name, unit, value };
             self.len += 1;
@@ -115,7 +177,10 @@ impl MetricSet {
     }
     /// The metric called `name`.
     pub fn get(&self, name: &str) -> Option<MetricValue> {
-        self.as_slice().iter().find(|m| m.name == name).map(|m| m.value)
+        self.as_slice()
+            .iter()
+            .find(|m| m.name == name)
+            .map(|m| m.value)
     }
 }
 
@@ -144,7 +209,11 @@ impl Stat {
         self.peak = self.peak.max(x.abs());
     }
     fn rms(&self, n: u64) -> f64 {
-        if n == 0 { 0.0 } else { sqrt(self.sum_sq / n as f64) }
+        if n == 0 {
+            0.0
+        } else {
+            sqrt(self.sum_sq / n as f64)
+        }
     }
 }
 
@@ -175,14 +244,28 @@ impl RunningRms {
     fn new(dt: f64) -> Self {
         let block_len = libm::round(0.01 / dt).max(1.0) as u32;
         let blocks = (libm::round(1.0 / (block_len as f64 * dt)) as usize).clamp(1, 128);
-        Self { block_len, blocks, ring: [0.0; 128], head: 0, filled: 0, in_block: 0, acc: 0.0, window_sum: 0.0, max_ms: 0.0 }
+        Self {
+            block_len,
+            blocks,
+            ring: [0.0; 128],
+            head: 0,
+            filled: 0,
+            in_block: 0,
+            acc: 0.0,
+            window_sum: 0.0,
+            max_ms: 0.0,
+        }
     }
     #[inline(always)]
     fn push(&mut self, x2: f64) {
         self.acc += x2;
         self.in_block += 1;
         if self.in_block == self.block_len {
-            let old = if self.filled == self.blocks { self.ring[self.head] } else { 0.0 };
+            let old = if self.filled == self.blocks {
+                self.ring[self.head]
+            } else {
+                0.0
+            };
             self.window_sum += self.acc - old;
             self.ring[self.head] = self.acc;
             self.head = (self.head + 1) % self.blocks;
@@ -196,7 +279,11 @@ impl RunningRms {
         }
     }
     fn mtvv(&self, fallback_rms: f64) -> f64 {
-        if self.filled < self.blocks { fallback_rms } else { sqrt(self.max_ms.max(0.0)) }
+        if self.filled < self.blocks {
+            fallback_rms
+        } else {
+            sqrt(self.max_ms.max(0.0))
+        }
     }
 }
 
@@ -230,9 +317,24 @@ pub struct Accumulator {
     n_force: u64,
 }
 
-const CORNER_TRAVEL_PEAK: [&str; MAX_CORNERS] = ["susp_travel_peak_1", "susp_travel_peak_2", "susp_travel_peak_3", "susp_travel_peak_4"];
-const CORNER_TRAVEL_RMS: [&str; MAX_CORNERS] = ["susp_travel_rms_1", "susp_travel_rms_2", "susp_travel_rms_3", "susp_travel_rms_4"];
-const CORNER_LOAD_RMS: [&str; MAX_CORNERS] = ["tyre_load_ratio_rms_1", "tyre_load_ratio_rms_2", "tyre_load_ratio_rms_3", "tyre_load_ratio_rms_4"];
+const CORNER_TRAVEL_PEAK: [&str; MAX_CORNERS] = [
+    "susp_travel_peak_1",
+    "susp_travel_peak_2",
+    "susp_travel_peak_3",
+    "susp_travel_peak_4",
+];
+const CORNER_TRAVEL_RMS: [&str; MAX_CORNERS] = [
+    "susp_travel_rms_1",
+    "susp_travel_rms_2",
+    "susp_travel_rms_3",
+    "susp_travel_rms_4",
+];
+const CORNER_LOAD_RMS: [&str; MAX_CORNERS] = [
+    "tyre_load_ratio_rms_1",
+    "tyre_load_ratio_rms_2",
+    "tyre_load_ratio_rms_3",
+    "tyre_load_ratio_rms_4",
+];
 
 impl Accumulator {
     /// An empty accumulator.
@@ -307,18 +409,34 @@ impl Accumulator {
         m.push("sprung_accel_wk_rms", Real(aw_rms));
         m.push("vdv", Real(powf(self.aw4 * dt, 0.25)));
         m.push("mtvv", Real(self.running.mtvv(aw_rms)));
-        m.push("crest_factor", Real(if aw_rms > 0.0 { self.aw.peak / aw_rms } else { 0.0 }));
+        m.push(
+            "crest_factor",
+            Real(if aw_rms > 0.0 {
+                self.aw.peak / aw_rms
+            } else {
+                0.0
+            }),
+        );
         m.push("susp_travel_rms", Real(max_of(&|c| c.travel.rms(n))));
         m.push("susp_travel_peak", Real(travel_peak));
         if let Some(limit) = self.cfg.travel_limit {
             m.push("travel_limit_exceeded", Bool(travel_peak > limit));
         }
         m.push("tyre_deflection_rms", Real(max_of(&|c| c.tyre.rms(n))));
-        m.push("tyre_load_ratio_rms", Real(max_of(&|c| c.load_ratio.rms(n))));
+        m.push(
+            "tyre_load_ratio_rms",
+            Real(max_of(&|c| c.load_ratio.rms(n))),
+        );
         m.push("actuator_force_rms", Real(max_of(&|c| c.force.rms(n))));
         m.push("actuator_force_peak", Real(max_of(&|c| c.force.peak)));
-        m.push("control_energy", Real(corners.iter().map(|c| c.force.sum_sq * dt).sum()));
-        m.push("actuator_work", Real(corners.iter().map(|c| c.work * dt).sum()));
+        m.push(
+            "control_energy",
+            Real(corners.iter().map(|c| c.force.sum_sq * dt).sum()),
+        );
+        m.push(
+            "actuator_work",
+            Real(corners.iter().map(|c| c.work * dt).sum()),
+        );
         if self.n_ref > 0 {
             m.push("reference_tracking_rms", Real(self.ref_err.rms(self.n_ref)));
         }
@@ -326,7 +444,10 @@ impl Accumulator {
             let err = self.force_err.rms(self.n_force);
             let des = self.force_des.rms(self.n_force);
             m.push("force_tracking_rms", Real(err));
-            m.push("force_tracking_rel", Real(if des > 0.0 { err / des } else { 0.0 }));
+            m.push(
+                "force_tracking_rel",
+                Real(if des > 0.0 { err / des } else { 0.0 }),
+            );
         }
         if self.n_corners > 1 {
             m.push("pitch_accel_rms", Real(self.pitch.rms(n)));

@@ -55,7 +55,11 @@ pub fn wk_gain(f: f64) -> f64 {
     let r2 = core::f64::consts::SQRT_2;
     mag([0.0, 0.0, 1.0], [w1 * w1, r2 * w1, 1.0], w)
         * mag([w2 * w2, 0.0, 0.0], [w2 * w2, r2 * w2, 1.0], w)
-        * mag([1.0, 1.0 / w3, 0.0], [1.0, 1.0 / (Q4 * w4), 1.0 / (w4 * w4)], w)
+        * mag(
+            [1.0, 1.0 / w3, 0.0],
+            [1.0, 1.0 / (Q4 * w4), 1.0 / (w4 * w4)],
+            w,
+        )
         * mag([w5 * w5, w5 / Q5, 1.0], [w6 * w6, w6 / Q6, 1.0], w)
 }
 
@@ -80,7 +84,11 @@ impl Biquad {
         let a0 = d[0] + d[1] * k + d[2] * k2;
         let a1 = 2.0 * (d[0] - d[2] * k2);
         let a2 = d[0] - d[1] * k + d[2] * k2;
-        Self { b: [b0 / a0, b1 / a0, b2 / a0], a: [a1 / a0, a2 / a0], s: [0.0; 2] }
+        Self {
+            b: [b0 / a0, b1 / a0, b2 / a0],
+            a: [a1 / a0, a2 / a0],
+            s: [0.0; 2],
+        }
     }
 
     /// Filters one sample.
@@ -108,8 +116,18 @@ impl WkFilter {
         let r2 = core::f64::consts::SQRT_2;
         let mut sections = [Biquad::default(); 4];
         sections[0] = Biquad::bilinear([0.0, 0.0, 1.0], [w1 * w1, r2 * w1, 1.0], w1, dt);
-        sections[1] = Biquad::bilinear([1.0, 1.0 / w3, 0.0], [1.0, 1.0 / (Q4 * w4), 1.0 / (w4 * w4)], w4, dt);
-        sections[2] = Biquad::bilinear([w5 * w5, w5 / Q5, 1.0], [w6 * w6, w6 / Q6, 1.0], sqrt(w5 * w6), dt);
+        sections[1] = Biquad::bilinear(
+            [1.0, 1.0 / w3, 0.0],
+            [1.0, 1.0 / (Q4 * w4), 1.0 / (w4 * w4)],
+            w4,
+            dt,
+        );
+        sections[2] = Biquad::bilinear(
+            [w5 * w5, w5 / Q5, 1.0],
+            [w6 * w6, w6 / Q6, 1.0],
+            sqrt(w5 * w6),
+            dt,
+        );
         let mut n = 3;
         if F2 < 0.45 / dt {
             sections[3] = Biquad::bilinear([w2 * w2, 0.0, 0.0], [w2 * w2, r2 * w2, 1.0], w2, dt);

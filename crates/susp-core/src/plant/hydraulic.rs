@@ -39,8 +39,11 @@ const STATES: [SignalInfo; 6] = [
     SignalInfo::new("x_v", "m", "spool-valve displacement"),
 ];
 
-const VALVE_INPUT: [SignalInfo; 1] =
-    [SignalInfo::new("valve_command", "m", "servo-valve command (steady-state spool position)")];
+const VALVE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
+    "valve_command",
+    "m",
+    "servo-valve command (steady-state spool position)",
+)];
 
 impl HydraulicQuarterCar {
     /// Orifice flow term γ x_v √(P_s − sgn(x_v) P_L), Pa/s.

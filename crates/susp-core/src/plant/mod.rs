@@ -87,7 +87,12 @@ pub trait Plant<const N: usize> {
     fn inputs(&self) -> &'static [SignalInfo];
 
     /// State derivative x' = f(x, u, road).
-    fn derivative(&self, x: &SVector<f64, N>, u: &Self::Input, road: &Self::Road) -> SVector<f64, N>;
+    fn derivative(
+        &self,
+        x: &SVector<f64, N>,
+        u: &Self::Input,
+        road: &Self::Road,
+    ) -> SVector<f64, N>;
 
     /// Outputs at state `x` under input `u` (cheap: no square roots or trig).
     fn outputs(&self, x: &SVector<f64, N>, u: &Self::Input, road: &Self::Road) -> Outputs;
@@ -99,11 +104,36 @@ pub trait Plant<const N: usize> {
     /// Static equilibrium for the road under the wheels at the start.
     fn equilibrium(&self, road: &Self::Road) -> SVector<f64, N>;
 
+    /// Logged outputs after the states (default: one corner's body acceleration, travel, tyre
+    /// deflection and actuator force; multi-corner models list theirs per corner).
+    fn derived(&self) -> &'static [SignalInfo] {
+        &CORNER_DERIVED
+    }
+
+    /// Values of [`Plant::derived`] written into `out` (same length).
+    fn derived_values(&self, y: &Outputs, out: &mut [f64]) {
+        let c = &y.corners[0];
+        out.copy_from_slice(&[
+            y.sprung_accel,
+            c.susp_travel,
+            c.tyre_deflection,
+            c.actuator_force,
+        ]);
+    }
+
     /// Checks that `x` is finite and inside the model's physical invariants.
     fn check(&self, time: f64, x: &SVector<f64, N>) -> Result<(), SimError> {
         check_finite(time, x, self.states())
     }
 }
+
+/// Derived log fields of a single-corner plant.
+pub const CORNER_DERIVED: [SignalInfo; 4] = [
+    SignalInfo::new("sprung_accel", "m/s^2", "body acceleration z_s''"),
+    SignalInfo::new("susp_travel", "m", "suspension travel z_s − z_u"),
+    SignalInfo::new("tyre_deflection", "m", "tyre deflection z_u − z_r"),
+    SignalInfo::new("actuator_force", "N", "actuator force on the body"),
+];
 
 /// Error for the first non-finite state of `x`.
 pub fn check_finite<const N: usize>(
@@ -113,7 +143,11 @@ pub fn check_finite<const N: usize>(
 ) -> Result<(), SimError> {
     for (i, v) in x.iter().enumerate() {
         if !v.is_finite() {
-            return Err(SimError::NonFinite { time, state: states[i].name, value: *v });
+            return Err(SimError::NonFinite {
+                time,
+                state: states[i].name,
+                value: *v,
+            });
         }
     }
     Ok(())

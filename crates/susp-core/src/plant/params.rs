@@ -51,7 +51,14 @@ pub struct Preset {
 pub const ALLEYNE_HEDRICK: Preset = Preset {
     name: "alleyne-hedrick",
     source: "seed 001, Alleyne & Hedrick, IEEE TCST 1995 (parameter table)",
-    car: QuarterCarParams { ms: 290.0, mu: 59.0, ks: 16_812.0, bs: 1_000.0, kt: 190_000.0, bt: 0.0 },
+    car: QuarterCarParams {
+        ms: 290.0,
+        mu: 59.0,
+        ks: 16_812.0,
+        bs: 1_000.0,
+        kt: 190_000.0,
+        bt: 0.0,
+    },
     hydraulic: HydraulicParams {
         area: 3.35e-4,
         ps: 10_342_500.0,
@@ -67,7 +74,14 @@ pub const ALLEYNE_HEDRICK: Preset = Preset {
 pub const HASHEMIPOUR_2014: Preset = Preset {
     name: "hashemipour-2014",
     source: "seed 000, Hashemipour et al., Res. J. Recent Sci. 2014, Table 1",
-    car: QuarterCarParams { ms: 290.0, mu: 59.0, ks: 16_812.0, bs: 1_000.0, kt: 190_000.0, bt: 500.0 },
+    car: QuarterCarParams {
+        ms: 290.0,
+        mu: 59.0,
+        ks: 16_812.0,
+        bs: 1_000.0,
+        kt: 190_000.0,
+        bt: 500.0,
+    },
     hydraulic: HydraulicParams {
         area: 3.354e-4,
         ps: 10_342_500.0,

@@ -29,8 +29,11 @@ pub const CAR_STATES: [SignalInfo; 4] = [
     SignalInfo::new("z_u_dot", "m/s", "unsprung-mass velocity"),
 ];
 
-const FORCE_INPUT: [SignalInfo; 1] =
-    [SignalInfo::new("force", "N", "actuator force, up on the body and down on the wheel")];
+const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
+    "force",
+    "N",
+    "actuator force, up on the body and down on the wheel",
+)];
 
 /// Sprung and unsprung accelerations of the 2-DOF mechanics under actuator force `f`, m/s².
 #[inline(always)]

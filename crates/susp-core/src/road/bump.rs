@@ -25,6 +25,9 @@ impl Road for Bump {
         }
         let w = TAU / self.duration;
         let (s, c) = sincos(w * tau);
-        RoadSample { height: 0.5 * self.height * (1.0 - c), velocity: 0.5 * self.height * w * s }
+        RoadSample {
+            height: 0.5 * self.height * (1.0 - c),
+            velocity: 0.5 * self.height * w * s,
+        }
     }
 }

@@ -155,7 +155,13 @@ impl<const K: usize> HarmonicRoad<K> {
             omega[k] = TAU * sqrt(a * b) * spec.speed;
             phase[k] = TAU * rng.random::<f64>();
         }
-        Self { amplitude, omega, phase, cache: [(f64::NAN, RoadSample::default()); 2], next_slot: 0 }
+        Self {
+            amplitude,
+            omega,
+            phase,
+            cache: [(f64::NAN, RoadSample::default()); 2],
+            next_slot: 0,
+        }
     }
 
     /// The profile at time `t` without the cache.
@@ -166,7 +172,10 @@ impl<const K: usize> HarmonicRoad<K> {
             z += self.amplitude[k] * c;
             v -= self.amplitude[k] * self.omega[k] * s;
         }
-        RoadSample { height: z, velocity: v }
+        RoadSample {
+            height: z,
+            velocity: v,
+        }
     }
 }
 
@@ -263,6 +272,9 @@ impl Road for FilteredNoiseRoad {
         let k = s as usize;
         let frac = s - k as f64;
         let (z0, z1) = self.segment(k);
-        RoadSample { height: z0 + frac * (z1 - z0), velocity: (z1 - z0) / self.dt_grid }
+        RoadSample {
+            height: z0 + frac * (z1 - z0),
+            velocity: (z1 - z0) / self.dt_grid,
+        }
     }
 }

@@ -22,6 +22,9 @@ impl Road for Sine {
         }
         let w = TAU * self.frequency;
         let (s, c) = sincos(w * (t - self.start));
-        RoadSample { height: self.amplitude * s, velocity: self.amplitude * w * c }
+        RoadSample {
+            height: self.amplitude * s,
+            velocity: self.amplitude * w * c,
+        }
     }
 }

@@ -1,1 +1,759 @@
-//! placeholder
+//! Scenario files: TOML in, a validated [`Scenario`] out (std only).
+//!
+//! Every key is described once in [`keys`]; the parser reads through those descriptions, so an
+//! unknown key, a missing key, a wrong type or an out-of-range value is reported with the file,
+//! line, column and dotted key, the allowed range, and the nearest valid key. The resolved
+//! scenario (defaults and preset values filled in) is kept as TOML for logs and Python. See
+//! `scenarios/README.md` for the format.
+
+mod error;
+pub mod keys;
+mod reader;
+
+use std::path::Path;
+
+use nalgebra::{SMatrix, SVector};
+use toml::de::DeTable;
+
+pub use error::ScenarioError;
+use reader::{Source, Table, nearest, quoted};
+
+use crate::control::Waveform;
+use crate::integrate::Method;
+use crate::plant::params::{self, Preset};
+use crate::plant::{
+    HydraulicParams, HydraulicQuarterCar, Plant, QuarterCar, QuarterCarParams, RoadSample,
+};
+use crate::road::iso8608::{ClassLevel, Iso8608, RoadClass};
+use crate::road::{Bump, Sine};
+
+/// `[sim]`: time span, step and integrator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sim {
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Step (RK4) or sample grid (dopri5), s.
+    pub dt: f64,
+    /// Integrator.
+    pub method: Method,
+    /// Log rate, Hz.
+    pub log_rate: f64,
+}
+
+impl Sim {
+    /// Number of grid steps.
+    pub fn steps(&self) -> u64 {
+        (self.duration / self.dt).round() as u64
+    }
+    /// Grid steps between two log messages.
+    pub fn log_every(&self) -> u64 {
+        (1.0 / (self.log_rate * self.dt)).round().max(1.0) as u64
+    }
+}
+
+/// Plant model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Model {
+    /// Linear quarter car with an ideal force actuator.
+    QuarterCar,
+    /// Quarter car with the electro-hydraulic actuator.
+    Hydraulic,
+}
+
+impl Model {
+    /// Scenario name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::QuarterCar => "quarter-car",
+            Model::Hydraulic => "quarter-car-hydraulic",
+        }
+    }
+}
+
+/// `[vehicle]`: model and parameters (preset values with overrides applied).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// Model.
+    pub model: Model,
+    /// Preset the parameters started from.
+    pub preset: &'static str,
+    /// Mechanical parameters.
+    pub car: QuarterCarParams,
+    /// Actuator parameters (used by the hydraulic model).
+    pub hyd: HydraulicParams,
+}
+
+/// How an ISO 8608 profile is generated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IsoMethod {
+    /// Sum of seeded cosines.
+    Harmonic,
+    /// Shaped white noise (w = 2).
+    FilteredNoise,
+}
+
+/// `[road]`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RoadSpec {
+    /// Flat road.
+    Flat,
+    /// Sine.
+    Sine(Sine),
+    /// 1 − cos bump.
+    Bump(Bump),
+    /// ISO 8608 random road.
+    Iso8608 {
+        /// PSD and speed.
+        spec: Iso8608,
+        /// Generator.
+        method: IsoMethod,
+        /// Seed.
+        seed: u64,
+        /// Filtered-noise grid, m.
+        dx: f64,
+    },
+}
+
+/// `[controller]` kind and its keys.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControllerKind {
+    /// No actuator force.
+    Passive,
+    /// Sky-hook damper.
+    Skyhook {
+        /// N s/m.
+        c_sky: f64,
+    },
+    /// Open-loop command.
+    OpenLoop {
+        /// Shape.
+        waveform: Waveform,
+        /// Amplitude, input unit.
+        amplitude: f64,
+        /// Offset, input unit.
+        offset: f64,
+        /// Hz.
+        frequency: f64,
+        /// s.
+        start: f64,
+    },
+}
+
+/// `[controller]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerSpec {
+    /// Law and its parameters.
+    pub kind: ControllerKind,
+    /// Sample rate, Hz (None: every grid step).
+    pub rate: Option<f64>,
+}
+
+impl ControllerSpec {
+    /// Name of the law.
+    pub fn name(&self) -> &'static str {
+        match self.kind {
+            ControllerKind::Passive => "passive",
+            ControllerKind::Skyhook { .. } => "skyhook",
+            ControllerKind::OpenLoop { .. } => "open-loop",
+        }
+    }
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Name.
+    pub name: String,
+    /// Description.
+    pub description: String,
+    /// File it came from.
+    pub file: Option<String>,
+    /// The TOML text it was parsed from.
+    pub source: String,
+    /// `[sim]`.
+    pub sim: Sim,
+    /// `[vehicle]`.
+    pub vehicle: Vehicle,
+    /// `[road]`.
+    pub road: RoadSpec,
+    /// `[controller]`.
+    pub controller: ControllerSpec,
+    /// `[limits] travel`, m.
+    pub travel_limit: Option<f64>,
+    /// `[metrics] window`, s.
+    pub window: Option<(f64, f64)>,
+    /// The scenario with every default and preset value filled in.
+    pub resolved: toml::Table,
+}
+
+/// Error reading a scenario file: I/O or content.
+#[derive(Debug)]
+pub enum LoadError {
+    /// The file could not be read.
+    Io(String, std::io::Error),
+    /// The content is invalid.
+    Scenario(Box<ScenarioError>),
+}
+
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LoadError::Io(p, e) => write!(f, "{p}: cannot read scenario: {e}"),
+            LoadError::Scenario(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn from_file(path: &Path) -> Result<Self, LoadError> {
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| LoadError::Io(shown.clone(), e))?;
+        Self::parse(&text, Some(&shown)).map_err(|e| LoadError::Scenario(Box::new(e)))
+    }
+
+    /// Validates scenario text; `file` names it in errors.
+    pub fn parse(text: &str, file: Option<&str>) -> Result<Self, ScenarioError> {
+        let src = Source { text, file };
+        let root = DeTable::parse(text).map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            src.error(
+                &span,
+                "",
+                format!("TOML syntax error: {}", e.message()),
+                None,
+            )
+        })?;
+        parse_root(&src, root.get_ref(), root.span())
+    }
+
+    /// Validates a scenario given as a TOML table (e.g. converted from a Python dict).
+    pub fn from_table(table: &toml::Table, file: Option<&str>) -> Result<Self, ScenarioError> {
+        let text = toml::to_string(table).map_err(|e| ScenarioError {
+            file: file.map(str::to_owned),
+            line: 0,
+            column: 0,
+            key: String::new(),
+            message: format!("cannot represent the scenario as TOML: {e}"),
+            help: None,
+        })?;
+        Self::parse(&text, file)
+    }
+}
+
+fn sub<'a, 'i>(
+    src: &'a Source<'a>,
+    root: &'a DeTable<'i>,
+    name: &str,
+    root_span: std::ops::Range<usize>,
+) -> Result<Table<'a, 'i>, ScenarioError> {
+    match root.iter().find(|(k, _)| k.get_ref().as_ref() == name) {
+        None => Ok(Table::new(
+            src,
+            name,
+            root_span.start..root_span.start,
+            None,
+        )),
+        Some((k, v)) => match v.get_ref().as_table() {
+            Some(t) => Ok(Table::new(src, name, k.span(), Some(t))),
+            None => Err(src.error(
+                &v.span(),
+                name,
+                format!("`{name}` must be a table ([{name}])"),
+                None,
+            )),
+        },
+    }
+}
+
+fn parse_root(
+    src: &Source<'_>,
+    root: &DeTable<'_>,
+    span: std::ops::Range<usize>,
+) -> Result<Scenario, ScenarioError> {
+    for (k, v) in root.iter() {
+        let name: &str = k.get_ref().as_ref();
+        let known_table = keys::TABLES.contains(&name);
+        let known_key = keys::TOP.iter().any(|t| t.name == name);
+        if !known_table && !known_key {
+            let candidates = keys::TABLES
+                .iter()
+                .copied()
+                .chain(keys::TOP.iter().map(|k| k.name));
+            let help = nearest(name, candidates).map(|n| format!("did you mean `{n}`?"));
+            let what = if v.get_ref().is_table() {
+                "table"
+            } else {
+                "top-level key"
+            };
+            return Err(src.error(
+                &k.span(),
+                name,
+                format!(
+                    "unknown {what} `{name}` (tables: {}; keys: name, description)",
+                    keys::TABLES.join(", ")
+                ),
+                help,
+            ));
+        }
+    }
+    let mut top = Table::new(src, "", span.clone(), None);
+    // The top level is read key by key: tables are handled below.
+    let top_map = Table::new(src, "", span.start..span.start, Some(root));
+    let mut top_reader = top_map;
+    let name = top_reader.text(&keys::TOP[0])?.unwrap_or_default();
+    let description = top_reader.text(&keys::TOP[1])?.unwrap_or_default();
+    top.out = std::mem::take(&mut top_reader.out);
+
+    let mut sim_t = sub(src, root, "sim", span.clone())?;
+    let sim = parse_sim(&mut sim_t)?;
+    let mut veh_t = sub(src, root, "vehicle", span.clone())?;
+    let vehicle = parse_vehicle(&mut veh_t)?;
+    let mut road_t = sub(src, root, "road", span.clone())?;
+    let road = parse_road(&mut road_t)?;
+    let mut ctl_t = sub(src, root, "controller", span.clone())?;
+    let controller = parse_controller(&mut ctl_t, &vehicle, &sim)?;
+    let mut lim_t = sub(src, root, "limits", span.clone())?;
+    let travel_limit = lim_t.real(&keys::LIMITS[0], None)?;
+    let mut met_t = sub(src, root, "metrics", span.clone())?;
+    let window = met_t.pair(&keys::METRICS[0])?;
+    if let Some((t0, t1)) = window
+        && (t0 < 0.0 || t1 > sim.duration + 1e-12)
+    {
+        return Err(met_t.error(
+            "window",
+            format!(
+                "window [{t0}, {t1}] s must lie inside [0, duration = {}] s",
+                sim.duration
+            ),
+            None,
+        ));
+    }
+    check_step(&sim_t, &sim, &vehicle)?;
+
+    let mut resolved = top.out;
+    for (t, keys) in [
+        (sim_t, &[keys::SIM][..]),
+        (
+            veh_t,
+            &[keys::VEHICLE, keys::CAR_PARAMS, keys::HYD_PARAMS][..],
+        ),
+        (
+            road_t,
+            &[keys::ROAD, keys::ROAD_SINE, keys::ROAD_BUMP, keys::ROAD_ISO][..],
+        ),
+        (
+            ctl_t,
+            &[keys::CONTROLLER, keys::CTRL_SKYHOOK, keys::CTRL_OPEN_LOOP][..],
+        ),
+        (lim_t, &[keys::LIMITS][..]),
+        (met_t, &[keys::METRICS][..]),
+    ] {
+        let path = t.path.clone();
+        let context = context_of(&path, &resolved_kind(&t));
+        let table = t.finish(keys, &context)?;
+        if !table.is_empty() {
+            resolved.insert(path, toml::Value::Table(table));
+        }
+    }
+    Ok(Scenario {
+        name,
+        description,
+        file: src.file.map(str::to_owned),
+        source: src.text.to_owned(),
+        sim,
+        vehicle,
+        road,
+        controller,
+        travel_limit,
+        window,
+        resolved,
+    })
+}
+
+fn resolved_kind(t: &Table<'_, '_>) -> String {
+    ["kind", "model"]
+        .iter()
+        .find_map(|k| t.out.get(*k).and_then(|v| v.as_str()).map(str::to_owned))
+        .unwrap_or_default()
+}
+
+fn context_of(path: &str, kind: &str) -> String {
+    match (path, kind.is_empty()) {
+        (_, true) => format!(" in [{path}]"),
+        ("vehicle", false) => format!(" for model \"{kind}\""),
+        (_, false) => format!(" for {path} kind \"{kind}\""),
+    }
+}
+
+fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
+    if !t.present() {
+        return Err(t.src.error(
+            &t.span(),
+            "sim",
+            "missing table [sim] (needs at least `duration`)".into(),
+            None,
+        ));
+    }
+    let k = keys::SIM;
+    let duration = t.real_req(&k[0])?;
+    let dt = t.real_req(&k[1])?;
+    let method = t.choice(&k[2])?.unwrap_or("rk4");
+    let rtol = t.real_req(&k[3])?;
+    let atol = t.real_req(&k[4])?;
+    let log_rate = t.real_req(&k[5])?;
+    if dt > duration {
+        return Err(t.error(
+            "dt",
+            format!("dt = {dt} s is longer than duration = {duration} s"),
+            None,
+        ));
+    }
+    let steps = duration / dt;
+    if (steps - steps.round()).abs() > 1e-6 * steps.max(1.0) {
+        return Err(t.error(
+            "duration",
+            format!("duration = {duration} s is not a whole number of steps dt = {dt} s ({steps:.4} steps)"),
+            Some(format!("use duration = {} s", steps.round() * dt)),
+        ));
+    }
+    check_multiple(t, "log_rate", log_rate, dt)?;
+    let method = if method == "dopri5" {
+        Method::Dopri5 { rtol, atol }
+    } else {
+        Method::Rk4
+    };
+    Ok(Sim {
+        duration,
+        dt,
+        method,
+        log_rate,
+    })
+}
+
+/// Requires 1/(rate dt) to be a whole number of grid steps.
+fn check_multiple(t: &Table<'_, '_>, key: &str, rate: f64, dt: f64) -> Result<(), ScenarioError> {
+    let ratio = 1.0 / (rate * dt);
+    if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
+        let lo = ratio.floor().max(1.0);
+        let help = format!(
+            "the grid rate is 1/dt = {} Hz; {key} = {} or {} Hz would fit",
+            1.0 / dt,
+            1.0 / (lo * dt),
+            1.0 / ((lo + 1.0) * dt)
+        );
+        return Err(t.error(
+            key,
+            format!("{key} = {rate} Hz is not 1/dt divided by a whole number (dt = {dt} s)"),
+            Some(help),
+        ));
+    }
+    Ok(())
+}
+
+fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
+    if !t.present() {
+        return Err(t.src.error(
+            &t.span(),
+            "vehicle",
+            "missing table [vehicle] (needs at least `model`)".into(),
+            None,
+        ));
+    }
+    let model = match t.choice(&keys::VEHICLE[0])? {
+        Some("quarter-car-hydraulic") => Model::Hydraulic,
+        _ => Model::QuarterCar,
+    };
+    let preset_name = t.choice(&keys::VEHICLE[1])?.unwrap_or("alleyne-hedrick");
+    let preset: &Preset = params::preset(preset_name).expect("PRESET_NAMES lists every preset");
+    let c = preset.car;
+    let mut v = [c.ms, c.mu, c.ks, c.bs, c.kt, c.bt];
+    for (slot, key) in v.iter_mut().zip(keys::CAR_PARAMS) {
+        *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
+    }
+    let car = QuarterCarParams {
+        ms: v[0],
+        mu: v[1],
+        ks: v[2],
+        bs: v[3],
+        kt: v[4],
+        bt: v[5],
+    };
+    let h = preset.hydraulic;
+    let mut w = [h.area, h.ps, h.alpha, h.beta, h.gamma, h.tau];
+    if model == Model::Hydraulic {
+        for (slot, key) in w.iter_mut().zip(keys::HYD_PARAMS) {
+            *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
+        }
+    } else if let Some(k) = keys::HYD_PARAMS.iter().find(|k| t.has(k.name)) {
+        return Err(t.error(
+            k.name,
+            format!("`{}` ({}) is an actuator parameter of model \"quarter-car-hydraulic\", not of \"{}\"", k.name, k.doc, model.name()),
+            Some("remove it, or set model = \"quarter-car-hydraulic\"".into()),
+        ));
+    }
+    let hyd = HydraulicParams {
+        area: w[0],
+        ps: w[1],
+        alpha: w[2],
+        beta: w[3],
+        gamma: w[4],
+        tau: w[5],
+    };
+    Ok(Vehicle {
+        model,
+        preset: preset.name,
+        car,
+        hyd,
+    })
+}
+
+fn parse_road(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
+    if !t.present() {
+        return Err(t.src.error(
+            &t.span(),
+            "road",
+            format!(
+                "missing table [road] (needs `kind`, one of {})",
+                quoted(keys::ROAD_KINDS)
+            ),
+            None,
+        ));
+    }
+    let kind = t.choice(&keys::ROAD[0])?.unwrap_or("flat");
+    Ok(match kind {
+        "sine" => {
+            let k = keys::ROAD_SINE;
+            RoadSpec::Sine(Sine {
+                amplitude: t.real_req(&k[0])?,
+                frequency: t.real_req(&k[1])?,
+                start: t.real_req(&k[2])?,
+            })
+        }
+        "bump" => {
+            let k = keys::ROAD_BUMP;
+            let height = t.real_req(&k[0])?;
+            let duration = t.real(&k[1], None)?;
+            let length = t.real(&k[2], None)?;
+            let speed = t.real(&k[3], None)?;
+            let start = t.real_req(&k[4])?;
+            let duration = match (duration, length, speed) {
+                (Some(d), None, None) => d,
+                (None, Some(l), Some(v)) => l / v,
+                (Some(_), _, _) => {
+                    return Err(t.error(
+                        "duration",
+                        "give either `duration` or `length` with `speed`, not both".into(),
+                        None,
+                    ));
+                }
+                (None, Some(_), None) => {
+                    return Err(t.error(
+                        "length",
+                        "`length` needs `speed` (m/s) to give the bump's duration".into(),
+                        None,
+                    ));
+                }
+                (None, None, _) => {
+                    return Err(t.error(
+                        "duration",
+                        "a bump needs `duration` (s), or `length` (m) and `speed` (m/s)".into(),
+                        None,
+                    ));
+                }
+            };
+            RoadSpec::Bump(Bump {
+                height,
+                duration,
+                start,
+            })
+        }
+        "iso8608" => parse_iso(t)?,
+        _ => RoadSpec::Flat,
+    })
+}
+
+fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
+    let k = keys::ROAD_ISO;
+    let class = t.choice(&k[0])?;
+    let level = match t.choice(&k[1])?.unwrap_or("mean") {
+        "lower" => ClassLevel::Lower,
+        "upper" => ClassLevel::Upper,
+        _ => ClassLevel::Mean,
+    };
+    let explicit = t.real(&k[2], None)?;
+    let gd_n0 = match (class, explicit) {
+        (Some(c), None) => {
+            let v = RoadClass::from_letter(c)
+                .expect("CLASSES lists A..H")
+                .gd_n0(level);
+            t.out.insert("gd_n0".into(), toml::Value::Float(v));
+            v
+        }
+        (None, Some(g)) => g,
+        (Some(_), Some(_)) => {
+            return Err(t.error(
+                "gd_n0",
+                "give either `class` or `gd_n0`, not both".into(),
+                None,
+            ));
+        }
+        (None, None) => {
+            return Err(t.error(
+                "class",
+                format!(
+                    "an ISO 8608 road needs `class` (one of {}) or `gd_n0` (m^3)",
+                    quoted(keys::CLASSES)
+                ),
+                None,
+            ));
+        }
+    };
+    let speed = t.real_req(&k[3])?;
+    let waviness = t.real_req(&k[4])?;
+    let n1 = t.real_req(&k[5])?;
+    let n2 = t.real_req(&k[6])?;
+    if n1 >= n2 {
+        return Err(t.error(
+            "n_max",
+            format!("n_max = {n2} cycles/m must exceed n_min = {n1} cycles/m"),
+            None,
+        ));
+    }
+    let method = match t.choice(&k[7])?.unwrap_or("harmonic") {
+        "filtered-noise" => IsoMethod::FilteredNoise,
+        _ => IsoMethod::Harmonic,
+    };
+    let seed = t.int(&k[8])?.unwrap_or(0) as u64;
+    let dx = t.real_req(&k[9])?;
+    if method == IsoMethod::FilteredNoise && (waviness - 2.0).abs() > 1e-12 {
+        return Err(t.error(
+            "waviness",
+            format!("method \"filtered-noise\" realises waviness w = 2 only (got {waviness})"),
+            Some("use method = \"harmonic\" for other waviness values".into()),
+        ));
+    }
+    Ok(RoadSpec::Iso8608 {
+        spec: Iso8608 {
+            gd_n0,
+            waviness,
+            n1,
+            n2,
+            speed,
+        },
+        method,
+        seed,
+        dx,
+    })
+}
+
+fn parse_controller(
+    t: &mut Table<'_, '_>,
+    vehicle: &Vehicle,
+    sim: &Sim,
+) -> Result<ControllerSpec, ScenarioError> {
+    let kind = t.choice(&keys::CONTROLLER[0])?.unwrap_or("passive");
+    let rate = t.real(&keys::CONTROLLER[1], None)?;
+    if let Some(r) = rate {
+        check_multiple(t, "rate", r, sim.dt)?;
+    }
+    let kind = match kind {
+        "skyhook" => {
+            if vehicle.model != Model::QuarterCar {
+                return Err(t.error(
+                    "kind",
+                    format!(
+                        "controller \"skyhook\" commands an ideal force and needs model \"quarter-car\", not \"{}\"",
+                        vehicle.model.name()
+                    ),
+                    Some("use the linear quarter car, or a force-tracking controller on the hydraulic plant".into()),
+                ));
+            }
+            ControllerKind::Skyhook {
+                c_sky: t.real_req(&keys::CTRL_SKYHOOK[0])?,
+            }
+        }
+        "open-loop" => {
+            let k = keys::CTRL_OPEN_LOOP;
+            let waveform = match t.choice(&k[0])?.unwrap_or("constant") {
+                "sine" => Waveform::Sine,
+                "step" => Waveform::Step,
+                _ => Waveform::Constant,
+            };
+            ControllerKind::OpenLoop {
+                waveform,
+                amplitude: t.real_req(&k[1])?,
+                offset: t.real_req(&k[2])?,
+                frequency: t.real_req(&k[3])?,
+                start: t.real_req(&k[4])?,
+            }
+        }
+        _ => ControllerKind::Passive,
+    };
+    Ok(ControllerSpec { kind, rate })
+}
+
+/// Largest eigenvalue modulus of the plant linearised at rest, rad/s (central differences).
+fn fastest_mode<const N: usize, P: Plant<N, Road = RoadSample>>(plant: &P) -> f64
+where
+    P::Input: Default,
+{
+    let x0 = plant.equilibrium(&RoadSample::default());
+    let u = P::Input::default();
+    let road = RoadSample::default();
+    let mut jac = SMatrix::<f64, N, N>::zeros();
+    for j in 0..N {
+        // Perturb each state relative to a scale that suits metres and pascals alike.
+        let h = 1e-6 * (1.0 + x0[j].abs()) * if j == 4 { 1e4 } else { 1.0 };
+        let mut e = SVector::<f64, N>::zeros();
+        e[j] = h;
+        let d = (plant.derivative(&(x0 + e), &u, &road) - plant.derivative(&(x0 - e), &u, &road))
+            / (2.0 * h);
+        jac.set_column(j, &d);
+    }
+    // Dynamic storage: a const-generic Schur would need DimSub bounds on every caller.
+    let dynamic = nalgebra::DMatrix::from_iterator(N, N, jac.iter().copied());
+    match nalgebra::linalg::Schur::try_new(dynamic, 1e-12, 10_000) {
+        Some(s) => s
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, f64::max),
+        // Gershgorin bound when the QR iteration does not settle.
+        None => (0..N)
+            .map(|i| jac.row(i).iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max),
+    }
+}
+
+/// RK4 is stable for |λ| dt ≲ 2.78 on the real axis and 2.83 on the imaginary axis; 2.5 keeps
+/// a margin so that the step also resolves the mode.
+const RK4_STABILITY: f64 = 2.5;
+
+fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<(), ScenarioError> {
+    if sim.method != Method::Rk4 {
+        return Ok(());
+    }
+    let rho = match vehicle.model {
+        Model::QuarterCar => fastest_mode(&QuarterCar { p: vehicle.car }),
+        Model::Hydraulic => fastest_mode(&HydraulicQuarterCar {
+            car: vehicle.car,
+            hyd: vehicle.hyd,
+        }),
+    };
+    let dt_max = RK4_STABILITY / rho;
+    if sim.dt > dt_max {
+        return Err(t.error(
+            "dt",
+            format!(
+                "dt = {} s is too large for the fastest mode of \"{}\" (|λ| = {rho:.1} rad/s): RK4 needs dt ≤ {dt_max:.3e} s",
+                sim.dt,
+                vehicle.model.name()
+            ),
+            Some("reduce dt, or use method = \"dopri5\"".into()),
+        ));
+    }
+    Ok(())
+}

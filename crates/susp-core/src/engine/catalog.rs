@@ -1,0 +1,95 @@
+//! What `susp list` shows (and Python's `susp.list()` returns): models, presets, controllers,
+//! roads and metrics, with every key's unit, range, default and meaning.
+
+use serde_json::{Value, json};
+
+use crate::metrics::METRICS;
+use crate::plant::params::PRESETS;
+use crate::scenario::keys::{self, Default, Key, Kind};
+
+fn key_json(k: &Key) -> Value {
+    let (kind, range) = match k.kind {
+        Kind::Real { min, max, min_open } => (
+            "real",
+            json!({"min": min, "max": max, "min_exclusive": min_open}),
+        ),
+        Kind::Int { min, max } => ("integer", json!({"min": min, "max": max})),
+        Kind::Choice(opts) => ("choice", json!(opts)),
+        Kind::Text => ("string", Value::Null),
+        Kind::Pair => ("pair", Value::Null),
+        Kind::Bool => ("bool", Value::Null),
+    };
+    let default = match k.default {
+        Default::Required => json!("required"),
+        Default::Optional => Value::Null,
+        Default::Real(v) => json!(v),
+        Default::Int(v) => json!(v),
+        Default::Str(s) => json!(s),
+        Default::Bool(b) => json!(b),
+        Default::Preset => json!("preset"),
+    };
+    json!({"name": k.name, "unit": k.unit, "type": kind, "allowed": range, "default": default, "doc": k.doc})
+}
+
+fn keys_json(groups: &[&[Key]]) -> Value {
+    Value::Array(groups.iter().flat_map(|g| g.iter().map(key_json)).collect())
+}
+
+/// The catalogue as JSON data.
+pub fn catalog() -> Value {
+    let models: Vec<Value> = keys::MODELS
+        .iter()
+        .map(|(name, doc)| {
+            let params: &[&[Key]] = if *name == "quarter-car" {
+                &[keys::CAR_PARAMS]
+            } else {
+                &[keys::CAR_PARAMS, keys::HYD_PARAMS]
+            };
+            json!({"name": name, "doc": doc, "keys": keys_json(params)})
+        })
+        .collect();
+    let presets: Vec<Value> = PRESETS
+        .iter()
+        .map(|p| {
+            let c = p.car;
+            let h = p.hydraulic;
+            let values = [
+                c.ms, c.mu, c.ks, c.bs, c.kt, c.bt, h.area, h.ps, h.alpha, h.beta, h.gamma, h.tau,
+            ];
+            let params: Vec<Value> = keys::CAR_PARAMS
+                .iter()
+                .chain(keys::HYD_PARAMS)
+                .zip(values)
+                .map(|(k, v)| json!({"name": k.name, "value": v, "unit": k.unit, "doc": k.doc}))
+                .collect();
+            json!({"name": p.name, "source": p.source, "parameters": params})
+        })
+        .collect();
+    let controllers = json!([
+        {"name": "passive", "doc": "no actuator force (on the hydraulic model the actuator is removed)", "models": ["quarter-car", "quarter-car-hydraulic"], "keys": keys_json(&[])},
+        {"name": "skyhook", "doc": "ideal sky-hook damper F = −c_sky z_s'", "models": ["quarter-car"], "keys": keys_json(&[keys::CTRL_SKYHOOK])},
+        {"name": "open-loop", "doc": "open-loop command waveform applied to every plant input", "models": ["quarter-car", "quarter-car-hydraulic"], "keys": keys_json(&[keys::CTRL_OPEN_LOOP])},
+    ]);
+    let roads = json!([
+        {"name": "flat", "doc": "no road input", "keys": keys_json(&[])},
+        {"name": "sine", "doc": "z_r = a sin 2πf(t − start)", "keys": keys_json(&[keys::ROAD_SINE])},
+        {"name": "bump", "doc": "1 − cos bump", "keys": keys_json(&[keys::ROAD_BUMP])},
+        {"name": "iso8608", "doc": "random road with the ISO 8608 PSD G_d(n) = G_d(n0) (n/n0)^−w", "keys": keys_json(&[keys::ROAD_ISO])},
+    ]);
+    let metrics: Vec<Value> = METRICS
+        .iter()
+        .map(|m| json!({"name": m.name, "unit": m.unit, "doc": m.doc}))
+        .collect();
+    json!({
+        "sim": keys_json(&[keys::SIM]),
+        "vehicle": keys_json(&[keys::VEHICLE]),
+        "controller": keys_json(&[keys::CONTROLLER]),
+        "limits": keys_json(&[keys::LIMITS]),
+        "metrics_table": keys_json(&[keys::METRICS]),
+        "models": models,
+        "presets": presets,
+        "controllers": controllers,
+        "roads": roads,
+        "metrics": metrics,
+    })
+}

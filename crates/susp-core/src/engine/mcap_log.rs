@@ -1,0 +1,248 @@
+//! MCAP log writer: JSON-schema channels that Foxglove opens and plots.
+//!
+//! Channels `/plant`, `/road`, `/control` (one message per log sample), `/metrics` (one message at
+//! the end) and `/log` (`foxglove.Log` warnings and errors). `log_time` and `publish_time` are the
+//! simulation time in ns. A metadata record `susp` holds the susp version, the scenario source and
+//! the resolved scenario, so every log reproduces itself. Chunks are zstd-compressed and written
+//! as they fill, so memory does not grow with the run's duration.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufWriter, Error, ErrorKind};
+use std::path::Path;
+
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{WriteOptions, Writer};
+
+use super::record::{Layout, Recorder};
+use crate::SimError;
+use crate::metrics::{MetricSet, MetricValue};
+use crate::signal::SignalInfo;
+
+fn io(e: mcap::McapError) -> Error {
+    Error::other(e)
+}
+
+/// Writes one run to an MCAP file.
+pub struct McapRecorder {
+    writer: Option<Writer<BufWriter<File>>>,
+    channels: [u16; 5],
+    seq: u32,
+    buf: String,
+    layout: Option<Layout>,
+    path: String,
+}
+
+const PLANT: usize = 0;
+const ROAD: usize = 1;
+const CONTROL: usize = 2;
+const METRICS: usize = 3;
+const LOG: usize = 4;
+
+/// The `foxglove.Log` JSON schema (Foxglove's well-known log schema).
+const LOG_SCHEMA: &str = r#"{"title":"foxglove.Log","type":"object","properties":{"timestamp":{"type":"object","title":"time","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"description":"Timestamp of log message"},"level":{"title":"foxglove.LogLevel","description":"Log level","oneOf":[{"title":"UNKNOWN","const":0},{"title":"DEBUG","const":1},{"title":"INFO","const":2},{"title":"WARNING","const":3},{"title":"ERROR","const":4},{"title":"FATAL","const":5}]},"message":{"type":"string","description":"Log message"},"name":{"type":"string","description":"Process or node name"},"file":{"type":"string","description":"Filename"},"line":{"type":"integer","minimum":0,"description":"Line number in the file"}}}"#;
+
+fn object_schema(title: &str, fields: &[SignalInfo]) -> String {
+    let mut props = serde_json::Map::new();
+    for f in fields {
+        props.insert(
+            f.name.into(),
+            serde_json::json!({"type": "number", "description": format!("{} ({})", f.doc, f.unit)}),
+        );
+    }
+    serde_json::json!({"title": title, "type": "object", "properties": props}).to_string()
+}
+
+fn ns(t: f64) -> u64 {
+    (t * 1e9).round().max(0.0) as u64
+}
+
+/// JSON for a float; non-finite values (never expected: the engine stops first) become null.
+fn push_num(buf: &mut String, v: f64) {
+    if v.is_finite() {
+        let _ = write!(buf, "{v}");
+    } else {
+        buf.push_str("null");
+    }
+}
+
+impl McapRecorder {
+    /// Creates `path` and writes the header, schemas, channels and the `susp` metadata record.
+    pub fn create(path: &Path, metadata: BTreeMap<String, String>) -> std::io::Result<Self> {
+        let file = File::create(path)
+            .map_err(|e| Error::new(e.kind(), format!("{}: {e}", path.display())))?;
+        let mut writer = WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .profile("")
+            .library(format!("susp {}", crate::VERSION))
+            .create(BufWriter::new(file))
+            .map_err(io)?;
+        writer
+            .write_metadata(&Metadata {
+                name: "susp".into(),
+                metadata,
+            })
+            .map_err(io)?;
+        Ok(Self {
+            writer: Some(writer),
+            channels: [0; 5],
+            seq: 0,
+            buf: String::with_capacity(1024),
+            layout: None,
+            path: path.display().to_string(),
+        })
+    }
+
+    fn writer(&mut self) -> std::io::Result<&mut Writer<BufWriter<File>>> {
+        self.writer
+            .as_mut()
+            .ok_or_else(|| Error::new(ErrorKind::BrokenPipe, "MCAP log already finished"))
+    }
+
+    fn emit(&mut self, channel: usize, t: f64) -> std::io::Result<()> {
+        let header = MessageHeader {
+            channel_id: self.channels[channel],
+            sequence: self.seq,
+            log_time: ns(t),
+            publish_time: ns(t),
+        };
+        self.seq = self.seq.wrapping_add(1);
+        let buf = std::mem::take(&mut self.buf);
+        let r = self
+            .writer()?
+            .write_to_known_channel(&header, buf.as_bytes())
+            .map_err(io);
+        self.buf = buf;
+        r
+    }
+
+    fn fields(
+        &mut self,
+        channel: usize,
+        t: f64,
+        names: &[SignalInfo],
+        values: &[f64],
+    ) -> std::io::Result<()> {
+        self.buf.clear();
+        self.buf.push('{');
+        for (i, (f, v)) in names.iter().zip(values).enumerate() {
+            if i > 0 {
+                self.buf.push(',');
+            }
+            let _ = write!(self.buf, "\"{}\":", f.name);
+            push_num(&mut self.buf, *v);
+        }
+        self.buf.push('}');
+        self.emit(channel, t)
+    }
+
+    fn log(&mut self, t: f64, level: u8, message: &str) -> std::io::Result<()> {
+        let nanos = ns(t);
+        let msg = serde_json::json!({
+            "timestamp": {"sec": nanos / 1_000_000_000, "nsec": nanos % 1_000_000_000},
+            "level": level,
+            "message": message,
+            "name": "susp",
+            "file": "",
+            "line": 0,
+        });
+        self.buf.clear();
+        self.buf.push_str(&msg.to_string());
+        self.emit(LOG, t)
+    }
+
+    /// Writes the summary and closes the file, reporting any error (the writer's `Drop` would
+    /// discard it).
+    pub fn finish(&mut self) -> std::io::Result<()> {
+        if let Some(mut w) = self.writer.take() {
+            w.finish()
+                .map_err(|e| Error::other(format!("{}: finishing MCAP log: {e}", self.path)))?;
+            let mut inner = w.into_inner();
+            std::io::Write::flush(&mut inner)?;
+        }
+        Ok(())
+    }
+}
+
+impl Recorder for McapRecorder {
+    fn begin(&mut self, layout: &Layout) -> std::io::Result<()> {
+        let metrics_schema = serde_json::json!({"title": "susp.Metrics", "type": "object", "description": "metrics of the run (see `susp list`)"}).to_string();
+        let specs: [(&str, &str, String); 5] = [
+            (
+                "/plant",
+                "susp.Plant",
+                object_schema("susp.Plant", &layout.plant),
+            ),
+            (
+                "/road",
+                "susp.Road",
+                object_schema("susp.Road", &layout.road),
+            ),
+            (
+                "/control",
+                "susp.Control",
+                object_schema("susp.Control", &layout.control),
+            ),
+            ("/metrics", "susp.Metrics", metrics_schema),
+            ("/log", "foxglove.Log", LOG_SCHEMA.to_owned()),
+        ];
+        for (i, (topic, name, schema)) in specs.iter().enumerate() {
+            let w = self.writer()?;
+            let sid = w
+                .add_schema(name, "jsonschema", schema.as_bytes())
+                .map_err(io)?;
+            self.channels[i] = w
+                .add_channel(sid, topic, "json", &BTreeMap::new())
+                .map_err(io)?;
+        }
+        self.layout = Some(layout.clone());
+        Ok(())
+    }
+
+    fn record(
+        &mut self,
+        t: f64,
+        plant: &[f64],
+        road: &[f64],
+        control: &[f64],
+    ) -> std::io::Result<()> {
+        let layout = self
+            .layout
+            .take()
+            .ok_or_else(|| Error::other("MCAP recorder used before begin"))?;
+        let r = self
+            .fields(PLANT, t, &layout.plant, plant)
+            .and_then(|_| self.fields(ROAD, t, &layout.road, road))
+            .and_then(|_| self.fields(CONTROL, t, &layout.control, control));
+        self.layout = Some(layout);
+        r
+    }
+
+    fn warn(&mut self, t: f64, message: &str) -> std::io::Result<()> {
+        self.log(t, 3, message)
+    }
+
+    fn end(&mut self, t: f64, outcome: Result<&MetricSet, &SimError>) -> std::io::Result<()> {
+        match outcome {
+            Ok(metrics) => {
+                let mut obj = serde_json::Map::new();
+                for m in metrics.as_slice() {
+                    let v = match m.value {
+                        MetricValue::Real(x) => serde_json::json!(x),
+                        MetricValue::Bool(b) => serde_json::json!(b),
+                        MetricValue::Count(c) => serde_json::json!(c),
+                    };
+                    obj.insert(m.name.into(), v);
+                }
+                self.buf.clear();
+                self.buf
+                    .push_str(&serde_json::Value::Object(obj).to_string());
+                self.emit(METRICS, t)?;
+                self.log(t, 2, "run finished")?;
+            }
+            Err(e) => self.log(t, 4, &e.to_string())?,
+        }
+        self.finish()
+    }
+}
