@@ -265,7 +265,8 @@ fn cmd_run(
             }
         }
     }
-    if json {
+    // A single scenario that failed prints no JSON (not an empty list): stderr says why.
+    if json && !(files.len() == 1 && results.is_empty()) {
         let items: Vec<serde_json::Value> = results
             .iter()
             .map(|(n, m)| serde_json::json!({"name": n, "metrics": metric_json(m)}))

@@ -1,1 +1,109 @@
-fn main() {}
+//! ns per RK4 step of the hydraulic quarter car (sine road, sine valve command): the whole
+//! engine (scenario → `engine::run`, logging off, metrics on) next to a hand-written loop of the
+//! same model in the same run, so the two are compared on the same machine state.
+//!
+//! Run: `cargo bench -p susp-core --bench engine`.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use susp_core::engine::{self, Hooks};
+use susp_core::scenario::Scenario;
+
+const SCENARIO: &str = r#"
+name = "bench-hydraulic-sine"
+[sim]
+duration = 10.0
+dt = 1e-4
+method = "rk4"
+[vehicle]
+model = "quarter-car-hydraulic"
+preset = "alleyne-hedrick"
+[road]
+kind = "sine"
+amplitude = 0.0127
+frequency = 2.0
+[controller]
+kind = "open-loop"
+waveform = "sine"
+amplitude = 5e-4
+frequency = 2.0
+"#;
+
+/// The model written out by hand with plain arrays: what a user would code without susp. Road
+/// and valve waveforms take their parameters at run time, as the engine's do, so the compiler
+/// cannot fold the two sines into one.
+mod hand {
+    use std::f64::consts::TAU;
+
+    const MS: f64 = 290.0;
+    const MU: f64 = 59.0;
+    const KS: f64 = 16_812.0;
+    const BS: f64 = 1_000.0;
+    const KT: f64 = 190_000.0;
+    const A: f64 = 3.35e-4;
+    const PS: f64 = 10_342_500.0;
+    const ALPHA: f64 = 4.515e13;
+    const BETA: f64 = 1.0;
+    const GAMMA: f64 = 1.545e9;
+    const TAU_V: f64 = 1.0 / 30.0;
+
+    /// Road amplitude (m) and frequency (Hz); valve amplitude (m) and frequency (Hz).
+    pub struct Inputs {
+        pub road: (f64, f64),
+        pub valve: (f64, f64),
+    }
+
+    fn f(inp: &Inputs, t: f64, x: &[f64; 6]) -> [f64; 6] {
+        let zr = inp.road.0 * (TAU * inp.road.1 * t).sin();
+        let u = inp.valve.0 * (TAU * inp.valve.1 * t).sin();
+        let susp = KS * (x[0] - x[2]) + BS * (x[1] - x[3]);
+        let tyre = KT * (x[2] - zr);
+        let force = A * x[4];
+        let sg = if x[5] >= 0.0 { 1.0 } else { -1.0 };
+        let q = GAMMA * x[5] * (PS - sg * x[4]).max(0.0).sqrt();
+        [
+            x[1],
+            (force - susp) / MS,
+            x[3],
+            (susp - tyre - force) / MU,
+            -BETA * x[4] - ALPHA * A * (x[1] - x[3]) + q,
+            (u - x[5]) / TAU_V,
+        ]
+    }
+
+    fn axpy(x: &[f64; 6], k: &[f64; 6], h: f64) -> [f64; 6] {
+        std::array::from_fn(|i| x[i] + h * k[i])
+    }
+
+    /// Integrates `steps` RK4 steps of size `dt`; returns the final state.
+    pub fn run(inp: &Inputs, steps: u64, dt: f64) -> [f64; 6] {
+        let mut x = [0.0; 6];
+        for k in 0..steps {
+            let t = k as f64 * dt;
+            let k1 = f(inp, t, &x);
+            let k2 = f(inp, t + 0.5 * dt, &axpy(&x, &k1, 0.5 * dt));
+            let k3 = f(inp, t + 0.5 * dt, &axpy(&x, &k2, 0.5 * dt));
+            let k4 = f(inp, t + dt, &axpy(&x, &k3, dt));
+            x = std::array::from_fn(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
+        }
+        x
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let scn = Scenario::parse(SCENARIO, None).expect("benchmark scenario is valid");
+    let steps = scn.sim.steps();
+    let mut g = c.benchmark_group("hydraulic_rk4_10s_dt1e-4");
+    g.throughput(Throughput::Elements(steps));
+    g.sample_size(30);
+    g.bench_function("engine", |b| {
+        b.iter(|| engine::run(black_box(&scn), &mut [], &mut Hooks::default()).expect("run succeeds"))
+    });
+    let inputs = hand::Inputs { road: (0.0127, 2.0), valve: (5e-4, 2.0) };
+    g.bench_function("hand_written", |b| b.iter(|| hand::run(black_box(&inputs), black_box(steps), black_box(scn.sim.dt))));
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -19,6 +19,7 @@ extern crate alloc;
 pub mod control;
 pub mod error;
 pub mod integrate;
+pub mod linalg;
 pub mod metrics;
 pub mod num;
 pub mod plant;

@@ -332,6 +332,35 @@ fn dopri5_underflows_on_a_jump_in_the_right_hand_side() {
 }
 
 #[test]
+fn dopri5_with_tiny_h_min_still_stops_at_a_jump() {
+    // With h_min far below the resolution of t, steps near the jump shrink below ulp(t) and
+    // t + h == t: such a step makes no progress and must be reported as underflow, not
+    // accepted over and over (which only ends at max_steps = 5e7).
+    for h_min in [1e-300, 0.0] {
+        let mut ig = Dopri5::<1>::new(1e-6, 1e-9);
+        ig.h_min = h_min;
+        let (res, evals) = run_until_error(
+            |t, _x| SVector::<f64, 1>::new(if t < 0.5 { 0.0 } else { 1e15 }),
+            &mut ig,
+            1.0,
+        );
+        match res {
+            Err(SimError::StepUnderflow { time, h }) => {
+                eprintln!(
+                    "h_min = {h_min:e}: underflow at t = {time}, h = {h:e}, {evals} evaluations"
+                );
+                assert!(
+                    (time - 0.5).abs() < 1e-12,
+                    "underflow at {time}, expected at the jump"
+                );
+            }
+            other => panic!("h_min = {h_min:e}: expected StepUnderflow, got {other:?}"),
+        }
+        assert!(evals < 100_000, "{evals} evaluations");
+    }
+}
+
+#[test]
 fn dopri5_underflows_at_finite_time_blow_up() {
     // x' = x², x(0) = 1: x = 1/(1 − t) blows up at t = 1.
     let mut ig = Dopri5::<1>::new(1e-6, 1e-9);
@@ -367,7 +396,7 @@ fn dopri5_underflows_on_nan_and_on_stiffness_below_h_min() {
     let mut ig = Dopri5::<1>::new(1e-6, 1e-9);
     ig.h_min = 1e-4;
     let (res, evals) = run_until_error(
-        |t, x| SVector::<f64, 1>::new(-1e6 * (x[0] - libm::cos(t))),
+        |t, x| SVector::<f64, 1>::new(-1e6 * (x[0] - t.cos())),
         &mut ig,
         1.0,
     );
@@ -379,13 +408,13 @@ fn dopri5_underflows_on_nan_and_on_stiffness_below_h_min() {
 
     // The same stiff problem with the default h_min does get through (slowly, but correctly).
     let mut ig = Dopri5::<1>::new(1e-6, 1e-9);
-    let mut f = |t: f64, x: &SVector<f64, 1>| SVector::<f64, 1>::new(-1e6 * (x[0] - libm::cos(t)));
+    let mut f = |t: f64, x: &SVector<f64, 1>| SVector::<f64, 1>::new(-1e6 * (x[0] - t.cos()));
     let (mut t, mut x) = (0.0, SVector::<f64, 1>::new(1.0));
     while t < 0.01 {
         (t, x) = ig.step(&mut f, t, &x, 0.01 - t).unwrap();
     }
     // Quasi-steady solution x ≈ cos t + sin t / 1e6.
-    assert!((x[0] - libm::cos(0.01)).abs() < 1e-5, "{}", x[0]);
+    assert!((x[0] - 0.01f64.cos()).abs() < 1e-5, "{}", x[0]);
 }
 
 #[test]

@@ -167,7 +167,20 @@ impl McapRecorder {
 
 impl Recorder for McapRecorder {
     fn begin(&mut self, layout: &Layout) -> std::io::Result<()> {
-        let metrics_schema = serde_json::json!({"title": "susp.Metrics", "type": "object", "description": "metrics of the run (see `susp list`)"}).to_string();
+        // Every metric the engine can report, with its unit; a run reports a subset.
+        let mut metric_props = serde_json::Map::new();
+        for m in crate::metrics::METRICS {
+            let description = if m.unit.is_empty() {
+                m.doc.to_owned()
+            } else {
+                format!("{} ({})", m.doc, m.unit)
+            };
+            metric_props.insert(
+                m.name.into(),
+                serde_json::json!({"type": ["number", "boolean", "null"], "description": description}),
+            );
+        }
+        let metrics_schema = serde_json::json!({"title": "susp.Metrics", "type": "object", "description": "metrics of the run (see `susp list`)", "properties": metric_props}).to_string();
         let specs: [(&str, &str, String); 5] = [
             (
                 "/plant",

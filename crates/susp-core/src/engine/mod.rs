@@ -5,6 +5,7 @@
 //! [`simulate`] monomorphised for that plant, so the hot loop is generic over fixed-size
 //! states with no allocation per step.
 
+mod api;
 mod catalog;
 mod mcap_log;
 pub mod record;
@@ -12,6 +13,7 @@ mod simulate;
 
 use std::collections::BTreeMap;
 
+pub use api::{road_from_table, sample_road};
 pub use catalog::catalog;
 pub use mcap_log::McapRecorder;
 pub use record::{Columns, Layout, Recorder};

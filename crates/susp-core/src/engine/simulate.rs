@@ -44,6 +44,11 @@ struct Run<'r, 'a, 'b, const N: usize, P: Plant<N>> {
     continuous: bool,
     ctrl_every: u64,
     log_every: u64,
+    // Countdowns to the next control update, log sample and hook call: cheaper than a
+    // division per step.
+    to_ctrl: u64,
+    to_log: u64,
+    to_hook: u64,
     steps: u64,
     dt: f64,
     last_update: Option<f64>,
@@ -68,29 +73,16 @@ where
         road: &P::Road,
     ) -> Result<bool, Error> {
         let mut changed = false;
-        if self.continuous {
-            self.u = ctrl.command_at(t).unwrap_or_default();
-        }
-        let y_meas = self.plant.outputs(x, &self.u, road);
-        let mut y = y_meas;
-        if !self.continuous && k % self.ctrl_every == 0 {
+        let tick = k == 0 || countdown(&mut self.to_ctrl, self.ctrl_every);
+        let mut y = self.plant.outputs(x, &self.u, road);
+        if !self.continuous && tick {
             let dt = self.last_update.map_or(0.0, |t0| t - t0);
             self.last_update = Some(t);
-            self.u = ctrl.update(&Context {
-                t,
-                dt,
-                x,
-                y: &y_meas,
-                road,
-            })?;
+            self.u = ctrl.update(&Context { t, dt, x, y: &y, road })?;
             if let Some(bad) = self.u.as_slice().iter().find(|v| !v.is_finite()) {
-                return Err(SimError::NonFinite {
-                    time: t,
-                    state: "command",
-                    value: *bad,
-                }
-                .into());
+                return Err(SimError::NonFinite { time: t, state: "command", value: *bad }.into());
             }
+            // The controller measured with the held command; what follows sees the new one.
             if self.plant.input_feedthrough() {
                 y = self.plant.outputs(x, &self.u, road);
             }
@@ -101,10 +93,10 @@ where
             desired_force: ctrl.desired_force(),
         };
         self.acc.push(t, &y, &cs);
-        if k % self.log_every == 0 && !self.recorders.is_empty() {
+        if (k == 0 || countdown(&mut self.to_log, self.log_every)) && !self.recorders.is_empty() {
             self.log(ctrl, t, x, &y, road)?;
         }
-        if k % HOOK_EVERY == 0
+        if (k == 0 || countdown(&mut self.to_hook, HOOK_EVERY))
             && let Some(progress) = self.hooks.progress.as_mut()
             && !progress(k as f64 / self.steps.max(1) as f64)
         {
@@ -136,6 +128,45 @@ where
     }
 }
 
+/// The last two values of a function of time. RK4 asks for the midpoint twice and for the end
+/// of a step again at the start of the next, so this halves the road and waveform evaluations
+/// (trig dominates them).
+struct TimeCache<T> {
+    slots: [(f64, T); 2],
+    next: usize,
+}
+
+impl<T: Copy + Default> TimeCache<T> {
+    fn new() -> Self {
+        Self { slots: [(f64::NAN, T::default()); 2], next: 0 }
+    }
+
+    #[inline(always)]
+    fn get(&mut self, t: f64, f: impl FnOnce(f64) -> T) -> T {
+        for (ts, v) in &self.slots {
+            if *ts == t {
+                return *v;
+            }
+        }
+        let v = f(t);
+        self.slots[self.next] = (t, v);
+        self.next ^= 1;
+        v
+    }
+}
+
+/// Counts down from `period`; true (and restarts) when it reaches zero.
+#[inline(always)]
+fn countdown(c: &mut u64, period: u64) -> bool {
+    *c -= 1;
+    if *c == 0 {
+        *c = period;
+        true
+    } else {
+        false
+    }
+}
+
 fn layout<const N: usize, P: Plant<N>, C: Controller<N, P> + ?Sized>(plant: &P, ctrl: &C) -> Layout
 where
     P::Road: RoadValues,
@@ -156,7 +187,7 @@ pub fn simulate<const N: usize, P, C, R>(
     scn: &Scenario,
     plant: &P,
     ctrl: &mut C,
-    mut road: R,
+    mut raw_road: R,
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error>
@@ -180,6 +211,8 @@ where
         travel_limit: scn.travel_limit,
     };
 
+    let mut road_cache = TimeCache::new();
+    let mut road = |t: f64| road_cache.get(t, &mut raw_road);
     let road0 = road(0.0);
     let mut x = plant.equilibrium(&road0);
     let lay = layout(plant, ctrl);
@@ -195,6 +228,9 @@ where
         continuous,
         ctrl_every,
         log_every: sim.log_every(),
+        to_ctrl: ctrl_every,
+        to_log: sim.log_every(),
+        to_hook: HOOK_EVERY,
         steps: n,
         dt,
         last_update: None,
@@ -243,34 +279,35 @@ where
 {
     let dt = run.dt;
     let plant = run.plant;
+    let mut cmd = TimeCache::new();
     for k in 0..=n {
         let t = k as f64 * dt;
         let r = road(t);
+        if run.continuous {
+            run.u = cmd.get(t, |s| ctrl.command_at(s).unwrap_or_default());
+        }
         run.sample(ctrl, k, t, x, &r)?;
         if k == n {
             break;
         }
         let k1 = plant.derivative(x, &run.u, &r);
+        // t + h then equals the next grid time exactly (Sterbenz), so the caches hit.
+        let t_next = (k + 1) as f64 * dt;
+        let h = t_next - t;
         let next = if run.continuous {
             let c: &C = ctrl;
             rk4_step(
-                &mut |s, xs| plant.derivative(xs, &c.command_at(s).unwrap_or_default(), &road(s)),
+                &mut |s, xs| plant.derivative(xs, &cmd.get(s, |s| c.command_at(s).unwrap_or_default()), &road(s)),
                 t,
                 x,
-                dt,
+                h,
                 &k1,
             )
         } else {
             let u = run.u;
-            rk4_step(
-                &mut |s, xs| plant.derivative(xs, &u, &road(s)),
-                t,
-                x,
-                dt,
-                &k1,
-            )
+            rk4_step(&mut |s, xs| plant.derivative(xs, &u, &road(s)), t, x, h, &k1)
         };
-        plant.check((k + 1) as f64 * dt, &next)?;
+        plant.check(t_next, &next)?;
         *x = next;
     }
     Ok(())
@@ -298,6 +335,9 @@ where
     let mut k = 0u64;
     let mut t = 0.0;
     let r0 = road(0.0);
+    if run.continuous {
+        run.u = ctrl.command_at(0.0).unwrap_or_default();
+    }
     run.sample(ctrl, 0, 0.0, x, &r0)?;
     while k < n {
         let seg_end = if run.continuous {
@@ -340,6 +380,9 @@ where
                     dp.dense(tk)
                 };
                 let rk = road(tk);
+                if run.continuous {
+                    run.u = ctrl.command_at(tk).unwrap_or_default();
+                }
                 changed |= run.sample(ctrl, k, tk, &xk, &rk)?;
             }
             t = t_new;

@@ -210,7 +210,9 @@ impl<const N: usize> Dopri5<N> {
         }
         let mut h = self.h.min(h_max);
         loop {
-            if h < self.h_min {
+            // Also when h is lost in the rounding of t (Hairer's test 0.1 |h| <= |t| uround):
+            // such a step cannot advance t, and accepting it would loop until max_steps.
+            if h < self.h_min || 0.1 * h <= f64::EPSILON * t.abs() {
                 return Err(SimError::StepUnderflow { time: t, h });
             }
             let tr = trial(f, t, x, h, &k1);

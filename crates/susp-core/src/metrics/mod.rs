@@ -206,7 +206,11 @@ impl Stat {
     #[inline(always)]
     fn push(&mut self, x: f64) {
         self.sum_sq += x * x;
-        self.peak = self.peak.max(x.abs());
+        // A plain comparison: f64::max's NaN handling costs more, and samples are finite.
+        let a = x.abs();
+        if a > self.peak {
+            self.peak = a;
+        }
     }
     fn rms(&self, n: u64) -> f64 {
         if n == 0 {
@@ -242,7 +246,11 @@ struct RunningRms {
 
 impl RunningRms {
     fn new(dt: f64) -> Self {
-        let block_len = libm::round(0.01 / dt).max(1.0) as u32;
+        // Blocks of ≈ 10 ms, but long enough that 1 s fits in the 128-slot ring (for 6.7 ms <
+        // dt < 7.8 ms one-sample blocks would need up to 149 slots and the window would shrink).
+        let block_len = libm::round(0.01 / dt)
+            .max(libm::ceil(1.0 / (128.0 * dt)))
+            .max(1.0) as u32;
         let blocks = (libm::round(1.0 / (block_len as f64 * dt)) as usize).clamp(1, 128);
         Self {
             block_len,
@@ -373,12 +381,16 @@ impl Accumulator {
         let aw2 = aw * aw;
         self.aw4 += aw2 * aw2;
         self.running.push(aw2);
-        self.pitch.push(y.pitch_accel);
-        self.roll.push(y.roll_accel);
+        if y.n_corners > 1 {
+            self.pitch.sum_sq += y.pitch_accel * y.pitch_accel;
+            self.roll.sum_sq += y.roll_accel * y.roll_accel;
+        }
         for (s, o) in self.corners.iter_mut().zip(y.corners()) {
             s.travel.push(o.susp_travel);
-            s.tyre.push(o.tyre_deflection);
-            s.load_ratio.push(o.tyre_force / o.static_load);
+            // Peaks of tyre deflection and load ratio are not reported: sums only.
+            s.tyre.sum_sq += o.tyre_deflection * o.tyre_deflection;
+            let ratio = o.tyre_force / o.static_load;
+            s.load_ratio.sum_sq += ratio * ratio;
             s.force.push(o.actuator_force);
             s.work += (o.actuator_force * o.susp_velocity).abs();
         }

@@ -136,8 +136,6 @@ pub struct HarmonicRoad<const K: usize> {
     amplitude: [f64; K],
     omega: [f64; K],
     phase: [f64; K],
-    cache: [(f64, RoadSample); 2],
-    next_slot: usize,
 }
 
 impl<const K: usize> HarmonicRoad<K> {
@@ -159,12 +157,10 @@ impl<const K: usize> HarmonicRoad<K> {
             amplitude,
             omega,
             phase,
-            cache: [(f64::NAN, RoadSample::default()); 2],
-            next_slot: 0,
         }
     }
 
-    /// The profile at time `t` without the cache.
+    /// The profile at time `t`.
     pub fn eval(&self, t: f64) -> RoadSample {
         let (mut z, mut v) = (0.0, 0.0);
         for k in 0..K {
@@ -180,18 +176,8 @@ impl<const K: usize> HarmonicRoad<K> {
 }
 
 impl<const K: usize> Road for HarmonicRoad<K> {
-    /// Remembers the last two times asked for: RK4 asks for the midpoint twice and the end of a
-    /// step again at the start of the next, which halves the cosine sums per step.
     fn sample(&mut self, t: f64) -> RoadSample {
-        for (ct, s) in &self.cache {
-            if *ct == t {
-                return *s;
-            }
-        }
-        let s = self.eval(t);
-        self.cache[self.next_slot] = (t, s);
-        self.next_slot ^= 1;
-        s
+        self.eval(t)
     }
 }
 

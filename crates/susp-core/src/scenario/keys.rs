@@ -484,3 +484,26 @@ pub const METRICS: &[Key] = &[Key {
     default: Default::Optional,
     doc: "[t0, t1]: restrict every metric to this time window",
 }];
+
+/// Every key group, for telling a misspelt key from a key of another table or kind.
+const ALL: &[&[Key]] = &[
+    TOP,
+    SIM,
+    VEHICLE,
+    CAR_PARAMS,
+    HYD_PARAMS,
+    ROAD,
+    ROAD_SINE,
+    ROAD_BUMP,
+    ROAD_ISO,
+    CONTROLLER,
+    CTRL_SKYHOOK,
+    CTRL_OPEN_LOOP,
+    LIMITS,
+    METRICS,
+];
+
+/// Whether `name` is a key of any table or kind.
+pub fn is_known(name: &str) -> bool {
+    ALL.iter().any(|g| g.iter().any(|k| k.name == name))
+}

@@ -334,20 +334,28 @@ fn parse_root(
     check_step(&sim_t, &sim, &vehicle)?;
 
     let mut resolved = top.out;
+    // Suggestions for an unknown key come from the keys valid for the chosen model or kind
+    // only: a bump key on a sine road is not "did you mean `height`?".
+    let vehicle_keys: &[&[keys::Key]] = match vehicle.model {
+        Model::QuarterCar => &[keys::VEHICLE, keys::CAR_PARAMS],
+        Model::Hydraulic => &[keys::VEHICLE, keys::CAR_PARAMS, keys::HYD_PARAMS],
+    };
+    let road_keys: &[&[keys::Key]] = match road {
+        RoadSpec::Flat => &[keys::ROAD],
+        RoadSpec::Sine(_) => &[keys::ROAD, keys::ROAD_SINE],
+        RoadSpec::Bump(_) => &[keys::ROAD, keys::ROAD_BUMP],
+        RoadSpec::Iso8608 { .. } => &[keys::ROAD, keys::ROAD_ISO],
+    };
+    let controller_keys: &[&[keys::Key]] = match controller.kind {
+        ControllerKind::Passive => &[keys::CONTROLLER],
+        ControllerKind::Skyhook { .. } => &[keys::CONTROLLER, keys::CTRL_SKYHOOK],
+        ControllerKind::OpenLoop { .. } => &[keys::CONTROLLER, keys::CTRL_OPEN_LOOP],
+    };
     for (t, keys) in [
         (sim_t, &[keys::SIM][..]),
-        (
-            veh_t,
-            &[keys::VEHICLE, keys::CAR_PARAMS, keys::HYD_PARAMS][..],
-        ),
-        (
-            road_t,
-            &[keys::ROAD, keys::ROAD_SINE, keys::ROAD_BUMP, keys::ROAD_ISO][..],
-        ),
-        (
-            ctl_t,
-            &[keys::CONTROLLER, keys::CTRL_SKYHOOK, keys::CTRL_OPEN_LOOP][..],
-        ),
+        (veh_t, vehicle_keys),
+        (road_t, road_keys),
+        (ctl_t, controller_keys),
         (lim_t, &[keys::LIMITS][..]),
         (met_t, &[keys::METRICS][..]),
     ] {
@@ -593,12 +601,22 @@ fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
             v
         }
         (None, Some(g)) => g,
-        (Some(_), Some(_)) => {
-            return Err(t.error(
-                "gd_n0",
-                "give either `class` or `gd_n0`, not both".into(),
-                None,
-            ));
+        // The resolved scenario records the class's G_d(n0) next to the class; reading it back
+        // must give the same road, so a pair that agrees is accepted.
+        (Some(c), Some(g)) => {
+            let v = RoadClass::from_letter(c)
+                .expect("CLASSES lists A..H")
+                .gd_n0(level);
+            if (g - v).abs() > 1e-9 * v {
+                return Err(t.error(
+                    "gd_n0",
+                    format!(
+                        "give either `class` or `gd_n0`, not both (class \"{c}\" means gd_n0 = {v:e} m^3)"
+                    ),
+                    None,
+                ));
+            }
+            v
         }
         (None, None) => {
             return Err(t.error(

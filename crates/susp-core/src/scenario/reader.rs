@@ -191,6 +191,27 @@ impl<'a, 'i> Table<'a, 'i> {
         } else {
             format!("[{}]", self.path)
         };
+        // A misspelt key (`dutation`) is the likelier cause than an omission: point at it.
+        let typo = self.map.into_iter().flat_map(|m| m.iter()).find(|(k, _)| {
+            let name: &str = k.get_ref().as_ref();
+            !self.used.iter().any(|u| u == name)
+                && !super::keys::is_known(name)
+                && nearest(name, [key.name]).is_some()
+        });
+        if let Some((k, _)) = typo {
+            let name: &str = k.get_ref().as_ref();
+            return self.src.error(
+                &k.span(),
+                &self.full_key(name),
+                format!(
+                    "unknown key `{name}` in {table}, and the required key `{}` is missing ({}: {})",
+                    key.name,
+                    key.doc,
+                    describe(key)
+                ),
+                Some(format!("did you mean `{}`?", key.name)),
+            );
+        }
         self.src.error(
             &self.span,
             &self.full_key(key.name),
