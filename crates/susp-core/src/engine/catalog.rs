@@ -65,11 +65,16 @@ pub fn catalog() -> Value {
             json!({"name": p.name, "source": p.source, "parameters": params})
         })
         .collect();
-    let controllers = json!([
-        {"name": "passive", "doc": "no actuator force (on the hydraulic model the actuator is removed)", "models": ["quarter-car", "quarter-car-hydraulic"], "keys": keys_json(&[])},
-        {"name": "skyhook", "doc": "ideal sky-hook damper F = −c_sky z_s'", "models": ["quarter-car"], "keys": keys_json(&[keys::CTRL_SKYHOOK])},
-        {"name": "open-loop", "doc": "open-loop command waveform applied to every plant input", "models": ["quarter-car", "quarter-car-hydraulic"], "keys": keys_json(&[keys::CTRL_OPEN_LOOP])},
-    ]);
+    let controllers: Vec<Value> = keys::CONTROLLERS
+        .iter()
+        .map(|c| {
+            let mut ks: Vec<&[Key]> = vec![c.keys];
+            if c.nominal {
+                ks.extend([keys::NOMINAL, keys::CAR_PARAMS, keys::HYD_PARAMS]);
+            }
+            json!({"name": c.name, "doc": c.doc, "models": c.models, "nominal_model": c.nominal, "keys": keys_json(&ks)})
+        })
+        .collect();
     let roads = json!([
         {"name": "flat", "doc": "no road input", "keys": keys_json(&[])},
         {"name": "sine", "doc": "z_r = a sin 2πf(t − start)", "keys": keys_json(&[keys::ROAD_SINE])},

@@ -409,8 +409,59 @@ pub const ROAD_ISO: &[Key] = &[
     ),
 ];
 
-/// Controller kinds.
+/// A controller kind: its name, meaning, the models it drives, its own keys, and whether it
+/// carries a nominal model (the `preset` and parameter keys of `[controller]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerInfo {
+    /// `kind = "…"`.
+    pub name: &'static str,
+    /// What the law does.
+    pub doc: &'static str,
+    /// Models it can drive.
+    pub models: &'static [&'static str],
+    /// Its keys (besides `kind` and `rate`).
+    pub keys: &'static [Key],
+    /// Whether it uses a nominal plant model, set apart from the simulated plant's parameters.
+    pub nominal: bool,
+}
+
+/// Every controller kind, in the order `susp list` shows them.
+pub const CONTROLLERS: &[ControllerInfo] = &[
+    ControllerInfo {
+        name: "passive",
+        doc: "no actuator force (on the hydraulic model the actuator is removed)",
+        models: MODEL_NAMES,
+        keys: &[],
+        nominal: false,
+    },
+    ControllerInfo {
+        name: "skyhook",
+        doc: "ideal sky-hook damper F = −c_sky z_s'",
+        models: &["quarter-car"],
+        keys: CTRL_SKYHOOK,
+        nominal: false,
+    },
+    ControllerInfo {
+        name: "open-loop",
+        doc: "open-loop command waveform applied to every plant input",
+        models: MODEL_NAMES,
+        keys: CTRL_OPEN_LOOP,
+        nominal: false,
+    },
+];
+
+/// Controller kinds (the names of [`CONTROLLERS`], as the `kind` key's choices).
 pub const CONTROLLER_KINDS: &[&str] = &["passive", "skyhook", "open-loop"];
+
+/// `[controller]` keys of the nominal model of model-based controllers (the parameter keys of
+/// [`CAR_PARAMS`] and [`HYD_PARAMS`] follow them, defaulting to this preset's values, not to the
+/// simulated vehicle's overrides: a perturbed plant runs against a nominal controller).
+pub const NOMINAL: &[Key] = &[choice(
+    "preset",
+    PRESET_NAMES,
+    Default::Optional,
+    "preset of the controller's nominal model (default: the vehicle's preset, without its overrides)",
+)];
 /// `[controller]` keys common to every kind.
 pub const CONTROLLER: &[Key] = &[
     choice(
@@ -506,4 +557,13 @@ const ALL: &[&[Key]] = &[
 /// Whether `name` is a key of any table or kind.
 pub fn is_known(name: &str) -> bool {
     ALL.iter().any(|g| g.iter().any(|k| k.name == name))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn controller_kinds_match_the_registry() {
+        let names: Vec<&str> = super::CONTROLLERS.iter().map(|c| c.name).collect();
+        assert_eq!(names, super::CONTROLLER_KINDS);
+    }
 }
