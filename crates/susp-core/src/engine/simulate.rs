@@ -78,9 +78,20 @@ where
         if !self.continuous && tick {
             let dt = self.last_update.map_or(0.0, |t0| t - t0);
             self.last_update = Some(t);
-            self.u = ctrl.update(&Context { t, dt, x, y: &y, road })?;
+            self.u = ctrl.update(&Context {
+                t,
+                dt,
+                x,
+                y: &y,
+                road,
+            })?;
             if let Some(bad) = self.u.as_slice().iter().find(|v| !v.is_finite()) {
-                return Err(SimError::NonFinite { time: t, state: "command", value: *bad }.into());
+                return Err(SimError::NonFinite {
+                    time: t,
+                    state: "command",
+                    value: *bad,
+                }
+                .into());
             }
             // The controller measured with the held command; what follows sees the new one.
             if self.plant.input_feedthrough() {
@@ -138,7 +149,10 @@ struct TimeCache<T> {
 
 impl<T: Copy + Default> TimeCache<T> {
     fn new() -> Self {
-        Self { slots: [(f64::NAN, T::default()); 2], next: 0 }
+        Self {
+            slots: [(f64::NAN, T::default()); 2],
+            next: 0,
+        }
     }
 
     #[inline(always)]
@@ -297,7 +311,13 @@ where
         let next = if run.continuous {
             let c: &C = ctrl;
             rk4_step(
-                &mut |s, xs| plant.derivative(xs, &cmd.get(s, |s| c.command_at(s).unwrap_or_default()), &road(s)),
+                &mut |s, xs| {
+                    plant.derivative(
+                        xs,
+                        &cmd.get(s, |s| c.command_at(s).unwrap_or_default()),
+                        &road(s),
+                    )
+                },
                 t,
                 x,
                 h,
@@ -305,7 +325,13 @@ where
             )
         } else {
             let u = run.u;
-            rk4_step(&mut |s, xs| plant.derivative(xs, &u, &road(s)), t, x, h, &k1)
+            rk4_step(
+                &mut |s, xs| plant.derivative(xs, &u, &road(s)),
+                t,
+                x,
+                h,
+                &k1,
+            )
         };
         plant.check(t_next, &next)?;
         *x = next;

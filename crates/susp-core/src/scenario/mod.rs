@@ -487,14 +487,25 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
 }
 
 /// The preset `preset_name` of `model` with the parameter overrides of table `t`.
-fn read_params(t: &mut Table<'_, '_>, model: Model, preset_name: &str) -> Result<Vehicle, ScenarioError> {
+fn read_params(
+    t: &mut Table<'_, '_>,
+    model: Model,
+    preset_name: &str,
+) -> Result<Vehicle, ScenarioError> {
     let preset: &Preset = params::preset(preset_name).expect("PRESET_NAMES lists every preset");
     let c = preset.car;
     let mut v = [c.ms, c.mu, c.ks, c.bs, c.kt, c.bt];
     for (slot, key) in v.iter_mut().zip(keys::CAR_PARAMS) {
         *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
     }
-    let car = QuarterCarParams { ms: v[0], mu: v[1], ks: v[2], bs: v[3], kt: v[4], bt: v[5] };
+    let car = QuarterCarParams {
+        ms: v[0],
+        mu: v[1],
+        ks: v[2],
+        bs: v[3],
+        kt: v[4],
+        bt: v[5],
+    };
     let h = preset.hydraulic;
     let mut w = [h.area, h.ps, h.alpha, h.beta, h.gamma, h.tau];
     if model == Model::Hydraulic {
@@ -513,8 +524,20 @@ fn read_params(t: &mut Table<'_, '_>, model: Model, preset_name: &str) -> Result
             Some("remove it, or set model = \"quarter-car-hydraulic\"".into()),
         ));
     }
-    let hyd = HydraulicParams { area: w[0], ps: w[1], alpha: w[2], beta: w[3], gamma: w[4], tau: w[5] };
-    Ok(Vehicle { model, preset: preset.name, car, hyd })
+    let hyd = HydraulicParams {
+        area: w[0],
+        ps: w[1],
+        alpha: w[2],
+        beta: w[3],
+        gamma: w[4],
+        tau: w[5],
+    };
+    Ok(Vehicle {
+        model,
+        preset: preset.name,
+        car,
+        hyd,
+    })
 }
 
 fn parse_road(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
@@ -673,548 +696,10 @@ fn parse_controller(
 ) -> Result<ControllerSpec, ScenarioError> {
     let kind = t.choice(&keys::CONTROLLER[0])?.unwrap_or("passive");
     let rate = t.real(&keys::CONTROLLER[1], None)?;
-    let info = keys::CONTROLLERS.iter().find(|c| c.name == kind).expect("CONTROLLERS lists every kind");
-    if !info.models.contains(&vehicle.model.name()) {
-        return Err(t.error(
-            "kind",
-            format!(
-                "controller \"{kind}\" drives model {}, not \"{}\"",
-                quoted(info.models),
-                vehicle.model.name()
-            ),
-            None,
-        ));
-    }
-    let nominal = if info.nominal {
-        let preset = t.choice(&keys::NOMINAL[0])?.unwrap_or(vehicle.preset);
-        t.out.insert("preset".into(), toml::Value::String(preset.into()));
-        read_params(t, vehicle.model, preset)?
-    } else {
-        vehicle.clone()
-    };
-    if let Some(r) = rate {
-        check_multiple(t, "rate", r, sim.dt)?;
-    }
-    let kind = match kind {
-        "skyhook" => {
-            ControllerKind::Skyhook { .. } => "skyhook",
-            ControllerKind::OpenLoop { .. } => "open-loop",
-        }
-    }
-}
-
-/// A validated scenario.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Scenario {
-    /// Name.
-    pub name: String,
-    /// Description.
-    pub description: String,
-    /// File it came from.
-    pub file: Option<String>,
-    /// The TOML text it was parsed from.
-    pub source: String,
-    /// `[sim]`.
-    pub sim: Sim,
-    /// `[vehicle]`.
-    pub vehicle: Vehicle,
-    /// `[road]`.
-    pub road: RoadSpec,
-    /// `[controller]`.
-    pub controller: ControllerSpec,
-    /// `[limits] travel`, m.
-    pub travel_limit: Option<f64>,
-    /// `[metrics] window`, s.
-    pub window: Option<(f64, f64)>,
-    /// The scenario with every default and preset value filled in.
-    pub resolved: toml::Table,
-}
-
-/// Error reading a scenario file: I/O or content.
-#[derive(Debug)]
-pub enum LoadError {
-    /// The file could not be read.
-    Io(String, std::io::Error),
-    /// The content is invalid.
-    Scenario(Box<ScenarioError>),
-}
-
-impl std::fmt::Display for LoadError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LoadError::Io(p, e) => write!(f, "{p}: cannot read scenario: {e}"),
-            LoadError::Scenario(e) => e.fmt(f),
-        }
-    }
-}
-
-impl std::error::Error for LoadError {}
-
-impl Scenario {
-    /// Reads and validates a scenario file.
-    pub fn from_file(path: &Path) -> Result<Self, LoadError> {
-        let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| LoadError::Io(shown.clone(), e))?;
-        Self::parse(&text, Some(&shown)).map_err(|e| LoadError::Scenario(Box::new(e)))
-    }
-
-    /// Validates scenario text; `file` names it in errors.
-    pub fn parse(text: &str, file: Option<&str>) -> Result<Self, ScenarioError> {
-        let src = Source { text, file };
-        let root = DeTable::parse(text).map_err(|e| {
-            let span = e.span().unwrap_or(0..0);
-            src.error(
-                &span,
-                "",
-                format!("TOML syntax error: {}", e.message()),
-                None,
-            )
-        })?;
-        parse_root(&src, root.get_ref(), root.span())
-    }
-
-    /// Validates a scenario given as a TOML table (e.g. converted from a Python dict).
-    pub fn from_table(table: &toml::Table, file: Option<&str>) -> Result<Self, ScenarioError> {
-        let text = toml::to_string(table).map_err(|e| ScenarioError {
-            file: file.map(str::to_owned),
-            line: 0,
-            column: 0,
-            key: String::new(),
-            message: format!("cannot represent the scenario as TOML: {e}"),
-            help: None,
-        })?;
-        Self::parse(&text, file)
-    }
-}
-
-fn sub<'a, 'i>(
-    src: &'a Source<'a>,
-    root: &'a DeTable<'i>,
-    name: &str,
-    root_span: std::ops::Range<usize>,
-) -> Result<Table<'a, 'i>, ScenarioError> {
-    match root.iter().find(|(k, _)| k.get_ref().as_ref() == name) {
-        None => Ok(Table::new(
-            src,
-            name,
-            root_span.start..root_span.start,
-            None,
-        )),
-        Some((k, v)) => match v.get_ref().as_table() {
-            Some(t) => Ok(Table::new(src, name, k.span(), Some(t))),
-            None => Err(src.error(
-                &v.span(),
-                name,
-                format!("`{name}` must be a table ([{name}])"),
-                None,
-            )),
-        },
-    }
-}
-
-fn parse_root(
-    src: &Source<'_>,
-    root: &DeTable<'_>,
-    span: std::ops::Range<usize>,
-) -> Result<Scenario, ScenarioError> {
-    for (k, v) in root.iter() {
-        let name: &str = k.get_ref().as_ref();
-        let known_table = keys::TABLES.contains(&name);
-        let known_key = keys::TOP.iter().any(|t| t.name == name);
-        if !known_table && !known_key {
-            let candidates = keys::TABLES
-                .iter()
-                .copied()
-                .chain(keys::TOP.iter().map(|k| k.name));
-            let help = nearest(name, candidates).map(|n| format!("did you mean `{n}`?"));
-            let what = if v.get_ref().is_table() {
-                "table"
-            } else {
-                "top-level key"
-            };
-            return Err(src.error(
-                &k.span(),
-                name,
-                format!(
-                    "unknown {what} `{name}` (tables: {}; keys: name, description)",
-                    keys::TABLES.join(", ")
-                ),
-                help,
-            ));
-        }
-    }
-    let mut top = Table::new(src, "", span.clone(), None);
-    // The top level is read key by key: tables are handled below.
-    let top_map = Table::new(src, "", span.start..span.start, Some(root));
-    let mut top_reader = top_map;
-    let name = top_reader.text(&keys::TOP[0])?.unwrap_or_default();
-    let description = top_reader.text(&keys::TOP[1])?.unwrap_or_default();
-    top.out = std::mem::take(&mut top_reader.out);
-
-    let mut sim_t = sub(src, root, "sim", span.clone())?;
-    let sim = parse_sim(&mut sim_t)?;
-    let mut veh_t = sub(src, root, "vehicle", span.clone())?;
-    let vehicle = parse_vehicle(&mut veh_t)?;
-    let mut road_t = sub(src, root, "road", span.clone())?;
-    let road = parse_road(&mut road_t)?;
-    let mut ctl_t = sub(src, root, "controller", span.clone())?;
-    let controller = parse_controller(&mut ctl_t, &vehicle, &sim)?;
-    let mut lim_t = sub(src, root, "limits", span.clone())?;
-    let travel_limit = lim_t.real(&keys::LIMITS[0], None)?;
-    let mut met_t = sub(src, root, "metrics", span.clone())?;
-    let window = met_t.pair(&keys::METRICS[0])?;
-    if let Some((t0, t1)) = window
-        && (t0 < 0.0 || t1 > sim.duration + 1e-12)
-    {
-        return Err(met_t.error(
-            "window",
-            format!(
-                "window [{t0}, {t1}] s must lie inside [0, duration = {}] s",
-                sim.duration
-            ),
-            None,
-        ));
-    }
-    check_step(&sim_t, &sim, &vehicle)?;
-
-    let mut resolved = top.out;
-    // Suggestions for an unknown key come from the keys valid for the chosen model or kind
-    // only: a bump key on a sine road is not "did you mean `height`?".
-    let vehicle_keys: &[&[keys::Key]] = match vehicle.model {
-        Model::QuarterCar => &[keys::VEHICLE, keys::CAR_PARAMS],
-        Model::Hydraulic => &[keys::VEHICLE, keys::CAR_PARAMS, keys::HYD_PARAMS],
-    };
-    let road_keys: &[&[keys::Key]] = match road {
-        RoadSpec::Flat => &[keys::ROAD],
-        RoadSpec::Sine(_) => &[keys::ROAD, keys::ROAD_SINE],
-        RoadSpec::Bump(_) => &[keys::ROAD, keys::ROAD_BUMP],
-        RoadSpec::Iso8608 { .. } => &[keys::ROAD, keys::ROAD_ISO],
-    };
     let info = keys::CONTROLLERS
         .iter()
-        .find(|c| c.name == controller.name())
+        .find(|c| c.name == kind)
         .expect("CONTROLLERS lists every kind");
-    let mut controller_keys: Vec<&[keys::Key]> = vec![keys::CONTROLLER, info.keys];
-    if info.nominal {
-        controller_keys.extend_from_slice(&vehicle_keys[1..]);
-        controller_keys.push(keys::NOMINAL);
-    }
-    let controller_keys = &controller_keys[..];
-    for (t, keys) in [
-        (sim_t, &[keys::SIM][..]),
-        (veh_t, vehicle_keys),
-        (road_t, road_keys),
-        (ctl_t, controller_keys),
-        (lim_t, &[keys::LIMITS][..]),
-        (met_t, &[keys::METRICS][..]),
-    ] {
-        let path = t.path.clone();
-        let context = context_of(&path, &resolved_kind(&t));
-        let table = t.finish(keys, &context)?;
-        if !table.is_empty() {
-            resolved.insert(path, toml::Value::Table(table));
-        }
-    }
-    Ok(Scenario {
-        name,
-        description,
-        file: src.file.map(str::to_owned),
-        source: src.text.to_owned(),
-        sim,
-        vehicle,
-        road,
-        controller,
-        travel_limit,
-        window,
-        resolved,
-    })
-}
-
-fn resolved_kind(t: &Table<'_, '_>) -> String {
-    ["kind", "model"]
-        .iter()
-        .find_map(|k| t.out.get(*k).and_then(|v| v.as_str()).map(str::to_owned))
-        .unwrap_or_default()
-}
-
-fn context_of(path: &str, kind: &str) -> String {
-    match (path, kind.is_empty()) {
-        (_, true) => format!(" in [{path}]"),
-        ("vehicle", false) => format!(" for model \"{kind}\""),
-        (_, false) => format!(" for {path} kind \"{kind}\""),
-    }
-}
-
-fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
-    if !t.present() {
-        return Err(t.src.error(
-            &t.span(),
-            "sim",
-            "missing table [sim] (needs at least `duration`)".into(),
-            None,
-        ));
-    }
-    let k = keys::SIM;
-    let duration = t.real_req(&k[0])?;
-    let dt = t.real_req(&k[1])?;
-    let method = t.choice(&k[2])?.unwrap_or("rk4");
-    let rtol = t.real_req(&k[3])?;
-    let atol = t.real_req(&k[4])?;
-    let log_rate = t.real_req(&k[5])?;
-    if dt > duration {
-        return Err(t.error(
-            "dt",
-            format!("dt = {dt} s is longer than duration = {duration} s"),
-            None,
-        ));
-    }
-    let steps = duration / dt;
-    if (steps - steps.round()).abs() > 1e-6 * steps.max(1.0) {
-        return Err(t.error(
-            "duration",
-            format!("duration = {duration} s is not a whole number of steps dt = {dt} s ({steps:.4} steps)"),
-            Some(format!("use duration = {} s", steps.round() * dt)),
-        ));
-    }
-    check_multiple(t, "log_rate", log_rate, dt)?;
-    let method = if method == "dopri5" {
-        Method::Dopri5 { rtol, atol }
-    } else {
-        Method::Rk4
-    };
-    Ok(Sim {
-        duration,
-        dt,
-        method,
-        log_rate,
-    })
-}
-
-/// Requires 1/(rate dt) to be a whole number of grid steps.
-fn check_multiple(t: &Table<'_, '_>, key: &str, rate: f64, dt: f64) -> Result<(), ScenarioError> {
-    let ratio = 1.0 / (rate * dt);
-    if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
-        let lo = ratio.floor().max(1.0);
-        let help = format!(
-            "the grid rate is 1/dt = {} Hz; {key} = {} or {} Hz would fit",
-            1.0 / dt,
-            1.0 / (lo * dt),
-            1.0 / ((lo + 1.0) * dt)
-        );
-        return Err(t.error(
-            key,
-            format!("{key} = {rate} Hz is not 1/dt divided by a whole number (dt = {dt} s)"),
-            Some(help),
-        ));
-    }
-    Ok(())
-}
-
-fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
-    if !t.present() {
-        return Err(t.src.error(
-            &t.span(),
-            "vehicle",
-            "missing table [vehicle] (needs at least `model`)".into(),
-            None,
-        ));
-    }
-    let model = match t.choice(&keys::VEHICLE[0])? {
-        Some("quarter-car-hydraulic") => Model::Hydraulic,
-        _ => Model::QuarterCar,
-    };
-    let preset_name = t.choice(&keys::VEHICLE[1])?.unwrap_or("alleyne-hedrick");
-    read_params(t, model, preset_name)
-}
-
-/// The preset `preset_name` of `model` with the parameter overrides of table `t`.
-fn read_params(t: &mut Table<'_, '_>, model: Model, preset_name: &str) -> Result<Vehicle, ScenarioError> {
-    let preset: &Preset = params::preset(preset_name).expect("PRESET_NAMES lists every preset");
-    let c = preset.car;
-    let mut v = [c.ms, c.mu, c.ks, c.bs, c.kt, c.bt];
-    for (slot, key) in v.iter_mut().zip(keys::CAR_PARAMS) {
-        *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
-    }
-    let car = QuarterCarParams { ms: v[0], mu: v[1], ks: v[2], bs: v[3], kt: v[4], bt: v[5] };
-    let h = preset.hydraulic;
-    let mut w = [h.area, h.ps, h.alpha, h.beta, h.gamma, h.tau];
-    if model == Model::Hydraulic {
-        for (slot, key) in w.iter_mut().zip(keys::HYD_PARAMS) {
-            *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
-        }
-    } else if let Some(k) = keys::HYD_PARAMS.iter().find(|k| t.has(k.name)) {
-        return Err(t.error(
-            k.name,
-            format!(
-                "`{}` ({}) is an actuator parameter of model \"quarter-car-hydraulic\", not of \"{}\"",
-                k.name,
-                k.doc,
-                model.name()
-            ),
-            Some("remove it, or set model = \"quarter-car-hydraulic\"".into()),
-        ));
-    }
-    let hyd = HydraulicParams { area: w[0], ps: w[1], alpha: w[2], beta: w[3], gamma: w[4], tau: w[5] };
-    Ok(Vehicle { model, preset: preset.name, car, hyd })
-}
-
-fn parse_road(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
-    if !t.present() {
-        return Err(t.src.error(
-            &t.span(),
-            "road",
-            format!(
-                "missing table [road] (needs `kind`, one of {})",
-                quoted(keys::ROAD_KINDS)
-            ),
-            None,
-        ));
-    }
-    let kind = t.choice(&keys::ROAD[0])?.unwrap_or("flat");
-    Ok(match kind {
-        "sine" => {
-            let k = keys::ROAD_SINE;
-            RoadSpec::Sine(Sine {
-                amplitude: t.real_req(&k[0])?,
-                frequency: t.real_req(&k[1])?,
-                start: t.real_req(&k[2])?,
-            })
-        }
-        "bump" => {
-            let k = keys::ROAD_BUMP;
-            let height = t.real_req(&k[0])?;
-            let duration = t.real(&k[1], None)?;
-            let length = t.real(&k[2], None)?;
-            let speed = t.real(&k[3], None)?;
-            let start = t.real_req(&k[4])?;
-            let duration = match (duration, length, speed) {
-                (Some(d), None, None) => d,
-                (None, Some(l), Some(v)) => l / v,
-                (Some(_), _, _) => {
-                    return Err(t.error(
-                        "duration",
-                        "give either `duration` or `length` with `speed`, not both".into(),
-                        None,
-                    ));
-                }
-                (None, Some(_), None) => {
-                    return Err(t.error(
-                        "length",
-                        "`length` needs `speed` (m/s) to give the bump's duration".into(),
-                        None,
-                    ));
-                }
-                (None, None, _) => {
-                    return Err(t.error(
-                        "duration",
-                        "a bump needs `duration` (s), or `length` (m) and `speed` (m/s)".into(),
-                        None,
-                    ));
-                }
-            };
-            RoadSpec::Bump(Bump {
-                height,
-                duration,
-                start,
-            })
-        }
-        "iso8608" => parse_iso(t)?,
-        _ => RoadSpec::Flat,
-    })
-}
-
-fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
-    let k = keys::ROAD_ISO;
-    let class = t.choice(&k[0])?;
-    let level = match t.choice(&k[1])?.unwrap_or("mean") {
-        "lower" => ClassLevel::Lower,
-        "upper" => ClassLevel::Upper,
-        _ => ClassLevel::Mean,
-    };
-    let explicit = t.real(&k[2], None)?;
-    let gd_n0 = match (class, explicit) {
-        (Some(c), None) => {
-            let v = RoadClass::from_letter(c)
-                .expect("CLASSES lists A..H")
-                .gd_n0(level);
-            t.out.insert("gd_n0".into(), toml::Value::Float(v));
-            v
-        }
-        (None, Some(g)) => g,
-        // The resolved scenario records the class's G_d(n0) next to the class; reading it back
-        // must give the same road, so a pair that agrees is accepted.
-        (Some(c), Some(g)) => {
-            let v = RoadClass::from_letter(c)
-                .expect("CLASSES lists A..H")
-                .gd_n0(level);
-            if (g - v).abs() > 1e-9 * v {
-                return Err(t.error(
-                    "gd_n0",
-                    format!(
-                        "give either `class` or `gd_n0`, not both (class \"{c}\" means gd_n0 = {v:e} m^3)"
-                    ),
-                    None,
-                ));
-            }
-            v
-        }
-        (None, None) => {
-            return Err(t.error(
-                "class",
-                format!(
-                    "an ISO 8608 road needs `class` (one of {}) or `gd_n0` (m^3)",
-                    quoted(keys::CLASSES)
-                ),
-                None,
-            ));
-        }
-    };
-    let speed = t.real_req(&k[3])?;
-    let waviness = t.real_req(&k[4])?;
-    let n1 = t.real_req(&k[5])?;
-    let n2 = t.real_req(&k[6])?;
-    if n1 >= n2 {
-        return Err(t.error(
-            "n_max",
-            format!("n_max = {n2} cycles/m must exceed n_min = {n1} cycles/m"),
-            None,
-        ));
-    }
-    let method = match t.choice(&k[7])?.unwrap_or("harmonic") {
-        "filtered-noise" => IsoMethod::FilteredNoise,
-        _ => IsoMethod::Harmonic,
-    };
-    let seed = t.int(&k[8])?.unwrap_or(0) as u64;
-    let dx = t.real_req(&k[9])?;
-    if method == IsoMethod::FilteredNoise && (waviness - 2.0).abs() > 1e-12 {
-        return Err(t.error(
-            "waviness",
-            format!("method \"filtered-noise\" realises waviness w = 2 only (got {waviness})"),
-            Some("use method = \"harmonic\" for other waviness values".into()),
-        ));
-    }
-    Ok(RoadSpec::Iso8608 {
-        spec: Iso8608 {
-            gd_n0,
-            waviness,
-            n1,
-            n2,
-            speed,
-        },
-        method,
-        seed,
-        dx,
-    })
-}
-
-fn parse_controller(
-    t: &mut Table<'_, '_>,
-    vehicle: &Vehicle,
-    sim: &Sim,
-) -> Result<ControllerSpec, ScenarioError> {
-    let kind = t.choice(&keys::CONTROLLER[0])?.unwrap_or("passive");
-    let rate = t.real(&keys::CONTROLLER[1], None)?;
-    let info = keys::CONTROLLERS.iter().find(|c| c.name == kind).expect("CONTROLLERS lists every kind");
     if !info.models.contains(&vehicle.model.name()) {
         return Err(t.error(
             "kind",
@@ -1228,7 +713,8 @@ fn parse_controller(
     }
     let nominal = if info.nominal {
         let preset = t.choice(&keys::NOMINAL[0])?.unwrap_or(vehicle.preset);
-        t.out.insert("preset".into(), toml::Value::String(preset.into()));
+        t.out
+            .insert("preset".into(), toml::Value::String(preset.into()));
         read_params(t, vehicle.model, preset)?
     } else {
         vehicle.clone()
@@ -1237,21 +723,9 @@ fn parse_controller(
         check_multiple(t, "rate", r, sim.dt)?;
     }
     let kind = match kind {
-        "skyhook" => {
-            if vehicle.model != Model::QuarterCar {
-                return Err(t.error(
-                    "kind",
-                    format!(
-                        "controller \"skyhook\" commands an ideal force and needs model \"quarter-car\", not \"{}\"",
-                        vehicle.model.name()
-                    ),
-                    Some("use the linear quarter car, or a force-tracking controller on the hydraulic plant".into()),
-                ));
-            }
-            ControllerKind::Skyhook {
-                c_sky: t.real_req(&keys::CTRL_SKYHOOK[0])?,
-            }
-        }
+        "skyhook" => ControllerKind::Skyhook {
+            c_sky: t.real_req(&keys::CTRL_SKYHOOK[0])?,
+        },
         "open-loop" => {
             let k = keys::CTRL_OPEN_LOOP;
             let waveform = match t.choice(&k[0])?.unwrap_or("constant") {
@@ -1269,7 +743,11 @@ fn parse_controller(
         }
         _ => ControllerKind::Passive,
     };
-    Ok(ControllerSpec { kind, rate, nominal })
+    Ok(ControllerSpec {
+        kind,
+        rate,
+        nominal,
+    })
 }
 
 /// Largest eigenvalue modulus of the plant linearised at rest, rad/s (central differences).
