@@ -98,10 +98,17 @@ fn bench(c: &mut Criterion) {
     g.throughput(Throughput::Elements(steps));
     g.sample_size(30);
     g.bench_function("engine", |b| {
-        b.iter(|| engine::run(black_box(&scn), &mut [], &mut Hooks::default()).expect("run succeeds"))
+        b.iter(|| {
+            engine::run(black_box(&scn), &mut [], &mut Hooks::default()).expect("run succeeds")
+        })
     });
-    let inputs = hand::Inputs { road: (0.0127, 2.0), valve: (5e-4, 2.0) };
-    g.bench_function("hand_written", |b| b.iter(|| hand::run(black_box(&inputs), black_box(steps), black_box(scn.sim.dt))));
+    let inputs = hand::Inputs {
+        road: (0.0127, 2.0),
+        valve: (5e-4, 2.0),
+    };
+    g.bench_function("hand_written", |b| {
+        b.iter(|| hand::run(black_box(&inputs), black_box(steps), black_box(scn.sim.dt)))
+    });
     g.finish();
 }
 

@@ -704,7 +704,7 @@ fn parse_controller(
         return Err(t.error(
             "kind",
             format!(
-                "controller \"{kind}\" drives model {}, not \"{}\"",
+                "controller \"{kind}\" needs model {}, not \"{}\"",
                 quoted(info.models),
                 vehicle.model.name()
             ),
