@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh clone: installs what it needs (the no_std target, rustfmt and
+# clippy, a Python venv with maturin, pytest, numpy, mcap, mypy and scipy), then runs formatting,
+# lints, the Rust tests, the no_std build and the Python tests. CI runs exactly this.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "toolchain: rustfmt, clippy, thumbv7em-none-eabihf"
+rustup component add rustfmt clippy >/dev/null
+rustup target add thumbv7em-none-eabihf >/dev/null
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "cargo test --workspace"
+cargo test --workspace
+
+step "no_std build of susp-core for thumbv7em-none-eabihf"
+cargo build -p susp-core --no-default-features --target thumbv7em-none-eabihf
+
+step "Python venv (.venv) with the susp wheel and the test tools"
+VENV="${SUSP_VENV:-.venv}"
+[ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
+"$VENV/bin/python" -m pip install --quiet --upgrade pip
+"$VENV/bin/python" -m pip install --quiet "maturin>=1.9.4" pytest numpy mcap mypy scipy matplotlib
+cargo build --release -p susp-cli
+"$VENV/bin/python" -m pip install --quiet ./crates/susp-py
+
+step "pytest"
+SUSP_BIN="$PWD/target/release/susp" "$VENV/bin/python" -m pytest tests/python -q
