@@ -1,1 +1,582 @@
-//! Python bindings (built by maturin); see the Python issue.
+//! `susp._susp`: the Python extension module of the `susp` package.
+//!
+//! A thin layer: it converts Python arguments into what [`susp_core::engine`] takes (the engine
+//! the CLI uses), calls it with the interpreter lock released, and converts the results back
+//! (metrics to a dict, signals to numpy arrays, errors to the `susp` exception classes). There is
+//! no simulation logic here. Every call into the engine runs under `catch_unwind`, so a Rust
+//! panic surfaces as `susp.SuspError`, never as an abort or a `PanicException`.
+//!
+//! The documentation users read is in `python/susp/_susp.pyi` (and the docstrings below, which
+//! say the same).
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
+use pyo3::IntoPyObjectExt;
+use pyo3::exceptions::PyOSError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use susp_core::SimError;
+use susp_core::engine::{self, Columns, Hooks, McapRecorder, Recorder};
+use susp_core::metrics::MetricValue;
+use susp_core::scenario::{self, LoadError, Scenario};
+
+/// The Python exception classes (`susp.SuspError` and its subclasses).
+mod exc {
+    use pyo3::exceptions::PyException;
+
+    pyo3::create_exception!(
+        susp,
+        SuspError,
+        PyException,
+        "Base class of the errors susp raises itself (I/O errors are OSError)."
+    );
+    pyo3::create_exception!(
+        susp,
+        ScenarioError,
+        SuspError,
+        "An invalid scenario or road spec: .file, .line, .column, .key, .message, .help."
+    );
+    pyo3::create_exception!(
+        susp,
+        SimulationError,
+        SuspError,
+        "The simulation stopped early: .time (s), .state, .kind."
+    );
+}
+
+/// How often a run re-attaches to the interpreter to look for Ctrl-C, wall clock.
+const SIGNAL_CHECK_EVERY: Duration = Duration::from_millis(50);
+
+/// Runs `f`, turning a panic into `susp.SuspError`.
+fn guard<T>(f: impl FnOnce() -> T) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        exc::SuspError::new_err(format!("internal error in susp (please report): {what}"))
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+fn scenario_err(py: Python<'_>, e: &scenario::ScenarioError) -> PyErr {
+    let err = exc::ScenarioError::new_err(e.to_string());
+    let v = err.value(py);
+    let set = || -> PyResult<()> {
+        v.setattr("file", e.file.clone())?;
+        v.setattr("line", e.line)?;
+        v.setattr("column", e.column)?;
+        v.setattr("key", e.key.clone())?;
+        v.setattr("message", e.message.clone())?;
+        v.setattr("help", e.help.clone())?;
+        Ok(())
+    };
+    match set() {
+        Ok(()) => err,
+        Err(other) => other,
+    }
+}
+
+/// A ScenarioError for a dict that cannot be a scenario (no source text: line and column 0).
+fn dict_err(py: Python<'_>, key: &str, message: String) -> PyErr {
+    scenario_err(
+        py,
+        &scenario::ScenarioError {
+            file: None,
+            line: 0,
+            column: 0,
+            key: key.to_owned(),
+            message,
+            help: None,
+        },
+    )
+}
+
+/// An `OSError` subclass chosen by errno (FileNotFoundError, PermissionError, ...), with
+/// `.filename` set, when the error has one; a plain `OSError` otherwise.
+fn os_err(py: Python<'_>, e: &std::io::Error, what: &str, file: &Path) -> PyErr {
+    let file = file.display().to_string();
+    // Errors re-wrapped with a message (the MCAP writer's) keep their kind but lose the errno.
+    let by_kind = || {
+        use std::io::ErrorKind as K;
+        let name = match e.kind() {
+            K::NotFound => "ENOENT",
+            K::PermissionDenied => "EACCES",
+            K::AlreadyExists => "EEXIST",
+            K::IsADirectory => "EISDIR",
+            K::NotADirectory => "ENOTDIR",
+            _ => return None,
+        };
+        py.import("errno")
+            .and_then(|m| m.getattr(name)?.extract::<i32>())
+            .ok()
+    };
+    if let Some(code) = e.raw_os_error().or_else(by_kind) {
+        let strerror = py
+            .import("os")
+            .and_then(|os| os.getattr("strerror")?.call1((code,))?.extract::<String>())
+            .unwrap_or_else(|_| e.to_string());
+        PyOSError::new_err((code, format!("{what}: {strerror}"), file))
+    } else {
+        PyOSError::new_err(format!("{file}: {what}: {e}"))
+    }
+}
+
+fn load_err(py: Python<'_>, e: LoadError) -> PyErr {
+    match e {
+        LoadError::Io(shown, io) => os_err(py, &io, "cannot read scenario", Path::new(&shown)),
+        LoadError::Scenario(s) => scenario_err(py, &s),
+    }
+}
+
+fn sim_kind(e: &SimError) -> &'static str {
+    match e {
+        SimError::NonFinite { .. } => "non-finite",
+        SimError::Invariant { .. } => "invariant",
+        SimError::StepUnderflow { .. } => "step-underflow",
+        SimError::TooManySteps { .. } => "too-many-steps",
+        SimError::Controller { .. } => "controller",
+        SimError::Interrupted { .. } => "interrupted",
+    }
+}
+
+fn run_err(py: Python<'_>, e: engine::Error, log: Option<&Path>) -> PyErr {
+    match e {
+        engine::Error::Simulation(s) => {
+            let mut msg = s.to_string();
+            if let Some(p) = log {
+                msg += &format!(" (partial log: {})", p.display());
+            }
+            let err = exc::SimulationError::new_err(msg);
+            let v = err.value(py);
+            let set = || -> PyResult<()> {
+                v.setattr("time", s.time())?;
+                v.setattr("state", s.state())?;
+                v.setattr("kind", sim_kind(&s))?;
+                Ok(())
+            };
+            match set() {
+                Ok(()) => err,
+                Err(other) => other,
+            }
+        }
+        engine::Error::Io(io) => match log {
+            Some(p) => os_err(py, &io, "writing log", p),
+            None => PyOSError::new_err(io.to_string()),
+        },
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Conversions
+
+/// A Python value of a scenario dict as TOML; `key` is its dotted path for errors.
+fn py_to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    let py = v.py();
+    if let Ok(b) = v.cast::<PyBool>() {
+        return Ok(toml::Value::Boolean(b.is_true()));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return v
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|_| dict_err(py, key, format!("`{key}`: integer out of the 64-bit range")));
+    }
+    if let Ok(f) = v.cast::<PyFloat>() {
+        return Ok(toml::Value::Float(f.value()));
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(toml::Value::String(s.to_str()?.to_owned()));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        return dict_to_table(d, key).map(toml::Value::Table);
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let mut out = Vec::new();
+        for (i, item) in v.try_iter()?.enumerate() {
+            out.push(py_to_toml(&item?, &format!("{key}[{i}]"))?);
+        }
+        return Ok(toml::Value::Array(out));
+    }
+    // numpy scalars and other numbers: integers by __index__, reals by __float__.
+    if v.hasattr("__index__")?
+        && let Ok(i) = v.extract::<i64>()
+    {
+        return Ok(toml::Value::Integer(i));
+    }
+    if v.hasattr("__float__")?
+        && let Ok(f) = v.extract::<f64>()
+    {
+        return Ok(toml::Value::Float(f));
+    }
+    let ty = v.get_type().name()?.to_string();
+    Err(dict_err(
+        py,
+        key,
+        format!(
+            "`{key}`: a value of type {ty} cannot be written in a scenario (use a number, string, bool, list or dict)"
+        ),
+    ))
+}
+
+fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
+    let mut t = toml::Table::new();
+    for (k, v) in d.iter() {
+        let Ok(k) = k.cast::<PyString>() else {
+            let shown = k.repr()?.to_string();
+            return Err(dict_err(
+                d.py(),
+                prefix,
+                format!("scenario keys must be strings, not {shown}"),
+            ));
+        };
+        let k = k.to_str()?.to_owned();
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        let value = py_to_toml(&v, &path)?;
+        t.insert(k, value);
+    }
+    Ok(t)
+}
+
+fn toml_to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::String(s) => s.into_bound_py_any(py)?,
+        toml::Value::Integer(i) => i.into_bound_py_any(py)?,
+        toml::Value::Float(f) => f.into_bound_py_any(py)?,
+        toml::Value::Boolean(b) => b.into_bound_py_any(py)?,
+        toml::Value::Datetime(d) => d.to_string().into_bound_py_any(py)?,
+        toml::Value::Array(a) => {
+            let l = PyList::empty(py);
+            for x in a {
+                l.append(toml_to_py(py, x)?)?;
+            }
+            l.into_any()
+        }
+        toml::Value::Table(t) => table_to_py(py, t)?.into_any(),
+    })
+}
+
+fn table_to_py<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in t {
+        d.set_item(k, toml_to_py(py, v)?)?;
+    }
+    Ok(d)
+}
+
+fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value;
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_bound_py_any(py)?,
+        Value::Number(n) => {
+            if let Some(i) = n.as_i64() {
+                i.into_bound_py_any(py)?
+            } else if let Some(u) = n.as_u64() {
+                u.into_bound_py_any(py)?
+            } else {
+                n.as_f64().unwrap_or(f64::NAN).into_bound_py_any(py)?
+            }
+        }
+        Value::String(s) => s.into_bound_py_any(py)?,
+        Value::Array(a) => {
+            let l = PyList::empty(py);
+            for x in a {
+                l.append(json_to_py(py, x)?)?;
+            }
+            l.into_any()
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, json_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// What the `scenario` argument names.
+enum Input {
+    Path(PathBuf),
+    Text(String),
+    Table(toml::Table),
+}
+
+fn input(obj: &Bound<'_, PyAny>) -> PyResult<Input> {
+    if let Ok(d) = obj.cast::<PyDict>() {
+        return dict_to_table(d, "").map(Input::Table);
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        let s = s.to_str()?;
+        let looks_like_path = !s.contains('\n') && (s.ends_with(".toml") || Path::new(s).exists());
+        return Ok(if looks_like_path {
+            Input::Path(PathBuf::from(s))
+        } else {
+            Input::Text(s.to_owned())
+        });
+    }
+    let os = obj.py().import("os")?;
+    if obj.is_instance(&os.getattr("PathLike")?)? {
+        return obj.extract::<PathBuf>().map(Input::Path);
+    }
+    let ty = obj.get_type().name()?.to_string();
+    Err(pyo3::exceptions::PyTypeError::new_err(format!(
+        "scenario must be a path (str or os.PathLike), TOML text or a dict, not {ty}"
+    )))
+}
+
+fn load(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+    match input(obj)? {
+        Input::Path(p) => guard(|| Scenario::from_file(&p))?.map_err(|e| load_err(py, e)),
+        Input::Text(t) => guard(|| Scenario::parse(&t, None))?.map_err(|e| scenario_err(py, &e)),
+        Input::Table(t) => {
+            guard(|| Scenario::from_table(&t, None))?.map_err(|e| scenario_err(py, &e))
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// API
+
+/// The outcome of `susp.run`: metrics, signals at the log rate and the resolved scenario.
+#[pyclass(name = "Result", module = "susp", frozen)]
+struct RunResult {
+    /// The scenario's `name`.
+    #[pyo3(get)]
+    name: String,
+    /// Metric name -> value (float in the metric's unit, bool for yes/no metrics).
+    #[pyo3(get)]
+    metrics: Py<PyDict>,
+    /// Metric name -> unit ("" for dimensionless, booleans and counts).
+    #[pyo3(get)]
+    metric_units: Py<PyDict>,
+    /// Signal name -> 1-D float64 numpy array, one value per log sample; `t` (s) first.
+    #[pyo3(get)]
+    signals: Py<PyDict>,
+    /// Signal name -> SI unit, same keys as `signals`.
+    #[pyo3(get)]
+    units: Py<PyDict>,
+    /// The resolved scenario (every default and preset value filled in) as a dict.
+    #[pyo3(get)]
+    scenario: Py<PyDict>,
+}
+
+#[pymethods]
+impl RunResult {
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let n = match self.signals.bind(py).get_item("t")? {
+            Some(t) => t.len()?,
+            None => 0,
+        };
+        Ok(format!(
+            "susp.Result(name={:?}, {} metrics, {} signals x {} samples)",
+            self.name,
+            self.metrics.bind(py).len(),
+            self.signals.bind(py).len(),
+            n
+        ))
+    }
+}
+
+/// Runs a scenario and returns its metrics and signals.
+///
+/// `scenario` is a path (str or os.PathLike; a str naming an existing file, or ending in
+/// ".toml", is a path), TOML text, or a dict with the schema of a scenario file. `log` is an
+/// MCAP file to write (the log `susp run` writes). The interpreter lock is released while the
+/// engine runs; Ctrl-C stops the run within about 50 ms and raises KeyboardInterrupt.
+///
+/// Raises ScenarioError (invalid scenario), SimulationError (the run stopped early), OSError
+/// (the scenario file cannot be read or the log cannot be written; a subclass such as
+/// FileNotFoundError where the OS error says which), TypeError (scenario of another type).
+#[pyfunction]
+#[pyo3(signature = (scenario, *, log = None))]
+fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>, log: Option<PathBuf>) -> PyResult<RunResult> {
+    let scn = load(py, scenario)?;
+    let mut mcap = match &log {
+        Some(p) => Some(
+            guard(|| McapRecorder::create(p, engine::log_metadata(&scn)))?
+                .map_err(|e| os_err(py, &e, "cannot create log", p))?,
+        ),
+        None => None,
+    };
+    let mut cols = Columns::default();
+    let mut interrupt: Option<PyErr> = None;
+    let outcome = py.detach(|| {
+        guard(|| {
+            let mut last = Instant::now();
+            let mut check = |_fraction: f64| {
+                if last.elapsed() < SIGNAL_CHECK_EVERY {
+                    return true;
+                }
+                last = Instant::now();
+                match Python::attach(|py| py.check_signals()) {
+                    Ok(()) => true,
+                    Err(e) => {
+                        interrupt = Some(e);
+                        false
+                    }
+                }
+            };
+            let mut hooks = Hooks {
+                progress: Some(&mut check),
+            };
+            let mut recorders: Vec<&mut dyn Recorder> = vec![&mut cols];
+            if let Some(m) = mcap.as_mut() {
+                recorders.push(m);
+            }
+            engine::run(&scn, &mut recorders, &mut hooks)
+        })
+    })?;
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    let metrics = outcome.map_err(|e| run_err(py, e, log.as_deref()))?;
+
+    let m = PyDict::new(py);
+    let mu = PyDict::new(py);
+    for x in metrics.as_slice() {
+        match x.value {
+            MetricValue::Real(r) => m.set_item(x.name, r)?,
+            MetricValue::Bool(b) => m.set_item(x.name, b)?,
+            MetricValue::Count(c) => m.set_item(x.name, c)?,
+        }
+        mu.set_item(x.name, x.unit)?;
+    }
+    let signals = PyDict::new(py);
+    let units = PyDict::new(py);
+    let Columns {
+        names,
+        units: u,
+        data,
+    } = cols;
+    for ((name, unit), col) in names.iter().zip(&u).zip(data) {
+        signals.set_item(name, PyArray1::from_vec(py, col))?;
+        units.set_item(name, unit)?;
+    }
+    Ok(RunResult {
+        name: scn.name.clone(),
+        metrics: m.unbind(),
+        metric_units: mu.unbind(),
+        signals: signals.unbind(),
+        units: units.unbind(),
+        scenario: table_to_py(py, &scn.resolved)?.unbind(),
+    })
+}
+
+/// Validates a scenario (same inputs as `run`) without running it; returns the resolved
+/// scenario as a dict. Raises ScenarioError, OSError or TypeError as `run` does.
+#[pyfunction]
+fn check<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let scn = load(py, scenario)?;
+    table_to_py(py, &scn.resolved)
+}
+
+fn catalog_part<'py>(py: Python<'py>, part: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+    let cat = guard(engine::catalog)?;
+    match part {
+        None => json_to_py(py, &cat),
+        Some(p) => json_to_py(py, &cat[p]),
+    }
+}
+
+/// The catalogue `susp list --json` prints: a dict with `models`, `presets`, `controllers`,
+/// `roads`, `metrics` and the keys of each table (`sim`, `vehicle`, `controller`, `limits`,
+/// `metrics_table`), every key with its unit, type, allowed range, default and meaning.
+#[pyfunction(name = "list")]
+fn list_<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    catalog_part(py, None)
+}
+
+/// Plant models: list of {name, doc, keys}.
+#[pyfunction]
+fn models<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    catalog_part(py, Some("models"))
+}
+
+/// Parameter presets: list of {name, source, parameters: [{name, value, unit, doc}]}.
+#[pyfunction]
+fn presets<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    catalog_part(py, Some("presets"))
+}
+
+/// Controllers: list of {name, doc, models, keys}.
+#[pyfunction]
+fn controllers<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    catalog_part(py, Some("controllers"))
+}
+
+/// Road kinds: list of {name, doc, keys}.
+#[pyfunction]
+fn roads<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    catalog_part(py, Some("roads"))
+}
+
+/// Metrics a run can report: list of {name, unit, doc}.
+#[pyfunction]
+fn metrics<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    catalog_part(py, Some("metrics"))
+}
+
+type RoadArrays<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+/// Road height z_r (m) and vertical velocity z_r' (m/s) at the times `t` (s, 1-D array-like),
+/// for `spec`, a dict with the keys of a scenario's [road] table (e.g. {"kind": "sine",
+/// "amplitude": 0.01, "frequency": 1.0}). Raises ScenarioError for an invalid spec (keys read
+/// `road.<key>`).
+#[pyfunction]
+fn road<'py>(
+    py: Python<'py>,
+    spec: &Bound<'py, PyDict>,
+    t: PyArrayLike1<'py, f64, AllowTypeChange>,
+) -> PyResult<RoadArrays<'py>> {
+    let table = dict_to_table(spec, "road")?;
+    let spec =
+        guard(|| engine::road_from_table(&table, None))?.map_err(|e| scenario_err(py, &e))?;
+    let times: Vec<f64> = t.as_array().iter().copied().collect();
+    let (h, v) = py.detach(|| guard(|| engine::sample_road(&spec, &times)))?;
+    Ok((PyArray1::from_vec(py, h), PyArray1::from_vec(py, v)))
+}
+
+/// The extension module `susp._susp` (re-exported by the `susp` package).
+#[pymodule]
+fn _susp(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", susp_core::VERSION)?;
+    m.add("SuspError", py.get_type::<exc::SuspError>())?;
+    m.add("ScenarioError", py.get_type::<exc::ScenarioError>())?;
+    m.add("SimulationError", py.get_type::<exc::SimulationError>())?;
+    m.add_class::<RunResult>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(list_, m)?)?;
+    m.add_function(wrap_pyfunction!(models, m)?)?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(controllers, m)?)?;
+    m.add_function(wrap_pyfunction!(roads, m)?)?;
+    m.add_function(wrap_pyfunction!(metrics, m)?)?;
+    m.add_function(wrap_pyfunction!(road, m)?)?;
+    // Class-level defaults, so instances raised from Python code have every attribute too.
+    let se = py.get_type::<exc::ScenarioError>();
+    se.setattr("file", py.None())?;
+    se.setattr("line", 0)?;
+    se.setattr("column", 0)?;
+    se.setattr("key", "")?;
+    se.setattr("message", "")?;
+    se.setattr("help", py.None())?;
+    let sim = py.get_type::<exc::SimulationError>();
+    sim.setattr("time", f64::NAN)?;
+    sim.setattr("state", py.None())?;
+    sim.setattr("kind", "")?;
+    Ok(())
+}

@@ -1,0 +1,46 @@
+"""Shared fixtures of the Python binding tests (run from the repo root: `pytest tests/python`).
+
+The CLI binary is `$SUSP_BIN`, or `target/release/susp` (build it with
+`cargo build --release -p susp-cli`). It must be built from the same tree as the installed
+`susp` package, or the bit-for-bit comparisons fail.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from support import ROOT
+
+Cli = Callable[..., "subprocess.CompletedProcess[str]"]
+
+
+@pytest.fixture(scope="session")
+def susp_bin() -> Path:
+    path = Path(os.environ.get("SUSP_BIN", ROOT / "target" / "release" / "susp"))
+    if not path.is_file():
+        pytest.fail(
+            f"susp CLI not found at {path}: run `cargo build --release -p susp-cli` "
+            "or set SUSP_BIN"
+        )
+    return path
+
+
+@pytest.fixture(scope="session")
+def cli(susp_bin: Path) -> Cli:
+    """Runs the CLI from the repo root; returns the CompletedProcess (text), failing on an error
+    exit unless check=False."""
+
+    def call(*args: str | os.PathLike[str], check: bool = True) -> subprocess.CompletedProcess[str]:
+        proc = subprocess.run(
+            [str(susp_bin), *map(str, args)], capture_output=True, text=True, cwd=ROOT
+        )
+        if check and proc.returncode != 0:
+            raise AssertionError(f"susp {args} exited {proc.returncode}: {proc.stderr}")
+        return proc
+
+    return call

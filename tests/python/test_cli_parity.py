@@ -1,0 +1,122 @@
+"""The bindings run the CLI's engine: same metrics, bit for bit, for every shipped scenario,
+whatever form the scenario is given in."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import struct
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import susp
+from conftest import Cli
+from support import SCENARIOS, scenario_id, tomllib
+
+
+def bits(x: float) -> bytes:
+    return struct.pack("<d", x)
+
+
+def assert_metrics_identical(py: dict[str, Any], cli: dict[str, Any]) -> None:
+    assert sorted(py) == sorted(cli), "same metric names"
+    for name, want in cli.items():
+        got = py[name]
+        if isinstance(want, bool) or isinstance(got, bool):
+            assert type(got) is type(want) and got == want, name
+        elif want is None:  # the CLI's JSON writes a non-finite value as null
+            assert isinstance(got, float) and not math.isfinite(got), name
+        else:
+            assert isinstance(got, type(want)) or isinstance(got, float), name
+            assert bits(float(got)) == bits(float(want)), f"{name}: {got!r} != {want!r}"
+
+
+def assert_results_identical(a: susp.Result, b: susp.Result) -> None:
+    assert a.name == b.name
+    assert_metrics_identical(a.metrics, b.metrics)
+    assert list(a.signals) == list(b.signals)
+    for k in a.signals:
+        assert np.array_equal(a.signals[k], b.signals[k]), k
+    assert a.units == b.units
+    assert a.scenario == b.scenario
+
+
+def test_every_scenario_is_covered() -> None:
+    assert len(SCENARIOS) >= 6
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=scenario_id)
+def test_metrics_match_cli_bit_for_bit(path: Path, cli: Cli) -> None:
+    doc = json.loads(cli("run", "--json", "--no-log", path).stdout)
+    r = susp.run(path)
+    assert r.name == doc["name"]
+    assert_metrics_identical(r.metrics, doc["metrics"])
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=scenario_id)
+def test_dict_text_and_path_forms_agree(path: Path) -> None:
+    from_path = susp.run(path)
+    from_str_path = susp.run(str(path))
+    text = path.read_text()
+    from_text = susp.run(text)
+    with path.open("rb") as f:
+        from_dict = susp.run(tomllib.load(f))
+    # The resolved scenario is a complete scenario itself.
+    from_resolved = susp.run(from_path.scenario)
+    for other in (from_str_path, from_text, from_dict, from_resolved):
+        assert_results_identical(from_path, other)
+
+
+def test_pathlike_and_relative_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    path = SCENARIOS[0]
+
+    class P(os.PathLike[str]):
+        def __fspath__(self) -> str:
+            return str(path)
+
+    monkeypatch.chdir(path.parent)
+    assert_results_identical(susp.run(P()), susp.run(path.name))
+
+
+def test_check_returns_the_resolved_scenario() -> None:
+    for path in SCENARIOS:
+        assert susp.check(path) == susp.run(path).scenario
+
+
+def test_resolved_scenario_fills_in_defaults_and_preset() -> None:
+    r = susp.run(
+        {
+            "name": "defaults",
+            "sim": {"duration": 1.0, "dt": 1e-3},
+            "vehicle": {"model": "quarter-car"},
+            "road": {"kind": "sine", "amplitude": 0.01, "frequency": 1.0},
+        }
+    )
+    sim = r.scenario["sim"]
+    assert sim["method"] == "rk4" and isinstance(sim["log_rate"], float)
+    vehicle = r.scenario["vehicle"]
+    preset = next(p for p in susp.presets() if p["name"] == vehicle["preset"])
+    ms = next(p["value"] for p in preset["parameters"] if p["name"] == "ms")
+    assert vehicle["ms"] == ms
+
+
+def test_catalogue_matches_cli_list_json(cli: Cli) -> None:
+    doc = json.loads(cli("list", "--json").stdout)
+    assert susp.list() == doc
+    assert susp.models() == doc["models"]
+    assert susp.presets() == doc["presets"]
+    assert susp.controllers() == doc["controllers"]
+    assert susp.roads() == doc["roads"]
+    assert susp.metrics() == doc["metrics"]
+
+
+def test_metric_units_match_catalogue() -> None:
+    units = {m["name"]: m["unit"] for m in susp.metrics()}
+    r = susp.run(SCENARIOS[0])
+    assert set(r.metric_units) == set(r.metrics)
+    for name, unit in r.metric_units.items():
+        assert units[name] == unit
