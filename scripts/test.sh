@@ -27,9 +27,10 @@ step "Python venv (.venv) with the susp wheel and the test tools"
 VENV="${SUSP_VENV:-.venv}"
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet "maturin>=1.9.4" pytest numpy mcap mypy scipy matplotlib
+"$VENV/bin/python" -m pip install --quiet "maturin>=1.9.4"
+# The CLI and the wheel are built from the same tree, so their numbers can be compared bit for bit.
 cargo build --release -p susp-cli
-"$VENV/bin/python" -m pip install --quiet ./crates/susp-py
+"$VENV/bin/python" -m pip install --quiet "./crates/susp-py[test]"
 
 step "pytest"
 SUSP_BIN="$PWD/target/release/susp" "$VENV/bin/python" -m pytest tests/python -q
