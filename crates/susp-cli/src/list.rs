@@ -59,6 +59,8 @@ pub fn print(json: bool) {
         ("[controller]", "controller"),
         ("[limits]", "limits"),
         ("[metrics]", "metrics_table"),
+        ("[perturbation]", "perturbation"),
+        ("[perturbation] parameter = { … }", "perturbation_range"),
     ] {
         out.push_str(&format!("{title}\n"));
         keys(&mut out, &c[table], "  ");

@@ -13,6 +13,7 @@ use susp_core::metrics::{MetricSet, MetricValue};
 use susp_core::scenario::Scenario;
 
 mod list;
+mod sweep;
 
 /// Vehicle active-suspension simulator: a scenario file in, metrics and an MCAP log out.
 #[derive(Debug, Parser)]
@@ -45,6 +46,17 @@ enum Command {
         /// Write no log.
         #[arg(long)]
         no_log: bool,
+        /// Parameter study ([perturbation]): worker threads (default: one per core). Results
+        /// are identical for any number.
+        #[arg(long, value_name = "N", default_value_t = 0)]
+        jobs: usize,
+        /// Parameter study: write every sample's parameters and metrics to this CSV file.
+        #[arg(long, value_name = "PATH")]
+        samples_csv: Option<PathBuf>,
+        /// Parameter study: write one MCAP per sample into DIR (<name>-<index>.mcap; the
+        /// nominal run's log is written as usual).
+        #[arg(long, value_name = "DIR")]
+        log_samples: Option<PathBuf>,
     },
     /// Validate scenarios without running them.
     Check {
@@ -230,6 +242,7 @@ fn cmd_run(
     out_dir: Option<PathBuf>,
     json: bool,
     no_log: bool,
+    study: sweep::StudyArgs,
 ) -> ExitCode {
     if output.is_some() && files.len() > 1 {
         eprintln!("error: -o/--output names one log; use --out-dir for several scenarios");
@@ -244,6 +257,10 @@ fn cmd_run(
     {
         eprintln!("error: cannot create {}: {e}", d.display());
         return ExitCode::from(2);
+    }
+    let log = |s: &Scenario| log_path(s, &output, &out_dir, no_log);
+    if let Some(code) = sweep::dispatch(&scenarios, log, json, &study) {
+        return code;
     }
     let mut results = Vec::new();
     let mut failed = false;
@@ -308,7 +325,17 @@ fn main() -> ExitCode {
             out_dir,
             json,
             no_log,
-        } => cmd_run(&files, output, out_dir, json, no_log),
+            jobs,
+            samples_csv,
+            log_samples,
+        } => {
+            let study = sweep::StudyArgs {
+                jobs,
+                samples_csv,
+                log_samples,
+            };
+            cmd_run(&files, output, out_dir, json, no_log, study)
+        }
         Command::Check { files } => match load_all(&files) {
             Ok(s) => {
                 for scn in s {

@@ -28,10 +28,17 @@ const METRIC_NAMES: [&str; 14] = [
     "actuator_force_peak",
     "control_energy",
 ];
-const MODELS: [&str; 2] = ["quarter-car", "quarter-car-hydraulic"];
-const PRESETS: [&str; 2] = ["alleyne-hedrick", "hashemipour-2014"];
-const CONTROLLERS: [&str; 3] = ["passive", "skyhook", "open-loop"];
-const ROADS: [&str; 4] = ["flat", "sine", "bump", "iso8608"];
+// What the parser accepts: the catalogue must list exactly these.
+use susp_core::scenario::keys::{
+    CONTROLLER_KINDS as CONTROLLERS, MODEL_NAMES as MODELS, PRESET_NAMES as PRESETS,
+    ROAD_KINDS as ROADS,
+};
+
+fn sorted(v: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = v.iter().map(|s| s.to_string()).collect();
+    v.sort();
+    v
+}
 
 /// A new empty directory, unique per test and process; removed at the end of a passing test
 /// (kept for inspection when the test fails).
@@ -500,7 +507,15 @@ fn names(v: &Value) -> Vec<String> {
 /// Every key name of the catalogue, with the table or kind it belongs to.
 fn catalogue_keys(c: &Value) -> Vec<(String, String)> {
     let mut out = Vec::new();
-    for t in ["sim", "vehicle", "controller", "limits", "metrics_table"] {
+    for t in [
+        "sim",
+        "vehicle",
+        "controller",
+        "limits",
+        "metrics_table",
+        "perturbation",
+        "perturbation_range",
+    ] {
         for k in names(&c[t]) {
             out.push((t.to_owned(), k));
         }
@@ -523,21 +538,22 @@ fn list_mentions_every_model_preset_controller_road_metric_and_key() {
     let out = text(&o.stdout);
     let c = list_json();
 
-    assert_eq!(names(&c["models"]), MODELS);
-    assert_eq!(names(&c["presets"]), PRESETS);
-    assert_eq!(names(&c["controllers"]), CONTROLLERS);
-    assert_eq!(names(&c["roads"]), ROADS);
+    for (section, accepted) in [
+        ("models", MODELS),
+        ("presets", PRESETS),
+        ("controllers", CONTROLLERS),
+        ("roads", ROADS),
+    ] {
+        let mut listed = names(&c[section]);
+        listed.sort();
+        assert_eq!(listed, sorted(accepted), "catalogue section `{section}`");
+    }
     let metrics = names(&c["metrics"]);
     for m in METRIC_NAMES {
         assert!(metrics.iter().any(|x| x == m), "catalogue lacks metric {m}");
     }
     let words: Vec<&str> = out.split_whitespace().collect();
-    for n in MODELS
-        .iter()
-        .chain(&PRESETS)
-        .chain(&CONTROLLERS)
-        .chain(&ROADS)
-    {
+    for n in MODELS.iter().chain(PRESETS).chain(CONTROLLERS).chain(ROADS) {
         assert!(words.contains(n), "`susp list` does not mention {n}");
     }
     for m in &metrics {

@@ -767,3 +767,21 @@ fn zero_q_with_unstable_a_mirrors_the_poles() {
     assert!((sol.s[(0, 0)] - 2.0).abs() < 1e-14);
     assert!((sol.closed_loop_eigenvalues[0].re + 1.0).abs() < 1e-14);
 }
+
+/// A controllable 2-state system that a release build once reported as not stabilisable (a
+/// wrong X Xᵀ in the PBH test); the test script runs this file in release too.
+#[test]
+fn controllable_system_is_stabilisable_in_every_build() {
+    let a = SMatrix::<f64, 2, 2>::new(
+        1.0513971953134549,
+        0.12844737921255336,
+        -0.9036632440860151,
+        0.1517390018662075,
+    );
+    let b = SMatrix::<f64, 2, 1>::new(-0.11776884419299946, -1.8282444640377475);
+    let q = SMatrix::<f64, 2, 2>::identity();
+    let r = SMatrix::<f64, 1, 1>::new(1.0);
+    let sol = linalg::care(&a, &b, &q, &r).expect("(A, B) is controllable: det[B, AB] = -0.635");
+    assert!(sol.diagnostics.residual < 1e-12, "{:?}", sol.diagnostics);
+    assert!(sol.diagnostics.spectral_abscissa < 0.0);
+}

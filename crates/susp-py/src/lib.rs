@@ -23,6 +23,9 @@ use susp_core::engine::{self, Columns, Hooks, McapRecorder, Recorder};
 use susp_core::metrics::MetricValue;
 use susp_core::scenario::{self, LoadError, Scenario};
 
+mod linalg;
+mod sweep;
+
 /// The Python exception classes (`susp.SuspError` and its subclasses).
 mod exc {
     use pyo3::exceptions::PyException;
@@ -566,6 +569,8 @@ fn _susp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(roads, m)?)?;
     m.add_function(wrap_pyfunction!(metrics, m)?)?;
     m.add_function(wrap_pyfunction!(road, m)?)?;
+    linalg::register(m)?;
+    sweep::register(m)?;
     // Class-level defaults, so instances raised from Python code have every attribute too.
     let se = py.get_type::<exc::ScenarioError>();
     se.setattr("file", py.None())?;

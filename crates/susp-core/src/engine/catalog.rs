@@ -6,6 +6,7 @@ use serde_json::{Value, json};
 use crate::metrics::METRICS;
 use crate::plant::params::PRESETS;
 use crate::scenario::keys::{self, Default, Key, Kind};
+use crate::scenario::multi_corner::BODY_PRESETS;
 
 fn key_json(k: &Key) -> Value {
     let (kind, range) = match k.kind {
@@ -42,8 +43,10 @@ pub fn catalog() -> Value {
         .map(|(name, doc)| {
             let params: &[&[Key]] = if *name == "quarter-car" {
                 &[keys::CAR_PARAMS]
+            } else if *name == "quarter-car-force-actuator" {
+                &[keys::CAR_PARAMS, keys::FORCE_ACTUATOR_PARAMS]
             } else {
-                &[keys::CAR_PARAMS, keys::HYD_PARAMS]
+                &[keys::CAR_PARAMS, keys::HYD_PARAMS, keys::HYD_PLANT]
             };
             json!({"name": name, "doc": doc, "keys": keys_json(params)})
         })
@@ -64,6 +67,16 @@ pub fn catalog() -> Value {
                 .collect();
             json!({"name": p.name, "source": p.source, "parameters": params})
         })
+        .chain(BODY_PRESETS.iter().map(|p| {
+            let params: Vec<Value> = p
+                .params
+                .keys()
+                .iter()
+                .zip(p.params.values())
+                .map(|(k, v)| json!({"name": k.name, "value": v, "unit": k.unit, "doc": k.doc}))
+                .collect();
+            json!({"name": p.name, "source": p.source, "parameters": params})
+        }))
         .collect();
     let controllers: Vec<Value> = keys::CONTROLLERS
         .iter()
@@ -80,6 +93,7 @@ pub fn catalog() -> Value {
         {"name": "sine", "doc": "z_r = a sin 2πf(t − start)", "keys": keys_json(&[keys::ROAD_SINE])},
         {"name": "bump", "doc": "1 − cos bump", "keys": keys_json(&[keys::ROAD_BUMP])},
         {"name": "iso8608", "doc": "random road with the ISO 8608 PSD G_d(n) = G_d(n0) (n/n0)^−w", "keys": keys_json(&[keys::ROAD_ISO])},
+        {"name": "axle-bumps", "doc": "1 − cos bumps under the front and then the rear axle (multi-corner models)", "keys": keys_json(&[keys::ROAD_AXLE_BUMPS])},
     ]);
     let metrics: Vec<Value> = METRICS
         .iter()
@@ -91,6 +105,8 @@ pub fn catalog() -> Value {
         "controller": keys_json(&[keys::CONTROLLER]),
         "limits": keys_json(&[keys::LIMITS]),
         "metrics_table": keys_json(&[keys::METRICS]),
+        "perturbation": keys_json(&[keys::PERTURBATION]),
+        "perturbation_range": keys_json(&[keys::PERTURBATION_RANGE]),
         "models": models,
         "presets": presets,
         "controllers": controllers,

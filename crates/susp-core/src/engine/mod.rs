@@ -7,9 +7,13 @@
 
 mod api;
 mod catalog;
+mod lq;
 mod mcap_log;
+pub mod multi_corner;
 pub mod record;
 mod simulate;
+pub mod sweep;
+mod two_loop;
 
 use std::collections::BTreeMap;
 
@@ -20,11 +24,13 @@ pub use record::{Columns, Layout, Recorder};
 pub use simulate::{RoadValues, simulate};
 
 use crate::SimError;
-use crate::control::{OpenLoop, Passive, Skyhook};
+use crate::control::force_tracking::ForceTrackingParams;
+use crate::control::{AdaptiveForceTracking, AdaptiveRegional, SkyhookForceTracking};
+use crate::control::{Lyapunov, OpenLoop, Passive, PidReference, Skyhook, SlidingTwoSurface};
 use crate::metrics::MetricSet;
 use crate::plant::{HydraulicQuarterCar, QuarterCar};
 use crate::road::{FilteredNoiseRoad, Flat, HarmonicRoad, Road};
-use crate::scenario::{ControllerKind, IsoMethod, Model, RoadSpec, Scenario};
+use crate::scenario::{ControllerKind, ForceTrackingSpec, IsoMethod, Model, RoadSpec, Scenario};
 
 /// Why a run failed.
 #[derive(Debug, thiserror::Error)]
@@ -54,6 +60,8 @@ pub fn build_road(spec: &RoadSpec) -> Box<dyn Road + Send> {
         RoadSpec::Flat => Box::new(Flat),
         RoadSpec::Sine(s) => Box::new(*s),
         RoadSpec::Bump(b) => Box::new(*b),
+        // A single wheel of an axle-bumps road sees the front bump.
+        RoadSpec::AxleBumps(b) => Box::new(b.bump(false)),
         RoadSpec::Iso8608 {
             spec,
             method: IsoMethod::Harmonic,
@@ -89,6 +97,9 @@ pub fn run(
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error> {
+    if let Some(body) = scn.vehicle.body {
+        return multi_corner::run(scn, body, recorders, hooks);
+    }
     let mut road = build_road(&scn.road);
     let road = |t: f64| road.sample(t);
     let v = &scn.vehicle;
@@ -102,6 +113,16 @@ pub fn run(
         // Passive means spring and damper only: a hydraulic cylinder with a closed valve would
         // still be a stiff spring, so the actuator is removed.
         (ControllerKind::Passive, _) => simulate(scn, &car, &mut Passive, road, recorders, hooks),
+        (ControllerKind::Lqr { weights, force_max }, _) => {
+            lq::run_lqr(scn, &car, weights, *force_max, road, recorders, hooks)
+        }
+        (ControllerKind::Mpc(cfg), _) => lq::run_mpc(scn, &car, cfg, road, recorders, hooks),
+        (ControllerKind::TwoLoop { outer, inner }, _) => {
+            two_loop::run(scn, outer, inner, road, recorders, hooks)
+        }
+        (ControllerKind::Backstepping(_), _) => {
+            unreachable!("the registry restricts backstepping to multi-corner models")
+        }
         (ControllerKind::Skyhook { c_sky }, _) => {
             simulate(scn, &car, &mut Skyhook::new(*c_sky), road, recorders, hooks)
         }
@@ -119,7 +140,70 @@ pub fn run(
             match model {
                 Model::QuarterCar => simulate(scn, &car, &mut ol, road, recorders, hooks),
                 Model::Hydraulic => simulate(scn, &hyd, &mut ol, road, recorders, hooks),
+                Model::ForceActuator => {
+                    let fa = crate::plant::ForceActuatorQuarterCar {
+                        car: v.car,
+                        hyd: v.hyd,
+                    };
+                    simulate(scn, &fa, &mut ol, road, recorders, hooks)
+                }
+                Model::FullCar | Model::HalfCar => unreachable!("multi_corner::run drives these"),
+            }
+        }
+        // Seed 000 laws: the registry restricts them to the hydraulic model; they carry the
+        // controller's nominal model, not the simulated one.
+        (ControllerKind::PidReference(g), _) => {
+            let mut c = PidReference::new(nominal_hydraulic(scn), *g).map_err(lqr_failed)?;
+            simulate(scn, &hyd, &mut c, road, recorders, hooks)
+        }
+        (ControllerKind::Lyapunov(g), _) => {
+            let mut c = Lyapunov::new(nominal_hydraulic(scn), *g);
+            simulate(scn, &hyd, &mut c, road, recorders, hooks)
+        }
+        (ControllerKind::SlidingTwoSurface(g), _) => {
+            let mut c = SlidingTwoSurface::new(nominal_hydraulic(scn), *g).map_err(lqr_failed)?;
+            simulate(scn, &hyd, &mut c, road, recorders, hooks)
+        }
+        // Seed 001 force tracking: likewise hydraulic only, with the nominal model.
+        (ControllerKind::ForceTracking(spec), _) => {
+            let n = nominal_hydraulic(scn);
+            let params = |law| ForceTrackingParams {
+                law,
+                car: n.car,
+                hyd: n.hyd,
+            };
+            match *spec {
+                ForceTrackingSpec::Fixed(law) => {
+                    let mut c = SkyhookForceTracking::new(params(law));
+                    simulate(scn, &hyd, &mut c, road, recorders, hooks)
+                }
+                ForceTrackingSpec::Adaptive(law, a) => {
+                    let mut c = AdaptiveForceTracking::new(params(law), a);
+                    simulate(scn, &hyd, &mut c, road, recorders, hooks)
+                }
+                ForceTrackingSpec::Regional(law, a) => {
+                    let mut c = AdaptiveRegional::new(params(law), a);
+                    simulate(scn, &hyd, &mut c, road, recorders, hooks)
+                }
             }
         }
     }
+}
+
+/// The controller's nominal hydraulic quarter car.
+fn nominal_hydraulic(scn: &Scenario) -> HydraulicQuarterCar {
+    let n = &scn.controller.nominal;
+    HydraulicQuarterCar {
+        car: n.car,
+        hyd: n.hyd,
+    }
+}
+
+/// A reference-model design that failed (the parser designs it first, so this is not reached
+/// from a validated scenario).
+fn lqr_failed(_: crate::linalg::RiccatiError) -> Error {
+    Error::Simulation(SimError::Controller {
+        time: 0.0,
+        what: "LQR design of the sky-hook reference model failed",
+    })
 }

@@ -93,6 +93,16 @@ where
                 }
                 .into());
             }
+            let mut logged = Ok(());
+            let recorders = &mut *self.recorders;
+            ctrl.drain_warnings(&mut |msg| {
+                for r in recorders.iter_mut() {
+                    if logged.is_ok() {
+                        logged = r.warn(t, msg);
+                    }
+                }
+            });
+            logged?;
             // The controller measured with the held command; what follows sees the new one.
             if self.plant.input_feedthrough() {
                 y = self.plant.outputs(x, &self.u, road);
@@ -260,7 +270,8 @@ where
             dopri5_loop(&mut run, ctrl, &mut road, &mut x, n, rtol, atol)
         }
     };
-    let metrics = run.acc.finish();
+    let mut metrics = run.acc.finish();
+    ctrl.extra_metrics(&mut metrics);
     match outcome {
         Ok(()) => {
             for r in run.recorders.iter_mut() {

@@ -287,6 +287,31 @@ const MAX_JACOBI_SWEEPS: usize = 60;
 /// (λ_min, λ_max) of a symmetric matrix by cyclic Jacobi rotations (Golub & Van Loan, Matrix
 /// Computations, §8.5). `a` is destroyed (its diagonal ends up holding the eigenvalues). None
 /// if the sweeps are exhausted, which only happens for non-finite input.
+/// X Xᵀ (`rows`) or Xᵀ X, by explicit sums.
+///
+/// Written out because nalgebra's `x * x.transpose()` returned a wrong off-diagonal entry in
+/// release builds (rustc 1.95, nalgebra 0.35) inside the PBH test below — correct in debug builds
+/// and whenever the surrounding code changed, which points at a miscompilation; the regression
+/// case is in `tests/riccati.rs` and the test script also runs that file in release.
+pub(crate) fn gram<const N: usize>(x: &SMatrix<f64, N, N>, rows: bool) -> SMatrix<f64, N, N> {
+    let mut g = SMatrix::<f64, N, N>::zeros();
+    for i in 0..N {
+        for j in 0..=i {
+            let mut acc = 0.0;
+            for k in 0..N {
+                acc += if rows {
+                    x[(i, k)] * x[(j, k)]
+                } else {
+                    x[(k, i)] * x[(k, j)]
+                };
+            }
+            g[(i, j)] = acc;
+            g[(j, i)] = acc;
+        }
+    }
+    g
+}
+
 pub(crate) fn sym_eig_range<T: Grid>(a: &mut T) -> Option<(f64, f64)> {
     let n = a.rows();
     let mut fro2 = 0.0;

@@ -65,10 +65,12 @@
 use nalgebra::{Complex, SMatrix};
 
 mod dense;
+mod expm;
 mod lqr;
 mod riccati;
 
 pub use dense::eigenvalues;
+pub use expm::expm;
 pub use lqr::{Lqe, Lqr, dlqr, lqe, lqr};
 pub use riccati::{care, dare};
 

@@ -4,7 +4,7 @@
 use nalgebra::{Complex, SMatrix};
 
 use super::dense::{
-    Block2, Stack2, abs, eigenvalues, householder_lstsq, inverse, solve, sym_eig_range,
+    Block2, Stack2, abs, eigenvalues, gram, householder_lstsq, inverse, solve, sym_eig_range,
 };
 use super::{Diagnostics, RiccatiError, RiccatiSolution};
 use crate::num;
@@ -175,11 +175,7 @@ fn pbh_deficient<const N: usize>(
     }
     let s2 = if m_norm2 > 0.0 { m_norm2 } else { 1.0 };
     let p_hat = p * (s2 / p_norm);
-    let xx = if controllability {
-        x * x.transpose()
-    } else {
-        x.transpose() * x
-    };
+    let xx = gram(&x, controllability);
     let re = xx + id * (omega * omega) + p_hat;
     let im = (x - x.transpose()) * omega;
     let mut w = Block2 {

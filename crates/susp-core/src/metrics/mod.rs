@@ -90,6 +90,11 @@ pub const METRICS: &[MetricInfo] = &[
         "RMS actuator force (largest corner)",
     ),
     info("actuator_force_peak", "N", "max |F| (over corners)"),
+    info(
+        "actuator_force_rate_rms",
+        "N/s",
+        "RMS of (F_k − F_k−1)/dt over successive samples in the window, the step mean of F' (largest corner; chattering, seed 002)",
+    ),
     info("control_energy", "N^2 s", "∫ F² dt summed over corners"),
     info(
         "actuator_work",
@@ -120,6 +125,37 @@ pub const METRICS: &[MetricInfo] = &[
         "roll_accel_rms",
         "rad/s^2",
         "RMS body roll acceleration (full car)",
+    ),
+    info(
+        "heave_accel_rms",
+        "m/s^2",
+        "RMS CG heave acceleration z'' (multi-corner models; the sprung_accel, vdv, mtvv and crest metrics are then also on heave)",
+    ),
+    info(
+        "heave_accel_peak",
+        "m/s^2",
+        "max |z''| (multi-corner models)",
+    ),
+    info(
+        "heave_accel_wk_rms",
+        "m/s^2",
+        "RMS of the Wk-weighted heave acceleration (multi-corner models)",
+    ),
+    info(
+        "qp_solve_time_median",
+        "s",
+        "median wall time of one QP update and solve (mpc)",
+    ),
+    info(
+        "qp_solve_time_p99",
+        "s",
+        "99th-percentile (nearest rank) QP solve time (mpc)",
+    ),
+    info("qp_solve_time_max", "s", "longest QP solve time (mpc)"),
+    info(
+        "qp_failures",
+        "",
+        "samples whose QP was not solved, with the clamped LQR command used instead (mpc)",
     ),
 ];
 
@@ -170,6 +206,11 @@ impl MetricSet {
             self.items[self.len] = Metric { name, unit, value };
             self.len += 1;
         }
+    }
+    /// Appends metric `name` (one of [`METRICS`], whose unit it takes); a controller's
+    /// [`extra_metrics`](crate::control::Controller::extra_metrics) uses this.
+    pub fn insert(&mut self, name: &'static str, value: MetricValue) {
+        self.push(name, value);
     }
     /// The metrics.
     pub fn as_slice(&self) -> &[Metric] {
@@ -227,6 +268,9 @@ struct CornerStats {
     tyre: Stat,
     load_ratio: Stat,
     force: Stat,
+    /// Force-rate statistic and the previous in-window force sample.
+    rate: Stat,
+    prev_force: Option<f64>,
     work: f64,
 }
 
@@ -392,6 +436,10 @@ impl Accumulator {
             let ratio = o.tyre_force / o.static_load;
             s.load_ratio.sum_sq += ratio * ratio;
             s.force.push(o.actuator_force);
+            if let Some(prev) = s.prev_force {
+                s.rate.push((o.actuator_force - prev) / self.cfg.dt);
+            }
+            s.prev_force = Some(o.actuator_force);
             s.work += (o.actuator_force * o.susp_velocity).abs();
         }
         if let Some(r) = c.reference_accel {
@@ -441,6 +489,11 @@ impl Accumulator {
         );
         m.push("actuator_force_rms", Real(max_of(&|c| c.force.rms(n))));
         m.push("actuator_force_peak", Real(max_of(&|c| c.force.peak)));
+        // The first in-window sample has no predecessor: n − 1 rates.
+        m.push(
+            "actuator_force_rate_rms",
+            Real(max_of(&|c| c.rate.rms(n.saturating_sub(1)))),
+        );
         m.push(
             "control_energy",
             Real(corners.iter().map(|c| c.force.sum_sq * dt).sum()),
@@ -462,6 +515,9 @@ impl Accumulator {
             );
         }
         if self.n_corners > 1 {
+            m.push("heave_accel_rms", Real(self.accel.rms(n)));
+            m.push("heave_accel_peak", Real(self.accel.peak));
+            m.push("heave_accel_wk_rms", Real(aw_rms));
             m.push("pitch_accel_rms", Real(self.pitch.rms(n)));
             m.push("roll_accel_rms", Real(self.roll.rms(n)));
             for (i, c) in corners.iter().enumerate() {

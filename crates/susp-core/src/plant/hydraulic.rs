@@ -3,10 +3,17 @@
 //! "Electro-hydraulic actuator").
 //!
 //! ```text
-//! F    = A P_L
+//! F    = A P_L − F_f(z_s' − z_u')
 //! P_L' = −β P_L − α A (z_s' − z_u') + γ x_v √(P_s − sgn(x_v) P_L)
 //! x_v' = (u − x_v) / τ
+//! F_f(v) = F_c tanh(v / v_s) + b_f v
 //! ```
+//!
+//! F_f is the piston seal friction of seed 001 (default zero), opposing the relative velocity:
+//! in extension (v > 0) it pulls the body down and the wheel up. (α, β, γ) are those of the
+//! spool direction: `alpha`, `beta`, `gamma` while x_v ≥ 0 and `alpha_neg`, `beta_neg`,
+//! `gamma_neg` while x_v < 0 (an asymmetric valve; the presets are symmetric), which is what the
+//! region-dependent adaptation of seed 001 identifies.
 //!
 //! States x = (z_s, z_s', z_u, z_u', P_L, x_v) in m, m/s, m, m/s, Pa, m; input u is the valve
 //! command in m (the steady-state spool position). |P_L| < P_s is a physical invariant (the
@@ -15,10 +22,11 @@
 
 use nalgebra::SVector;
 
+use super::params::SealFriction;
 use super::quarter_car::{CAR_STATES, car_accels, car_outputs};
 use super::{HydraulicParams, Outputs, Plant, QuarterCarParams, RoadSample, check_finite};
 use crate::SimError;
-use crate::num::{sgn, sqrt};
+use crate::num::{exp, sgn, sqrt};
 use crate::signal::SignalInfo;
 
 /// The electro-hydraulic quarter car.
@@ -45,15 +53,79 @@ const VALVE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
     "servo-valve command (steady-state spool position)",
 )];
 
+/// √(P_s − sgn(x_v) P_L), √Pa: the pressure drop across the metering orifice of the spool
+/// direction of x_v.
+///
+/// The argument is floored at zero so that an intermediate integrator stage past the invariant
+/// yields a finite number; the end-of-step [`Plant::check`] reports the violation itself.
+#[inline(always)]
+pub fn orifice_root(ps: f64, x_v: f64, p_l: f64) -> f64 {
+    sqrt((ps - sgn(x_v) * p_l).max(0.0))
+}
+
+/// The hydraulic coefficients of one spool direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// α, N/m⁵.
+    pub alpha: f64,
+    /// β, 1/s.
+    pub beta: f64,
+    /// γ, N/(m^(5/2) kg^(1/2)).
+    pub gamma: f64,
+}
+
+impl HydraulicParams {
+    /// (α, β, γ) of the region x_v ≥ 0 (`negative` false) or x_v < 0 (`negative` true).
+    #[inline(always)]
+    pub fn coefficients(&self, negative: bool) -> Coefficients {
+        if negative {
+            Coefficients {
+                alpha: self.alpha_neg,
+                beta: self.beta_neg,
+                gamma: self.gamma_neg,
+            }
+        } else {
+            Coefficients {
+                alpha: self.alpha,
+                beta: self.beta,
+                gamma: self.gamma,
+            }
+        }
+    }
+}
+
+impl SealFriction {
+    /// F_f(v) = F_c tanh(v / v_s) + b_f v, N, for relative velocity v = z_s' − z_u' in m/s.
+    #[inline(always)]
+    pub fn force(&self, v: f64) -> f64 {
+        if self.coulomb == 0.0 && self.viscous == 0.0 {
+            return 0.0;
+        }
+        // tanh x = 1 − 2/(e^(2x) + 1): exact at both tails (e^(2x) → ∞ gives 1, → 0 gives −1)
+        // and available without std.
+        let tanh = 1.0 - 2.0 / (exp(2.0 * v / self.velocity) + 1.0);
+        self.coulomb * tanh + self.viscous * v
+    }
+}
+
 impl HydraulicQuarterCar {
-    /// Orifice flow term γ x_v √(P_s − sgn(x_v) P_L), Pa/s.
-    ///
-    /// The square-root argument is floored at zero so that an intermediate integrator stage past
-    /// the invariant yields a finite number; the end-of-step [`Plant::check`] reports the
-    /// violation itself.
+    /// Orifice flow term γ x_v √(P_s − sgn(x_v) P_L), Pa/s, with the γ of x_v's region.
     #[inline(always)]
     pub fn orifice(&self, x_v: f64, p_l: f64) -> f64 {
-        self.hyd.gamma * x_v * sqrt((self.hyd.ps - sgn(x_v) * p_l).max(0.0))
+        self.hyd.coefficients(x_v < 0.0).gamma * x_v * orifice_root(self.hyd.ps, x_v, p_l)
+    }
+
+    /// Force on the body A P_L − F_f(z_s' − z_u'), N.
+    #[inline(always)]
+    pub fn body_force(&self, x: &SVector<f64, 6>) -> f64 {
+        self.hyd.area * x[4] - self.hyd.friction.force(x[1] - x[3])
+    }
+
+    /// Load-pressure rate P_L', Pa/s.
+    #[inline(always)]
+    pub fn pressure_rate(&self, x: &SVector<f64, 6>) -> f64 {
+        let c = self.hyd.coefficients(x[5] < 0.0);
+        -c.beta * x[4] - c.alpha * self.hyd.area * (x[1] - x[3]) + self.orifice(x[5], x[4])
     }
 }
 
@@ -70,16 +142,14 @@ impl Plant<6> for HydraulicQuarterCar {
 
     #[inline]
     fn derivative(&self, x: &SVector<f64, 6>, u: &f64, road: &RoadSample) -> SVector<f64, 6> {
-        let h = &self.hyd;
-        let (p_l, x_v) = (x[4], x[5]);
-        let (a_s, a_u) = car_accels(&self.car, x.as_slice(), h.area * p_l, road);
-        let p_dot = -h.beta * p_l - h.alpha * h.area * (x[1] - x[3]) + self.orifice(x_v, p_l);
-        SVector::from([x[1], a_s, x[3], a_u, p_dot, (u - x_v) / h.tau])
+        let (a_s, a_u) = car_accels(&self.car, x.as_slice(), self.body_force(x), road);
+        let p_dot = self.pressure_rate(x);
+        SVector::from([x[1], a_s, x[3], a_u, p_dot, (u - x[5]) / self.hyd.tau])
     }
 
     #[inline]
     fn outputs(&self, x: &SVector<f64, 6>, _u: &f64, road: &RoadSample) -> Outputs {
-        car_outputs(&self.car, x.as_slice(), self.hyd.area * x[4], road)
+        car_outputs(&self.car, x.as_slice(), self.body_force(x), road)
     }
 
     fn input_feedthrough(&self) -> bool {

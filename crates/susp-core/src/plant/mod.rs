@@ -10,10 +10,18 @@ use nalgebra::SVector;
 use crate::SimError;
 use crate::signal::{InputVector, SignalInfo};
 
+pub mod corner;
+pub mod force_actuator;
+pub mod full_car;
+pub mod half_car;
 pub mod hydraulic;
 pub mod params;
 pub mod quarter_car;
 
+pub use corner::{CornerParams, MultiCorner};
+pub use force_actuator::ForceActuatorQuarterCar;
+pub use full_car::{FullCar, FullCarParams};
+pub use half_car::{HalfCar, HalfCarParams};
 pub use hydraulic::HydraulicQuarterCar;
 pub use params::{HydraulicParams, QuarterCarParams};
 pub use quarter_car::QuarterCar;

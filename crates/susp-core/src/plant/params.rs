@@ -32,6 +32,61 @@ pub struct HydraulicParams {
     pub gamma: f64,
     /// Spool time constant τ, s.
     pub tau: f64,
+    /// α while the spool is at x_v < 0 (an asymmetric valve; equal to `alpha` when symmetric).
+    pub alpha_neg: f64,
+    /// β while x_v < 0, 1/s.
+    pub beta_neg: f64,
+    /// γ while x_v < 0, N/(m^(5/2) kg^(1/2)).
+    pub gamma_neg: f64,
+    /// Piston seal friction (seed 001: the force on the body is A P_L − F_f).
+    pub friction: SealFriction,
+}
+
+impl HydraulicParams {
+    /// A symmetric valve (the same α, β, γ for both spool directions) without seal friction.
+    pub const fn symmetric(
+        area: f64,
+        ps: f64,
+        alpha: f64,
+        beta: f64,
+        gamma: f64,
+        tau: f64,
+    ) -> Self {
+        Self {
+            area,
+            ps,
+            alpha,
+            beta,
+            gamma,
+            tau,
+            alpha_neg: alpha,
+            beta_neg: beta,
+            gamma_neg: gamma,
+            friction: SealFriction::NONE,
+        }
+    }
+}
+
+/// Seal friction between piston and cylinder: F_f = F_c tanh(v / v_s) + b_f v, with v the
+/// relative velocity z_s' − z_u' (seed 001 names F_f without a model; Coulomb friction smoothed
+/// over v_s plus viscous friction is the usual reading).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SealFriction {
+    /// Coulomb level F_c, N (0: none).
+    pub coulomb: f64,
+    /// Viscous coefficient b_f, N s/m (0: none).
+    pub viscous: f64,
+    /// Regularisation velocity v_s, m/s (tanh width of the Coulomb term).
+    pub velocity: f64,
+}
+
+impl SealFriction {
+    /// No friction.
+    pub const NONE: Self = Self {
+        coulomb: 0.0,
+        viscous: 0.0,
+        velocity: 0.01,
+    };
 }
 
 /// A named parameter set.
@@ -59,14 +114,14 @@ pub const ALLEYNE_HEDRICK: Preset = Preset {
         kt: 190_000.0,
         bt: 0.0,
     },
-    hydraulic: HydraulicParams {
-        area: 3.35e-4,
-        ps: 10_342_500.0,
-        alpha: 4.515e13,
-        beta: 1.0,
-        gamma: 1.545e9,
-        tau: 1.0 / 30.0,
-    },
+    hydraulic: HydraulicParams::symmetric(
+        3.35e-4,
+        10_342_500.0,
+        4.515e13,
+        1.0,
+        1.545e9,
+        1.0 / 30.0,
+    ),
 };
 
 /// Hashemipour, Rezaei & Khaliji 2014 (seed 000, Table 1): tyre damping 500 N s/m,
@@ -82,14 +137,14 @@ pub const HASHEMIPOUR_2014: Preset = Preset {
         kt: 190_000.0,
         bt: 500.0,
     },
-    hydraulic: HydraulicParams {
-        area: 3.354e-4,
-        ps: 10_342_500.0,
-        alpha: 4.515e13,
-        beta: 1.0,
-        gamma: 1.5459e9,
-        tau: 1.0 / 30.0,
-    },
+    hydraulic: HydraulicParams::symmetric(
+        3.354e-4,
+        10_342_500.0,
+        4.515e13,
+        1.0,
+        1.5459e9,
+        1.0 / 30.0,
+    ),
 };
 
 /// Every preset, in the order `susp list` shows them.

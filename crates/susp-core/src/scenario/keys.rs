@@ -2,6 +2,9 @@
 //! meaning. The parser reads through these descriptions and `susp list` prints them, so the
 //! documentation cannot drift from what is accepted.
 
+pub mod two_loop;
+pub use two_loop::{CTRL_DSMC, CTRL_LQG, CTRL_SMC};
+
 /// Type and allowed values of a key.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Kind {
@@ -138,7 +141,17 @@ pub const TOP: &[Key] = &[
 ];
 
 /// The tables a scenario may contain.
-pub const TABLES: &[&str] = &["sim", "vehicle", "road", "controller", "limits", "metrics"];
+pub const TABLES: &[&str] = &[
+    "sim",
+    "vehicle",
+    "road",
+    "controller",
+    "limits",
+    "metrics",
+    "perturbation",
+];
+/// `[perturbation]` keys and the keys of one parameter range.
+pub use super::perturbation::{PERTURBATION, PERTURBATION_RANGE, SAMPLINGS};
 
 /// Integration methods.
 pub const METHODS: &[&str] = &["rk4", "dopri5"];
@@ -192,12 +205,37 @@ pub const MODELS: &[(&str, &str)] = &[
         "quarter-car-hydraulic",
         "quarter car with the 6-state electro-hydraulic actuator (input: valve command, m)",
     ),
+    (
+        "full-car",
+        "7-DOF full vehicle (heave, pitch, roll, four wheels) with sin θ / sin φ corner kinematics, one ideal force actuator per corner (inputs: force_1..4, N)",
+    ),
+    (
+        "half-car",
+        "4-DOF pitch-plane half car (heave, pitch, front and rear wheels), one ideal force actuator per corner (inputs: force_1, force_2, N)",
+    ),
+    (
+        "quarter-car-force-actuator",
+        "quarter car with the fast-valve hydraulic force actuator, 5 states (input: valve opening, m; seed 002)",
+    ),
 ];
 
 /// Model names.
-pub const MODEL_NAMES: &[&str] = &["quarter-car", "quarter-car-hydraulic"];
+pub const MODEL_NAMES: &[&str] = &[
+    "quarter-car",
+    "quarter-car-hydraulic",
+    "quarter-car-force-actuator",
+    "full-car",
+    "half-car",
+];
+/// Multi-corner models (one actuator and one road input per corner).
+pub const MULTI_CORNER_MODELS: &[&str] = &["full-car", "half-car"];
 /// Preset names.
-pub const PRESET_NAMES: &[&str] = &["alleyne-hedrick", "hashemipour-2014"];
+pub const PRESET_NAMES: &[&str] = &[
+    "alleyne-hedrick",
+    "hashemipour-2014",
+    "ifac-2008",
+    "ifac-2008-half",
+];
 
 /// `[vehicle]` keys common to all models.
 pub const VEHICLE: &[Key] = &[
@@ -205,8 +243,8 @@ pub const VEHICLE: &[Key] = &[
     choice(
         "preset",
         PRESET_NAMES,
-        Default::Str("alleyne-hedrick"),
-        "named parameter set; any parameter below overrides it",
+        Default::Optional,
+        "named parameter set of the model (default: alleyne-hedrick for quarter cars, ifac-2008 for full-car, ifac-2008-half for half-car); any parameter below overrides it",
     ),
 ];
 
@@ -268,8 +306,68 @@ pub const HYD_PARAMS: &[Key] = &[
     pos("tau", "s", 10.0, Default::Preset, "spool time constant τ"),
 ];
 
+/// Actuator parameters of quarter-car-force-actuator (the spool is fast: no `tau`), with
+/// a = alpha, b = beta, c = gamma.
+pub const FORCE_ACTUATOR_PARAMS: &[Key] = &[
+    HYD_PARAMS[0],
+    HYD_PARAMS[1],
+    HYD_PARAMS[2],
+    HYD_PARAMS[3],
+    HYD_PARAMS[4],
+];
+
+/// Non-ideal actuator keys of the simulated quarter-car-hydraulic (`[vehicle]` only: the
+/// controllers' nominal models are ideal): seal friction and an asymmetric valve (seed 001).
+pub const HYD_PLANT: &[Key] = &[
+    real(
+        "friction_coulomb",
+        "N",
+        0.0,
+        1e6,
+        Default::Real(0.0),
+        "seal-friction Coulomb level F_c (F_f = F_c tanh(v/v_s) + b_f v against v = z_s' − z_u')",
+    ),
+    real(
+        "friction_viscous",
+        "N s/m",
+        0.0,
+        1e7,
+        Default::Real(0.0),
+        "seal-friction viscous coefficient b_f",
+    ),
+    pos(
+        "friction_velocity",
+        "m/s",
+        10.0,
+        Default::Real(0.01),
+        "regularisation velocity v_s of the Coulomb friction (tanh width)",
+    ),
+    pos(
+        "alpha_neg",
+        "N/m^5",
+        1e20,
+        Default::Optional,
+        "α while x_v < 0 (default: alpha, a symmetric valve)",
+    ),
+    real(
+        "beta_neg",
+        "1/s",
+        0.0,
+        1e6,
+        Default::Optional,
+        "β while x_v < 0 (default: beta)",
+    ),
+    pos(
+        "gamma_neg",
+        "N/(m^2.5 kg^0.5)",
+        1e15,
+        Default::Optional,
+        "γ while x_v < 0 (default: gamma)",
+    ),
+];
+
 /// Road kinds.
-pub const ROAD_KINDS: &[&str] = &["flat", "sine", "bump", "iso8608"];
+pub const ROAD_KINDS: &[&str] = &["flat", "sine", "bump", "iso8608", "axle-bumps"];
 
 /// `[road]` kind key.
 pub const ROAD: &[Key] = &[choice(
@@ -436,8 +534,8 @@ pub const CONTROLLERS: &[ControllerInfo] = &[
     },
     ControllerInfo {
         name: "skyhook",
-        doc: "ideal sky-hook damper F = −c_sky z_s'",
-        models: &["quarter-car"],
+        doc: "ideal sky-hook damper F = −c_sky z_s' (multi-corner models: f_i = −c_sky z_si' at every corner)",
+        models: &["quarter-car", "full-car", "half-car"],
         keys: CTRL_SKYHOOK,
         nominal: false,
     },
@@ -448,10 +546,118 @@ pub const CONTROLLERS: &[ControllerInfo] = &[
         keys: CTRL_OPEN_LOOP,
         nominal: false,
     },
+    ControllerInfo {
+        name: "pid-reference",
+        doc: "PID on the body-acceleration error against the LQR-optimised sky-hook reference model (seed 000)",
+        models: &["quarter-car-hydraulic"],
+        keys: CTRL_PID,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "lyapunov",
+        doc: "valve law making the body acceleration decay as a' = −λ a (V = a², seed 000)",
+        models: &["quarter-car-hydraulic"],
+        keys: CTRL_LYAPUNOV,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "sliding-two-surface",
+        doc: "two-surface sliding mode (load pressure, spool) tracking the LQR-optimised sky-hook reference (seed 000)",
+        models: &["quarter-car-hydraulic"],
+        keys: CTRL_SLIDING,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "skyhook-force-tracking",
+        doc: "sliding force tracking of the sky-hook force −C z_s' with fixed nominal α, β, γ (seed 001)",
+        models: &["quarter-car-hydraulic"],
+        keys: CTRL_FORCE_TRACKING,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "adaptive-force-tracking",
+        doc: "sky-hook force tracking with Lyapunov adaptation of α, β, γ (seed 001, standard scheme)",
+        models: &["quarter-car-hydraulic"],
+        keys: CTRL_ADAPTIVE,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "adaptive-regional",
+        doc: "sky-hook force tracking with separate α, β, γ estimates for x_v ≥ 0 and x_v < 0 (seed 001, modified scheme)",
+        models: &["quarter-car-hydraulic"],
+        keys: CTRL_ADAPTIVE,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "lqr",
+        doc: "discrete LQR state feedback on the sampled car (same problem as mpc), clamped to ±force_max",
+        models: &["quarter-car"],
+        keys: CTRL_LQR,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "mpc",
+        doc: "constrained MPC on Clarabel: force and rate limits, soft travel and lift-off limits, road preview",
+        models: &["quarter-car"],
+        keys: CTRL_MPC,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "backstepping",
+        doc: "backstepping on the CG heave with a travel-dependent nonlinear filter (seed 003); the corner forces cancel the wheel coupling and share the heave demand",
+        models: MULTI_CORNER_MODELS,
+        keys: CTRL_BACKSTEPPING,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "smc",
+        doc: "conventional sliding mode on s = z_s' + λ (z_s − z_u) commanding the feedback-linearising force loop (seed 002)",
+        models: &["quarter-car-force-actuator"],
+        keys: CTRL_SMC,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "dynamic-smc",
+        doc: "dynamic sliding mode (control variable F_d') on σ = ṡ + μ s over the force loop (seed 002)",
+        models: &["quarter-car-force-actuator"],
+        keys: CTRL_DSMC,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "dynamic-smc-fuzzy",
+        doc: "dynamic sliding mode with a fuzzy system tuning the switching gain from σ and σ' (seed 002)",
+        models: &["quarter-car-force-actuator"],
+        keys: CTRL_DSMC,
+        nominal: true,
+    },
+    ControllerInfo {
+        name: "lqg",
+        doc: "LQR on a Kalman estimate from noisy body acceleration and travel, over the force loop (seed 002)",
+        models: &["quarter-car-force-actuator"],
+        keys: CTRL_LQG,
+        nominal: true,
+    },
 ];
 
 /// Controller kinds (the names of [`CONTROLLERS`], as the `kind` key's choices).
-pub const CONTROLLER_KINDS: &[&str] = &["passive", "skyhook", "open-loop"];
+pub const CONTROLLER_KINDS: &[&str] = &[
+    "passive",
+    "skyhook",
+    "open-loop",
+    "pid-reference",
+    "lyapunov",
+    "sliding-two-surface",
+    "skyhook-force-tracking",
+    "adaptive-force-tracking",
+    "adaptive-regional",
+    "lqr",
+    "mpc",
+    "backstepping",
+    "smc",
+    "dynamic-smc",
+    "dynamic-smc-fuzzy",
+    "lqg",
+];
 
 /// `[controller]` keys of the nominal model of model-based controllers (the parameter keys of
 /// [`CAR_PARAMS`] and [`HYD_PARAMS`] follow them, defaulting to this preset's values, not to the
@@ -519,6 +725,247 @@ pub const CTRL_OPEN_LOOP: &[Key] = &[
     ),
 ];
 
+/// Reference-model keys of `pid-reference` and `sliding-two-surface` (seed 000): the sky-hook
+/// damper and the LQR weights of J = ∫ (ξᵀ Q ξ + R u_ref²) dt (N² s) for
+/// ξ = (z_u − z_r, z_u', z_s − z_u, z_s'), Q = diag(q_tyre, q_wheel_velocity, q_travel,
+/// q_body_velocity).
+pub const CTRL_REFERENCE: &[Key] = &REFERENCE_KEYS;
+const REFERENCE_KEYS: [Key; 6] = [
+    real(
+        "c_sky",
+        "N s/m",
+        0.0,
+        1e7,
+        Default::Real(1000.0),
+        "reference model's sky-hook damping C_sky (body to inertial frame)",
+    ),
+    real(
+        "q_tyre",
+        "N^2/m^2",
+        0.0,
+        1e15,
+        Default::Real(1e3),
+        "LQR weight on the tyre deflection z_u − z_r",
+    ),
+    real(
+        "q_wheel_velocity",
+        "N^2 s^2/m^2",
+        0.0,
+        1e15,
+        Default::Real(100.0),
+        "LQR weight on the wheel velocity z_u'",
+    ),
+    real(
+        "q_travel",
+        "N^2/m^2",
+        0.0,
+        1e15,
+        Default::Real(1e5),
+        "LQR weight on the suspension travel z_s − z_u",
+    ),
+    real(
+        "q_body_velocity",
+        "N^2 s^2/m^2",
+        0.0,
+        1e15,
+        Default::Real(5e6),
+        "LQR weight on the body velocity z_s'",
+    ),
+    pos(
+        "r",
+        "",
+        1e15,
+        Default::Real(0.1),
+        "LQR weight R on the reference force u_ref (N²/N²)",
+    ),
+];
+/// `kind = "pid-reference"`: the reference keys, then the PID gains on the valve command u (m)
+/// for the error a_ref − z_s'' (m/s²).
+pub const CTRL_PID: &[Key] = &[
+    REFERENCE_KEYS[0],
+    REFERENCE_KEYS[1],
+    REFERENCE_KEYS[2],
+    REFERENCE_KEYS[3],
+    REFERENCE_KEYS[4],
+    REFERENCE_KEYS[5],
+    real(
+        "kp",
+        "s^2",
+        0.0,
+        1.0,
+        Default::Real(5e-6),
+        "proportional gain K_p (m of valve command per m/s² of error)",
+    ),
+    real(
+        "ki",
+        "s",
+        0.0,
+        10.0,
+        Default::Real(5e-5),
+        "integral gain K_i",
+    ),
+    real(
+        "kd",
+        "s^3",
+        0.0,
+        1.0,
+        Default::Real(2.5e-8),
+        "derivative gain K_d",
+    ),
+    pos(
+        "t_filter",
+        "s",
+        10.0,
+        Default::Real(5e-3),
+        "derivative-filter time constant T_f (K_d s/(T_f s + 1))",
+    ),
+    pos(
+        "u_max",
+        "m",
+        1.0,
+        Default::Real(0.01),
+        "valve-command saturation ±u_max (the integrator is clamped so |K_i ∫e| ≤ u_max)",
+    ),
+];
+/// `kind = "lyapunov"`.
+pub const CTRL_LYAPUNOV: &[Key] = &[
+    pos(
+        "lambda",
+        "1/s",
+        1e5,
+        Default::Real(30.0),
+        "decay rate λ of the body acceleration (a' = −λ a)",
+    ),
+    pos(
+        "k_spool",
+        "1/s",
+        1e5,
+        Default::Real(90.0),
+        "spool-tracking rate k_v (s_v' = −k_v s_v through the valve lag)",
+    ),
+];
+/// `kind = "sliding-two-surface"`: the reference keys, then the surface rates.
+pub const CTRL_SLIDING: &[Key] = &[
+    REFERENCE_KEYS[0],
+    REFERENCE_KEYS[1],
+    REFERENCE_KEYS[2],
+    REFERENCE_KEYS[3],
+    REFERENCE_KEYS[4],
+    REFERENCE_KEYS[5],
+    pos(
+        "k1",
+        "1/s",
+        1e5,
+        Default::Real(90.0),
+        "pressure-surface rate k₁ (s₁ = P_L − P_L,des, s₁' = −k₁ s₁)",
+    ),
+    pos(
+        "k2",
+        "1/s",
+        1e5,
+        Default::Real(90.0),
+        "spool-surface rate k₂ (s₂ = x_v − x_v,des, s₂' = −k₂ s₂)",
+    ),
+];
+
+/// `w_accel`: the LQ weights shared by `lqr` and `mpc` (stage cost
+/// w_a z_s''² + w_t (z_s − z_u)² + w_d (z_u − z_r)² + w_f F² per controller sample).
+const W_ACCEL: Key = real(
+    "w_accel",
+    "s^4/m^2",
+    0.0,
+    1e12,
+    Default::Real(1.0),
+    "LQ weight on body acceleration",
+);
+const W_TRAVEL: Key = real(
+    "w_travel",
+    "1/m^2",
+    0.0,
+    1e12,
+    Default::Real(1e3),
+    "LQ weight on suspension travel z_s − z_u",
+);
+const W_TYRE: Key = real(
+    "w_tyre",
+    "1/m^2",
+    0.0,
+    1e12,
+    Default::Real(1e4),
+    "LQ weight on tyre deflection z_u − z_r",
+);
+const W_FORCE: Key = real(
+    "w_force",
+    "1/N^2",
+    0.0,
+    1e6,
+    Default::Real(1e-8),
+    "LQ weight on actuator force",
+);
+const FORCE_MAX: Key = pos(
+    "force_max",
+    "N",
+    1e7,
+    Default::Real(3000.0),
+    "actuator force limit ±force_max (hard)",
+);
+/// `kind = "lqr"`.
+pub const CTRL_LQR: &[Key] = &[W_ACCEL, W_TRAVEL, W_TYRE, W_FORCE, FORCE_MAX];
+/// `kind = "mpc"` (the [`CTRL_LQR`] keys first).
+pub const CTRL_MPC: &[Key] = &[
+    W_ACCEL,
+    W_TRAVEL,
+    W_TYRE,
+    W_FORCE,
+    FORCE_MAX,
+    pos(
+        "force_rate_max",
+        "N/s",
+        1e9,
+        Default::Real(1e5),
+        "actuator force-rate limit (hard)",
+    ),
+    Key {
+        name: "horizon",
+        unit: "samples",
+        kind: Kind::Int { min: 1, max: 200 },
+        default: Default::Int(20),
+        doc: "prediction horizon H in controller samples",
+    },
+    Key {
+        name: "preview",
+        unit: "samples",
+        kind: Kind::Int { min: 0, max: 1000 },
+        default: Default::Int(0),
+        doc: "road samples known ahead (look-ahead sensor; 0: road is an unknown disturbance)",
+    },
+    pos(
+        "slack_penalty",
+        "",
+        1e12,
+        Default::Real(1e4),
+        "exact L1 penalty per unit of normalised travel or lift-off violation",
+    ),
+    real(
+        "preview_noise",
+        "m",
+        0.0,
+        1.0,
+        Default::Real(0.0),
+        "standard deviation of the previewed road heights' noise",
+    ),
+    Key {
+        name: "preview_seed",
+        unit: "",
+        kind: Kind::Int {
+            min: 0,
+            max: i64::MAX,
+        },
+        default: Default::Int(0),
+        doc: "seed of the preview noise (ChaCha8)",
+    },
+];
+
 /// `[limits]`.
 pub const LIMITS: &[Key] = &[pos(
     "travel",
@@ -536,6 +983,319 @@ pub const METRICS: &[Key] = &[Key {
     doc: "[t0, t1]: restrict every metric to this time window",
 }];
 
+/// Valve laws of the force-tracking controllers.
+pub const VALVE_LAWS: &[&str] = &["fast", "second-surface"];
+/// `kind = "skyhook-force-tracking"` (seed 001). The nominal α, β, γ are the law's model (the
+/// adaptive kinds' initial estimates); A, P_s, τ and the car parameters are taken as known.
+pub const CTRL_FORCE_TRACKING: &[Key] = &[
+    real(
+        "c_sky",
+        "N s/m",
+        0.0,
+        1e7,
+        Default::Real(3000.0),
+        "sky-hook damping C of the desired force F_des = −C z_s'",
+    ),
+    pos(
+        "sliding_gain",
+        "1/s",
+        1e5,
+        Default::Real(30.0),
+        "k of s' = −k s, s = P_L − F_des/A",
+    ),
+    choice(
+        "valve",
+        VALVE_LAWS,
+        Default::Str("fast"),
+        "\"fast\": command the desired spool position (valve lag ignored, as in the paper); \"second-surface\": spool surface x_v − x̄ with x̄ the filtered desired position",
+    ),
+    pos(
+        "valve_gain",
+        "1/s",
+        1e6,
+        Default::Real(200.0),
+        "second-surface gain k₂ (s₂' = −k₂ s₂)",
+    ),
+    pos(
+        "valve_filter",
+        "s",
+        1.0,
+        Default::Real(0.002),
+        "second-surface filter time constant τ_f of the desired spool position",
+    ),
+];
+/// `kind = "adaptive-force-tracking"` and `"adaptive-regional"`: the force-tracking keys and the
+/// adaptation gains (θ̂_i' = ρ_i θ_0,i² s φ_i, θ_0 the nominal value).
+pub const CTRL_ADAPTIVE: &[Key] = &[
+    CTRL_FORCE_TRACKING[0],
+    CTRL_FORCE_TRACKING[1],
+    CTRL_FORCE_TRACKING[2],
+    CTRL_FORCE_TRACKING[3],
+    CTRL_FORCE_TRACKING[4],
+    real(
+        "gain_alpha",
+        "1/Pa^2",
+        0.0,
+        1.0,
+        Default::Real(1e-13),
+        "adaptation gain ρ_α (relative to the nominal α squared; 0 freezes α̂)",
+    ),
+    real(
+        "gain_beta",
+        "1/Pa^2",
+        0.0,
+        1.0,
+        Default::Real(1e-13),
+        "adaptation gain ρ_β (relative to the nominal β squared; 0 freezes β̂)",
+    ),
+    real(
+        "gain_gamma",
+        "1/Pa^2",
+        0.0,
+        1.0,
+        Default::Real(1e-13),
+        "adaptation gain ρ_γ (relative to the nominal γ squared; 0 freezes γ̂)",
+    ),
+    Key {
+        name: "bounds",
+        unit: "",
+        kind: Kind::Pair,
+        default: Default::Optional,
+        doc: "[lo, hi], 0 < lo < hi: project every estimate into [lo, hi] × its nominal value (default: no projection)",
+    },
+];
+
+const BODY_MASS: Key = pos(
+    "body_mass",
+    "kg",
+    1e6,
+    Default::Preset,
+    "body (sprung) mass m_s",
+);
+const PITCH_INERTIA: Key = pos(
+    "pitch_inertia",
+    "kg m^2",
+    1e7,
+    Default::Preset,
+    "body pitch inertia I_θ about the CG",
+);
+const WHEEL_MASS_FRONT: Key = pos(
+    "wheel_mass_front",
+    "kg",
+    1e4,
+    Default::Preset,
+    "unsprung mass m_u of each front wheel",
+);
+const WHEEL_MASS_REAR: Key = pos(
+    "wheel_mass_rear",
+    "kg",
+    1e4,
+    Default::Preset,
+    "unsprung mass m_u of each rear wheel",
+);
+const KS_FRONT: Key = pos(
+    "ks_front",
+    "N/m",
+    1e8,
+    Default::Preset,
+    "front suspension stiffness k_s",
+);
+const KS_REAR: Key = pos(
+    "ks_rear",
+    "N/m",
+    1e8,
+    Default::Preset,
+    "rear suspension stiffness k_s",
+);
+const BS_FRONT: Key = real(
+    "bs_front",
+    "N s/m",
+    0.0,
+    1e7,
+    Default::Preset,
+    "front suspension damping b_s",
+);
+const BS_REAR: Key = real(
+    "bs_rear",
+    "N s/m",
+    0.0,
+    1e7,
+    Default::Preset,
+    "rear suspension damping b_s",
+);
+const KT_FRONT: Key = pos(
+    "kt_front",
+    "N/m",
+    1e9,
+    Default::Preset,
+    "front tyre stiffness k_t",
+);
+const KT_REAR: Key = pos(
+    "kt_rear",
+    "N/m",
+    1e9,
+    Default::Preset,
+    "rear tyre stiffness k_t",
+);
+const CG_FRONT: Key = pos("cg_front", "m", 10.0, Default::Preset, "CG to front axle a");
+const CG_REAR: Key = pos("cg_rear", "m", 10.0, Default::Preset, "CG to rear axle b");
+
+/// `model = "full-car"` parameters (seed 003, Table 1), in `FullCarParams` order.
+pub const FULL_CAR_PARAMS: &[Key] = &[
+    BODY_MASS,
+    PITCH_INERTIA,
+    pos(
+        "roll_inertia",
+        "kg m^2",
+        1e7,
+        Default::Preset,
+        "body roll inertia I_φ about the CG",
+    ),
+    WHEEL_MASS_FRONT,
+    WHEEL_MASS_REAR,
+    KS_FRONT,
+    KS_REAR,
+    BS_FRONT,
+    BS_REAR,
+    KT_FRONT,
+    KT_REAR,
+    CG_FRONT,
+    CG_REAR,
+    pos(
+        "cg_right",
+        "m",
+        10.0,
+        Default::Preset,
+        "CG to the right wheels c",
+    ),
+    pos(
+        "cg_left",
+        "m",
+        10.0,
+        Default::Preset,
+        "CG to the left wheels d",
+    ),
+];
+/// `model = "half-car"` parameters, in `HalfCarParams` order.
+pub const HALF_CAR_PARAMS: &[Key] = &[
+    BODY_MASS,
+    PITCH_INERTIA,
+    WHEEL_MASS_FRONT,
+    WHEEL_MASS_REAR,
+    KS_FRONT,
+    KS_REAR,
+    BS_FRONT,
+    BS_REAR,
+    KT_FRONT,
+    KT_REAR,
+    CG_FRONT,
+    CG_REAR,
+];
+
+/// `[road] kind = "axle-bumps"` (multi-corner models): z_r = μ (1 − cos 2π(t − t₀)/D) under
+/// both front wheels from `front_start` and both rear wheels from `rear_start` (seed 003).
+pub const ROAD_AXLE_BUMPS: &[Key] = &[
+    real(
+        "amplitude",
+        "m",
+        -1.0,
+        1.0,
+        Default::Required,
+        "μ: half the bump height (peak 2μ)",
+    ),
+    pos(
+        "duration",
+        "s",
+        1e3,
+        Default::Real(0.25),
+        "time over each bump D",
+    ),
+    real(
+        "front_start",
+        "s",
+        0.0,
+        1e6,
+        Default::Real(0.5),
+        "time the front wheels reach their bump",
+    ),
+    real(
+        "rear_start",
+        "s",
+        0.0,
+        1e6,
+        Default::Real(3.0),
+        "time the rear wheels reach their bump",
+    ),
+];
+
+/// Filters of `kind = "backstepping"`.
+pub const BACKSTEPPING_FILTERS: &[&str] = &["nonlinear", "linear"];
+const fn weight(name: &'static str) -> Key {
+    pos(
+        name,
+        "",
+        1e3,
+        Default::Real(0.25),
+        "wheel weight κ_i of ξ = Σ κ_i z_ui (normalised to Σ κ_i = 1; the half car uses κ_1, κ_2)",
+    )
+}
+/// `kind = "backstepping"` (seed 003, Table 2).
+pub const CTRL_BACKSTEPPING: &[Key] = &[
+    choice(
+        "filter",
+        BACKSTEPPING_FILTERS,
+        Default::Str("nonlinear"),
+        "\"nonlinear\": bandwidth ε0 + κ φ(ζ); \"linear\": κ = 0",
+    ),
+    pos(
+        "eps0",
+        "1/s",
+        1e4,
+        Default::Real(1.5),
+        "base filter bandwidth ε0",
+    ),
+    real(
+        "kappa",
+        "1/s",
+        0.0,
+        1e4,
+        Default::Real(0.0165),
+        "gain κ of the nonlinearity φ(ζ) (ignored by the linear filter)",
+    ),
+    pos(
+        "m1",
+        "m",
+        1.0,
+        Default::Real(0.015),
+        "dead-zone half width m1 of φ(ζ)",
+    ),
+    pos(
+        "m2",
+        "m",
+        1.0,
+        Default::Real(0.005),
+        "scale m2: φ = ((|ζ| − m1)/m2)² outside",
+    ),
+    pos(
+        "c1",
+        "1/s",
+        1e4,
+        Default::Real(1.0),
+        "first backstepping gain c1",
+    ),
+    pos(
+        "c2",
+        "1/s",
+        1e4,
+        Default::Real(1.0),
+        "second backstepping gain c2",
+    ),
+    weight("kappa_1"),
+    weight("kappa_2"),
+    weight("kappa_3"),
+    weight("kappa_4"),
+];
+
 /// Every key group, for telling a misspelt key from a key of another table or kind.
 const ALL: &[&[Key]] = &[
     TOP,
@@ -543,6 +1303,7 @@ const ALL: &[&[Key]] = &[
     VEHICLE,
     CAR_PARAMS,
     HYD_PARAMS,
+    HYD_PLANT,
     ROAD,
     ROAD_SINE,
     ROAD_BUMP,
@@ -550,8 +1311,21 @@ const ALL: &[&[Key]] = &[
     CONTROLLER,
     CTRL_SKYHOOK,
     CTRL_OPEN_LOOP,
+    CTRL_PID,
+    CTRL_LYAPUNOV,
+    CTRL_SLIDING,
+    CTRL_FORCE_TRACKING,
+    CTRL_ADAPTIVE,
+    CTRL_LQR,
+    CTRL_MPC,
+    CTRL_BACKSTEPPING,
+    FULL_CAR_PARAMS,
+    ROAD_AXLE_BUMPS,
     LIMITS,
     METRICS,
+    CTRL_SMC,
+    CTRL_DSMC,
+    CTRL_LQG,
 ];
 
 /// Whether `name` is a key of any table or kind.

@@ -6,23 +6,32 @@
 //! scenario (defaults and preset values filled in) is kept as TOML for logs and Python. See
 //! `scenarios/README.md` for the format.
 
+mod alleyne_hedrick;
 mod error;
+mod hashemipour;
 pub mod keys;
+mod mpc;
+pub(crate) mod multi_corner;
+mod perturbation;
 mod reader;
+mod two_loop;
 
 use std::path::Path;
 
 use nalgebra::{SMatrix, SVector};
 use toml::de::DeTable;
 
+pub use alleyne_hedrick::ForceTrackingSpec;
 pub use error::ScenarioError;
+pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
+pub use perturbation::{Dist, ParamRange, Perturbation, Sample, Sampling};
 use reader::{Source, Table, nearest, quoted};
 
 use crate::control::Waveform;
 use crate::integrate::Method;
 use crate::plant::params::{self, Preset};
 use crate::plant::{
-    HydraulicParams, HydraulicQuarterCar, Plant, QuarterCar, QuarterCarParams, RoadSample,
+    FullCar, HalfCar, HydraulicParams, HydraulicQuarterCar, Plant, QuarterCar, QuarterCarParams,
 };
 use crate::road::iso8608::{ClassLevel, Iso8608, RoadClass};
 use crate::road::{Bump, Sine};
@@ -58,6 +67,12 @@ pub enum Model {
     QuarterCar,
     /// Quarter car with the electro-hydraulic actuator.
     Hydraulic,
+    /// Quarter car with the fast-valve force actuator (seed 002).
+    ForceActuator,
+    /// 7-DOF full vehicle (seed 003).
+    FullCar,
+    /// 4-DOF pitch-plane half car.
+    HalfCar,
 }
 
 impl Model {
@@ -66,6 +81,9 @@ impl Model {
         match self {
             Model::QuarterCar => "quarter-car",
             Model::Hydraulic => "quarter-car-hydraulic",
+            Model::ForceActuator => "quarter-car-force-actuator",
+            Model::FullCar => "full-car",
+            Model::HalfCar => "half-car",
         }
     }
 }
@@ -81,6 +99,10 @@ pub struct Vehicle {
     pub car: QuarterCarParams,
     /// Actuator parameters (used by the hydraulic model).
     pub hyd: HydraulicParams,
+    /// Parameters of a multi-corner model (None for quarter cars, whose `car` and `hyd` are
+    /// then the only parameters; multi-corner models leave those at the alleyne-hedrick values
+    /// and never read them).
+    pub body: Option<BodyParams>,
 }
 
 /// How an ISO 8608 profile is generated.
@@ -101,6 +123,8 @@ pub enum RoadSpec {
     Sine(Sine),
     /// 1 − cos bump.
     Bump(Bump),
+    /// Front and rear axle bumps (multi-corner models).
+    AxleBumps(AxleBumps),
     /// ISO 8608 random road.
     Iso8608 {
         /// PSD and speed.
@@ -137,6 +161,32 @@ pub enum ControllerKind {
         /// s.
         start: f64,
     },
+    /// PID against the sky-hook reference model (seed 000).
+    PidReference(crate::control::PidGains),
+    /// Lyapunov body-acceleration law (seed 000).
+    Lyapunov(crate::control::LyapunovGains),
+    /// Two-surface sliding mode (seed 000).
+    SlidingTwoSurface(crate::control::SlidingGains),
+    /// Sliding force tracking of the sky-hook force, fixed or adaptive (seed 001).
+    ForceTracking(ForceTrackingSpec),
+    /// Clamped discrete LQR on the sampled car.
+    Lqr {
+        /// Stage-cost weights.
+        weights: crate::control::LqWeights,
+        /// Force limit, N.
+        force_max: f64,
+    },
+    /// Constrained MPC with road preview.
+    Mpc(crate::control::MpcConfig),
+    /// An outer law over the feedback-linearising force loop (seed 002).
+    TwoLoop {
+        /// Outer law.
+        outer: crate::control::two_loop::OuterDesign,
+        /// Inner force loop.
+        inner: crate::control::force_linearising::InnerGains,
+    },
+    /// Backstepping with the nonlinear (or, with κ = 0, linear) filter (seed 003).
+    Backstepping(crate::control::BacksteppingGains<4>),
 }
 
 /// `[controller]`.
@@ -158,6 +208,18 @@ impl ControllerSpec {
             ControllerKind::Passive => "passive",
             ControllerKind::Skyhook { .. } => "skyhook",
             ControllerKind::OpenLoop { .. } => "open-loop",
+            ControllerKind::PidReference(_) => "pid-reference",
+            ControllerKind::Lyapunov(_) => "lyapunov",
+            ControllerKind::SlidingTwoSurface(_) => "sliding-two-surface",
+            ControllerKind::ForceTracking(ForceTrackingSpec::Fixed(_)) => "skyhook-force-tracking",
+            ControllerKind::ForceTracking(ForceTrackingSpec::Adaptive(..)) => {
+                "adaptive-force-tracking"
+            }
+            ControllerKind::ForceTracking(ForceTrackingSpec::Regional(..)) => "adaptive-regional",
+            ControllerKind::Lqr { .. } => "lqr",
+            ControllerKind::Mpc(_) => "mpc",
+            ControllerKind::TwoLoop { outer, .. } => outer.name(),
+            ControllerKind::Backstepping(_) => "backstepping",
         }
     }
 }
@@ -185,6 +247,8 @@ pub struct Scenario {
     pub travel_limit: Option<f64>,
     /// `[metrics] window`, s.
     pub window: Option<(f64, f64)>,
+    /// `[perturbation]`: a parameter study of the simulated plant.
+    pub perturbation: Option<Perturbation>,
     /// The scenario with every default and preset value filled in.
     pub resolved: toml::Table,
 }
@@ -302,13 +366,20 @@ fn parse_root(
             ));
         }
     }
-    let mut top = Table::new(src, "", span.clone(), None);
-    // The top level is read key by key: tables are handled below.
-    let top_map = Table::new(src, "", span.start..span.start, Some(root));
-    let mut top_reader = top_map;
-    let name = top_reader.text(&keys::TOP[0])?.unwrap_or_default();
-    let description = top_reader.text(&keys::TOP[1])?.unwrap_or_default();
-    top.out = std::mem::take(&mut top_reader.out);
+    // Unknown top-level names were rejected above, so only `name` and `description` are read
+    // here; the tables follow.
+    let mut top = Table::new(src, "", span.start..span.start, Some(root));
+    let name = top.text(&keys::TOP[0])?.unwrap_or_default();
+    // The name becomes the log's file name: keep it a plain, visible file stem.
+    let plain = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
+    if name.is_empty() || name.starts_with('.') || !name.chars().all(plain) {
+        return Err(top.error(
+            "name",
+            format!("name \"{name}\" must be a non-empty file stem of letters, digits, '-', '_' and '.' (not starting with '.')"),
+            Some("it names the log file <name>.mcap".into()),
+        ));
+    }
+    let description = top.text(&keys::TOP[1])?.unwrap_or_default();
 
     let mut sim_t = sub(src, root, "sim", span.clone())?;
     let sim = parse_sim(&mut sim_t)?;
@@ -316,6 +387,7 @@ fn parse_root(
     let vehicle = parse_vehicle(&mut veh_t)?;
     let mut road_t = sub(src, root, "road", span.clone())?;
     let road = parse_road(&mut road_t)?;
+    multi_corner::check_road(&road_t, &road, vehicle.model)?;
     let mut ctl_t = sub(src, root, "controller", span.clone())?;
     let controller = parse_controller(&mut ctl_t, &vehicle, &sim)?;
     let mut lim_t = sub(src, root, "limits", span.clone())?;
@@ -341,13 +413,22 @@ fn parse_root(
     // only: a bump key on a sine road is not "did you mean `height`?".
     let vehicle_keys: &[&[keys::Key]] = match vehicle.model {
         Model::QuarterCar => &[keys::VEHICLE, keys::CAR_PARAMS],
-        Model::Hydraulic => &[keys::VEHICLE, keys::CAR_PARAMS, keys::HYD_PARAMS],
+        Model::ForceActuator => &[keys::VEHICLE, keys::CAR_PARAMS, keys::FORCE_ACTUATOR_PARAMS],
+        Model::FullCar => &[keys::VEHICLE, keys::FULL_CAR_PARAMS],
+        Model::HalfCar => &[keys::VEHICLE, keys::HALF_CAR_PARAMS],
+        Model::Hydraulic => &[
+            keys::VEHICLE,
+            keys::CAR_PARAMS,
+            keys::HYD_PARAMS,
+            keys::HYD_PLANT,
+        ],
     };
     let road_keys: &[&[keys::Key]] = match road {
         RoadSpec::Flat => &[keys::ROAD],
         RoadSpec::Sine(_) => &[keys::ROAD, keys::ROAD_SINE],
         RoadSpec::Bump(_) => &[keys::ROAD, keys::ROAD_BUMP],
         RoadSpec::Iso8608 { .. } => &[keys::ROAD, keys::ROAD_ISO],
+        RoadSpec::AxleBumps(_) => &[keys::ROAD, keys::ROAD_AXLE_BUMPS],
     };
     let info = keys::CONTROLLERS
         .iter()
@@ -355,7 +436,13 @@ fn parse_root(
         .expect("CONTROLLERS lists every kind");
     let mut controller_keys: Vec<&[keys::Key]> = vec![keys::CONTROLLER, info.keys];
     if info.nominal {
-        controller_keys.extend_from_slice(&vehicle_keys[1..]);
+        // The nominal model is ideal: no seal friction, a symmetric valve.
+        controller_keys.extend(
+            vehicle_keys[1..]
+                .iter()
+                .copied()
+                .filter(|g| *g != keys::HYD_PLANT),
+        );
         controller_keys.push(keys::NOMINAL);
     }
     let controller_keys = &controller_keys[..];
@@ -374,6 +461,11 @@ fn parse_root(
             resolved.insert(path, toml::Value::Table(table));
         }
     }
+    let mut pert_t = sub(src, root, "perturbation", span.clone())?;
+    let vehicle_table = resolved.get("vehicle").and_then(toml::Value::as_table);
+    let perturbation =
+        perturbation::parse(&mut pert_t, root, &vehicle_keys[1..], vehicle_table, &road)?;
+    pert_t.finish(&[perturbation::PERTURBATION], " in [perturbation]")?;
     Ok(Scenario {
         name,
         description,
@@ -385,6 +477,7 @@ fn parse_root(
         controller,
         travel_limit,
         window,
+        perturbation,
         resolved,
     })
 }
@@ -403,6 +496,9 @@ fn context_of(path: &str, kind: &str) -> String {
         (_, false) => format!(" for {path} kind \"{kind}\""),
     }
 }
+
+/// Most grid steps a run may take (≈ 10 min of RK4 on the hydraulic car).
+const MAX_STEPS: f64 = 1e10;
 
 fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
     if !t.present() {
@@ -428,6 +524,13 @@ fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
         ));
     }
     let steps = duration / dt;
+    if steps > MAX_STEPS {
+        return Err(t.error(
+            "dt",
+            format!("dt = {dt} s gives {steps:.3e} steps over duration = {duration} s; at most {MAX_STEPS:.0e} are allowed"),
+            None,
+        ));
+    }
     if (steps - steps.round()).abs() > 1e-6 * steps.max(1.0) {
         return Err(t.error(
             "duration",
@@ -480,10 +583,43 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
     }
     let model = match t.choice(&keys::VEHICLE[0])? {
         Some("quarter-car-hydraulic") => Model::Hydraulic,
+        Some("quarter-car-force-actuator") => Model::ForceActuator,
+        Some("full-car") => Model::FullCar,
+        Some("half-car") => Model::HalfCar,
         _ => Model::QuarterCar,
     };
-    let preset_name = t.choice(&keys::VEHICLE[1])?.unwrap_or("alleyne-hedrick");
-    read_params(t, model, preset_name)
+    let preset_name = t
+        .choice(&keys::VEHICLE[1])?
+        .unwrap_or(multi_corner::default_preset(model));
+    multi_corner::check_preset(t, model, preset_name)?;
+    t.out
+        .insert("preset".into(), toml::Value::String(preset_name.into()));
+    let mut v = read_params(t, model, preset_name)?;
+    if model == Model::Hydraulic {
+        read_plant_actuator(t, &mut v.hyd)?;
+    }
+    Ok(v)
+}
+
+/// Seal friction and the x_v < 0 coefficients of the simulated hydraulic actuator
+/// ([`keys::HYD_PLANT`]); the latter default to the x_v ≥ 0 ones (a symmetric valve).
+fn read_plant_actuator(
+    t: &mut Table<'_, '_>,
+    h: &mut HydraulicParams,
+) -> Result<(), ScenarioError> {
+    let k = keys::HYD_PLANT;
+    h.friction.coulomb = t.real_req(&k[0])?;
+    h.friction.viscous = t.real_req(&k[1])?;
+    h.friction.velocity = t.real_req(&k[2])?;
+    for (key, slot, symmetric) in [
+        (&k[3], &mut h.alpha_neg, h.alpha),
+        (&k[4], &mut h.beta_neg, h.beta),
+        (&k[5], &mut h.gamma_neg, h.gamma),
+    ] {
+        *slot = t.real(key, None)?.unwrap_or(symmetric);
+        t.out.insert(key.name.into(), toml::Value::Float(*slot));
+    }
+    Ok(())
 }
 
 /// The preset `preset_name` of `model` with the parameter overrides of table `t`.
@@ -492,6 +628,21 @@ fn read_params(
     model: Model,
     preset_name: &str,
 ) -> Result<Vehicle, ScenarioError> {
+    if matches!(model, Model::FullCar | Model::HalfCar) {
+        let body = multi_corner::read_body(t, preset_name)?;
+        let unused = params::ALLEYNE_HEDRICK;
+        return Ok(Vehicle {
+            model,
+            preset: BODY_PRESETS
+                .iter()
+                .find(|p| p.name == preset_name)
+                .expect("check_preset accepted it")
+                .name,
+            car: unused.car,
+            hyd: unused.hydraulic,
+            body: Some(body),
+        });
+    }
     let preset: &Preset = params::preset(preset_name).expect("PRESET_NAMES lists every preset");
     let c = preset.car;
     let mut v = [c.ms, c.mu, c.ks, c.bs, c.kt, c.bt];
@@ -512,6 +663,13 @@ fn read_params(
         for (slot, key) in w.iter_mut().zip(keys::HYD_PARAMS) {
             *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
         }
+    } else if model == Model::ForceActuator {
+        // The fast-valve model has no spool: every actuator key but `tau`.
+        for (slot, key) in w.iter_mut().zip(keys::HYD_PARAMS) {
+            if keys::FORCE_ACTUATOR_PARAMS.contains(key) {
+                *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
+            }
+        }
     } else if let Some(k) = keys::HYD_PARAMS.iter().find(|k| t.has(k.name)) {
         return Err(t.error(
             k.name,
@@ -524,19 +682,13 @@ fn read_params(
             Some("remove it, or set model = \"quarter-car-hydraulic\"".into()),
         ));
     }
-    let hyd = HydraulicParams {
-        area: w[0],
-        ps: w[1],
-        alpha: w[2],
-        beta: w[3],
-        gamma: w[4],
-        tau: w[5],
-    };
+    let hyd = HydraulicParams::symmetric(w[0], w[1], w[2], w[3], w[4], w[5]);
     Ok(Vehicle {
         model,
         preset: preset.name,
         car,
         hyd,
+        body: None,
     })
 }
 
@@ -601,6 +753,7 @@ fn parse_road(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
             })
         }
         "iso8608" => parse_iso(t)?,
+        "axle-bumps" => RoadSpec::AxleBumps(multi_corner::parse_axle_bumps(t)?),
         _ => RoadSpec::Flat,
     })
 }
@@ -722,7 +875,36 @@ fn parse_controller(
     if let Some(r) = rate {
         check_multiple(t, "rate", r, sim.dt)?;
     }
+    if let Some(kind) = alleyne_hedrick::parse(kind, t, &nominal)? {
+        return Ok(ControllerSpec {
+            kind,
+            rate,
+            nominal,
+        });
+    }
+    if let Some(kind) = mpc::parse(kind, t, &nominal, rate.unwrap_or(1.0 / sim.dt))? {
+        return Ok(ControllerSpec {
+            kind,
+            rate,
+            nominal,
+        });
+    }
+    if let Some(kind) = two_loop::parse(kind, t, &nominal, rate.map_or(sim.dt, |r| 1.0 / r))? {
+        return Ok(ControllerSpec {
+            kind,
+            rate,
+            nominal,
+        });
+    }
+    if let Some(kind) = hashemipour::parse(kind, t, &nominal)? {
+        return Ok(ControllerSpec {
+            kind,
+            rate,
+            nominal,
+        });
+    }
     let kind = match kind {
+        "backstepping" => ControllerKind::Backstepping(multi_corner::parse_backstepping(t)?),
         "skyhook" => ControllerKind::Skyhook {
             c_sky: t.real_req(&keys::CTRL_SKYHOOK[0])?,
         },
@@ -751,13 +933,13 @@ fn parse_controller(
 }
 
 /// Largest eigenvalue modulus of the plant linearised at rest, rad/s (central differences).
-fn fastest_mode<const N: usize, P: Plant<N, Road = RoadSample>>(plant: &P) -> f64
+fn fastest_mode<const N: usize, P: Plant<N>>(plant: &P) -> f64
 where
     P::Input: Default,
 {
-    let x0 = plant.equilibrium(&RoadSample::default());
+    let x0 = plant.equilibrium(&P::Road::default());
     let u = P::Input::default();
-    let road = RoadSample::default();
+    let road = P::Road::default();
     let mut jac = SMatrix::<f64, N, N>::zeros();
     for j in 0..N {
         // Perturb each state relative to a scale that suits metres and pascals alike.
@@ -797,6 +979,15 @@ fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<(), Sce
             car: vehicle.car,
             hyd: vehicle.hyd,
         }),
+        Model::ForceActuator => fastest_mode(&crate::plant::ForceActuatorQuarterCar {
+            car: vehicle.car,
+            hyd: vehicle.hyd,
+        }),
+        Model::FullCar | Model::HalfCar => match vehicle.body {
+            Some(BodyParams::Full(p)) => fastest_mode(&FullCar::new(p)),
+            Some(BodyParams::Half(p)) => fastest_mode(&HalfCar::new(p)),
+            None => unreachable!("multi-corner models carry their body parameters"),
+        },
     };
     let dt_max = RK4_STABILITY / rho;
     if sim.dt > dt_max {

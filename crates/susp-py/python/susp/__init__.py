@@ -9,18 +9,26 @@ The same engine as the ``susp`` command line, with signals as numpy arrays::
 
 Units are SI everywhere (m, s, kg, N, Pa); ``Result.units`` gives the unit of every signal and
 ``Result.metric_units`` that of every metric. See ``_susp.pyi`` (or ``help(susp.run)``) for the
-full API.
+full API. ``susp.lqr``, ``dlqr``, ``lqe``, ``care`` and ``dare`` design LQR regulators and
+Kalman estimators (the Riccati solvers of the engine's model-based controllers) on numpy arrays.
 """
 
 from ._susp import (
     Result,
+    RiccatiError,
+    RiccatiSolution,
     ScenarioError,
     SimulationError,
     SuspError,
     __version__,
+    care,
     check,
     controllers,
+    dare,
+    dlqr,
     list,
+    lqe,
+    lqr,
     metrics,
     models,
     presets,
@@ -28,20 +36,30 @@ from ._susp import (
     roads,
     run,
 )
+from ._sweep import SweepResult, sweep
 
 __all__ = [
     "Result",
+    "RiccatiError",
+    "RiccatiSolution",
     "ScenarioError",
     "SimulationError",
     "SuspError",
+    "SweepResult",
     "__version__",
+    "care",
     "check",
     "controllers",
+    "dare",
+    "dlqr",
     "list",
+    "lqe",
+    "lqr",
     "metrics",
     "models",
     "presets",
     "road",
     "roads",
     "run",
+    "sweep",
 ]

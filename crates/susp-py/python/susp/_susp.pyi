@@ -12,13 +12,20 @@ import numpy.typing as npt
 
 __all__ = [
     "Result",
+    "RiccatiError",
+    "RiccatiSolution",
     "ScenarioError",
     "SimulationError",
     "SuspError",
     "__version__",
+    "care",
     "check",
     "controllers",
+    "dare",
+    "dlqr",
     "list",
+    "lqe",
+    "lqr",
     "metrics",
     "models",
     "presets",
@@ -189,3 +196,145 @@ def road(spec: dict[str, Any], t: npt.ArrayLike) -> tuple[_FloatArray, _FloatArr
     z_r (m) and vertical velocity z_r' (m/s) under the wheel at each time, as float64 arrays.
     Raises ``ScenarioError`` for an invalid spec (keys read ``road.<key>``).
     """
+
+# ---------------------------------------------------------------------------------------------
+# Riccati equations, LQR and LQE (susp_core::linalg)
+
+_ComplexArray = npt.NDArray[np.complex128]
+
+class RiccatiError(SuspError):
+    """No stabilising Riccati solution was computed (``str(e)`` says why, with the numbers).
+
+    Raised by :func:`lqr`, :func:`dlqr`, :func:`lqe`, :func:`care` and :func:`dare` when a
+    precondition fails or the solver cannot deliver a stabilising solution; a non-stabilising
+    matrix is never returned. Wrong shapes raise ``ValueError``, non-numeric input ``TypeError``.
+    """
+
+    reason: str
+    """Why, one of:
+
+    * ``"non_finite"``: an argument has a NaN or infinite entry;
+    * ``"not_symmetric"``: a weight matrix is not symmetric (to 100 machine epsilons, relative);
+    * ``"r_not_positive_definite"``: R (RN for ``lqe``) is not positive definite;
+    * ``"q_not_positive_semidefinite"``: Q (QN for ``lqe``) has a negative eigenvalue beyond
+      1e-10 times its largest magnitude eigenvalue;
+    * ``"not_stabilisable"``: (A, B) is not stabilisable (for ``lqe``: (C, A) not detectable);
+    * ``"imaginary_axis"``: the Hamiltonian has eigenvalues on the imaginary axis (a mode of A
+      on the axis unobservable from Q; continuous time);
+    * ``"unit_circle"``: the symplectic pencil has eigenvalues on the unit circle (discrete
+      time);
+    * ``"no_convergence"``: an iteration reached its cap;
+    * ``"not_stabilising"``: the computed matrix does not stabilise the closed loop (a problem
+      too ill-conditioned for double precision).
+    """
+    matrix: str | None
+    """The argument at fault (``"a"``, ``"b"``, ``"q"``, ``"r"``; ``"g"``, ``"c"``, ``"qn"``,
+    ``"rn"`` for ``lqe``), or None when the error is not about one argument."""
+
+@final
+class RiccatiSolution:
+    """The stabilising solution of a CARE or DARE, returned by :func:`care` and :func:`dare`."""
+
+    @property
+    def s(self) -> _FloatArray:
+        """The symmetric stabilising solution S, n×n (exactly symmetric)."""
+    @property
+    def e(self) -> _ComplexArray:
+        """Eigenvalues of the closed loop A − BK (K the optimal gain), sorted by real part then
+        imaginary part; Re < 0 (CARE) or |e| < 1 (DARE)."""
+    @property
+    def residual(self) -> float:
+        """Relative residual ‖Res(S)‖_F / (sum of the norms of the equation's terms): about
+        1e-16 means S solves the equation to the rounding of its data."""
+    @property
+    def symmetry_error(self) -> float:
+        """‖Ŝ − Ŝᵀ‖_F / ‖Ŝ‖_F of the raw solution before symmetrisation (a measure of the
+        method's numerical error)."""
+    @property
+    def spectral_abscissa(self) -> float:
+        """max Re e, 1/s for the CARE (negative)."""
+    @property
+    def spectral_radius(self) -> float:
+        """max |e| (below 1 for the DARE)."""
+    @property
+    def iterations(self) -> int:
+        """Sign-function (CARE) or doubling (DARE) iterations."""
+    @property
+    def newton_steps(self) -> int:
+        """Newton polishing steps kept (0 to 3)."""
+
+def lqr(
+    a: npt.ArrayLike, b: npt.ArrayLike, q: npt.ArrayLike, r: npt.ArrayLike, /
+) -> tuple[_FloatArray, _FloatArray, _ComplexArray]:
+    """Continuous-time linear-quadratic regulator, as python-control's ``lqr(A, B, Q, R)``.
+
+    For x' = A x + B u, the u = −K x minimising ∫ (xᵀQx + uᵀRu) dt. Returns ``(K, S, E)``:
+    K = R⁻¹BᵀS (m×n), S the stabilising solution of AᵀS + SA − SBR⁻¹BᵀS + Q = 0 (n×n),
+    E = eig(A − BK) (complex, sorted by real then imaginary part, Re E < 0).
+
+    ``a`` n×n, ``b`` n×m, ``q`` n×n symmetric ⪰ 0, ``r`` m×m symmetric ≻ 0, real array-likes
+    (a scalar is a 1×1 matrix), with n = 1..=14 states and m = 1..=4 inputs. Needs (A, B)
+    stabilisable and no mode of A on the imaginary axis unobservable from Q.
+
+    Raises ``RiccatiError`` (see ``.reason``), ``ValueError`` (shapes or unsupported sizes),
+    ``TypeError`` (non-real dtype).
+    """
+
+def dlqr(
+    a: npt.ArrayLike, b: npt.ArrayLike, q: npt.ArrayLike, r: npt.ArrayLike, /
+) -> tuple[_FloatArray, _FloatArray, _ComplexArray]:
+    """Discrete-time linear-quadratic regulator, as python-control's ``dlqr(A, B, Q, R)``.
+
+    For x(k+1) = A x(k) + B u(k), the u(k) = −K x(k) minimising Σ (xᵀQx + uᵀRu). Returns
+    ``(K, S, E)``: K = (R + BᵀSB)⁻¹BᵀSA, S the stabilising solution of
+    S = AᵀSA − AᵀSB(R + BᵀSB)⁻¹BᵀSA + Q, E = eig(A − BK) (|E| < 1). Arguments, sizes and errors
+    as :func:`lqr` (with the unit circle in place of the imaginary axis).
+    """
+
+def lqe(
+    a: npt.ArrayLike,
+    g: npt.ArrayLike,
+    c: npt.ArrayLike,
+    qn: npt.ArrayLike,
+    rn: npt.ArrayLike,
+    /,
+) -> tuple[_FloatArray, _FloatArray, _ComplexArray]:
+    """Steady-state Kalman–Bucy estimator, as python-control's ``lqe(A, G, C, QN, RN)``.
+
+    For x' = A x + B u + G w, y = C x + v with uncorrelated white noises of intensities
+    E(w wᵀ) = QN δ and E(v vᵀ) = RN δ. Returns ``(L, P, E)``: L = PCᵀRN⁻¹ (n×p), P the
+    stabilising solution of AP + PAᵀ − PCᵀRN⁻¹CP + G QN Gᵀ = 0 (n×n), E = eig(A − LC). This is
+    the dual regulator: ``lqe(A, G, C, QN, RN)`` gives L = Kᵀ, P = S of
+    ``lqr(Aᵀ, Cᵀ, G QN Gᵀ, RN)``.
+
+    ``a`` n×n, ``g`` n×w, ``c`` p×n, ``qn`` w×w symmetric ⪰ 0, ``rn`` p×p symmetric ≻ 0, with
+    n = 1..=14, w = 1..=14, p = 1..=4. Errors as :func:`lqr`; ``.matrix`` names ``"qn"``,
+    ``"rn"``, and reason ``"not_stabilisable"`` means (C, A) is not detectable.
+    """
+
+def care(a: npt.ArrayLike, b: npt.ArrayLike, q: npt.ArrayLike, r: npt.ArrayLike, /) -> RiccatiSolution:
+    """Stabilising solution of the continuous-time algebraic Riccati equation
+    AᵀS + SA − SBR⁻¹BᵀS + Q = 0 (A − BR⁻¹BᵀS Hurwitz), with its diagnostics.
+
+    The same S as ``scipy.linalg.solve_continuous_are(a, b, q, r)``; arguments, sizes and errors
+    as :func:`lqr`.
+    """
+
+def dare(a: npt.ArrayLike, b: npt.ArrayLike, q: npt.ArrayLike, r: npt.ArrayLike, /) -> RiccatiSolution:
+    """Stabilising solution of the discrete-time algebraic Riccati equation
+    S = AᵀSA − AᵀSB(R + BᵀSB)⁻¹BᵀSA + Q (spectral radius of the closed loop below 1), with its
+    diagnostics.
+
+    The same S as ``scipy.linalg.solve_discrete_are(a, b, q, r)``; arguments, sizes and errors
+    as :func:`dlqr`.
+    """
+
+# Parameter studies: the Rust side of susp.sweep (python/susp/_sweep.py); private.
+def _sweep_plan(scenario: _Scenario, /) -> tuple[str, str | None, int]: ...
+def _sweep_run(text: str, file: str | None, jobs: int = 0) -> dict[str, Any]: ...
+def _sweep_chunk(
+    text: str, file: str | None, start: int, stop: int, jobs: int = 1
+) -> builtins.list[tuple[Any, ...]]: ...
+def _sweep_collect(
+    text: str, file: str | None, results: builtins.list[tuple[Any, ...]], /
+) -> dict[str, Any]: ...

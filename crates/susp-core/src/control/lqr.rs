@@ -1,0 +1,62 @@
+//! Discrete LQR state feedback on the linear quarter car, clamped to the force limit: the
+//! unconstrained optimum of the same sampled problem the `mpc` controller solves (see
+//! [`LqCar`]), F = sat_{F_max}(−K ξ).
+
+use super::lq_car::{LqCar, LqWeights};
+use super::{Context, Controller};
+use crate::SimError;
+use crate::linalg::RiccatiError;
+use crate::plant::{QuarterCar, QuarterCarParams};
+use crate::signal::SignalInfo;
+
+/// Clamped discrete LQR.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lqr {
+    car: LqCar,
+    force_max: f64,
+    force: f64,
+}
+
+impl Lqr {
+    /// LQR of the nominal car `p` with `weights`, sampled at `rate` Hz, saturated at
+    /// ±`force_max` N.
+    ///
+    /// # Errors
+    ///
+    /// The DARE's error when the weights make the problem ill posed.
+    pub fn new(
+        p: &QuarterCarParams,
+        weights: &LqWeights,
+        rate: f64,
+        force_max: f64,
+    ) -> Result<Self, RiccatiError> {
+        Ok(Self {
+            car: LqCar::new(p, weights, 1.0 / rate)?,
+            force_max,
+            force: 0.0,
+        })
+    }
+
+    /// The discrete problem.
+    pub fn model(&self) -> &LqCar {
+        &self.car
+    }
+}
+
+const SIGNALS: [SignalInfo; 1] = [SignalInfo::new("f_lqr", "N", "unclamped LQR force −K ξ")];
+
+impl Controller<4, QuarterCar> for Lqr {
+    fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
+        self.force = self.car.lqr_force(&LqCar::state(cx.x.as_slice(), cx.road));
+        Ok(self.force.clamp(-self.force_max, self.force_max))
+    }
+    fn signals(&self) -> &'static [SignalInfo] {
+        &SIGNALS
+    }
+    fn signal_values(&self, out: &mut [f64]) {
+        out[0] = self.force;
+    }
+    fn desired_force(&self) -> Option<f64> {
+        Some(self.force)
+    }
+}

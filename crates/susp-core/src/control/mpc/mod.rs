@@ -1,0 +1,301 @@
+//! Constrained model-predictive control with road preview (std: the QP solver is Clarabel).
+//!
+//! At every sample the controller measures the relative state ξ_0 of the linear quarter car
+//! (see [`LqCar`]), reads `preview` samples of the road ahead, solves the QP of [`qp`] over
+//! `horizon` samples and applies the first force. The prediction model is the exact ZOH
+//! discretisation of the controller's nominal car at its own rate, the terminal cost the DARE
+//! solution of the same discrete problem, so with no active constraint and no preview the command
+//! is the discrete LQR command −K ξ_0.
+//!
+//! # Road preview
+//!
+//! A look-ahead sensor is modelled by a [`Preview`]: its own instance of the scenario's road
+//! (the same seeded profile as the simulated one) sampled at t + jT for j = 0 … `preview`, with
+//! optional seeded Gaussian height noise (ChaCha8) on the samples ahead (j ≥ 1). The road
+//! velocities w_j = (z_r(t + (j+1)T) − z_r(t + jT))/T enter the prediction for j < `preview`;
+//! beyond the preview (or with `preview = 0`) w = 0: the road is an unknown disturbance frozen at
+//! its current height.
+//!
+//! # Failures
+//!
+//! Any status other than `Solved` falls back to the LQR command of the same discrete problem,
+//! clamped to the force and force-rate limits; each such sample is counted (`qp_failures`) and
+//! warned in `/log`.
+
+pub mod qp;
+
+use std::time::Instant;
+
+use clarabel::solver::SolverStatus;
+use nalgebra::SVector;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use super::lq_car::{LqCar, LqWeights};
+use super::{Context, Controller};
+use crate::SimError;
+use crate::linalg::RiccatiError;
+use crate::metrics::{MetricSet, MetricValue};
+use crate::plant::{QuarterCar, QuarterCarParams};
+use crate::road::Road;
+use crate::signal::SignalInfo;
+pub use qp::{MpcQp, QpLimits, QpResult};
+
+/// `[controller] kind = "mpc"` settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MpcConfig {
+    /// Stage-cost weights.
+    pub weights: LqWeights,
+    /// Prediction horizon H, samples.
+    pub horizon: usize,
+    /// Road samples known ahead, samples (0: no preview).
+    pub preview: usize,
+    /// Actuator force limit F_max, N.
+    pub force_max: f64,
+    /// Actuator force-rate limit Ḟ_max, N/s.
+    pub force_rate_max: f64,
+    /// Exact-penalty weight ρ of the normalised slacks.
+    pub slack_penalty: f64,
+    /// Standard deviation of the previewed heights' noise, m.
+    pub preview_noise: f64,
+    /// Seed of that noise.
+    pub preview_seed: u64,
+}
+
+/// A look-ahead road sensor: the road profile sampled ahead of the wheel, with optional noise.
+pub struct Preview {
+    road: Box<dyn Road + Send>,
+    noise: Option<(Normal<f64>, ChaCha8Rng)>,
+}
+
+impl Preview {
+    /// A sensor reading `road` exactly (`noise` = 0) or with Gaussian height noise of standard
+    /// deviation `noise` m drawn from a ChaCha8 stream seeded with `seed`.
+    pub fn new(road: Box<dyn Road + Send>, noise: f64, seed: u64) -> Self {
+        let noise = (noise > 0.0).then(|| {
+            (
+                Normal::new(0.0, noise).expect("noise is finite and positive"),
+                ChaCha8Rng::seed_from_u64(seed),
+            )
+        });
+        Self { road, noise }
+    }
+
+    /// Fills `w[j]` with the previewed mean road velocity over [t + jT, t + (j+1)T] for the first
+    /// `n` entries and zero after; the height at t itself (j = 0) is measured exactly.
+    fn velocities(&mut self, t: f64, period: f64, n: usize, w: &mut [f64]) {
+        let mut z_prev = self.road.sample(t).height;
+        for (j, wj) in w.iter_mut().enumerate() {
+            if j >= n {
+                *wj = 0.0;
+                continue;
+            }
+            let mut z = self.road.sample(t + (j + 1) as f64 * period).height;
+            if let Some((dist, rng)) = self.noise.as_mut() {
+                z += dist.sample(rng);
+            }
+            *wj = (z - z_prev) / period;
+            z_prev = z;
+        }
+    }
+}
+
+/// Most failure warnings written to `/log` (all are counted).
+const MAX_WARNINGS: u64 = 20;
+
+/// The MPC controller on the linear quarter car.
+pub struct Mpc {
+    qp: MpcQp,
+    cfg: MpcConfig,
+    preview: Option<Preview>,
+    w: Vec<f64>,
+    force: f64,
+    last: Option<QpResult>,
+    solve_time: f64,
+    fallback: bool,
+    times: Vec<f64>,
+    failures: u64,
+    warning: Option<String>,
+}
+
+impl Mpc {
+    /// MPC of the nominal car `p` sampled at `rate` Hz, with travel limit `travel` (m) and an
+    /// optional preview sensor; `expected_updates` presizes the solve-time record so that the run
+    /// loop does not allocate.
+    ///
+    /// # Errors
+    ///
+    /// The DARE's error when the weights make the problem ill posed.
+    pub fn new(
+        p: &QuarterCarParams,
+        cfg: &MpcConfig,
+        rate: f64,
+        travel: Option<f64>,
+        preview: Option<Preview>,
+        expected_updates: usize,
+    ) -> Result<Self, RiccatiError> {
+        let period = 1.0 / rate;
+        let car = LqCar::new(p, &cfg.weights, period)?;
+        let lim = QpLimits {
+            horizon: cfg.horizon,
+            force_max: cfg.force_max,
+            force_step: cfg.force_rate_max * period,
+            travel,
+            penalty: cfg.slack_penalty,
+        };
+        Ok(Self {
+            qp: MpcQp::new(&car, &lim),
+            cfg: *cfg,
+            preview,
+            w: vec![0.0; cfg.horizon + 1],
+            force: 0.0,
+            last: None,
+            solve_time: 0.0,
+            fallback: false,
+            times: Vec::with_capacity(expected_updates + 1),
+            failures: 0,
+            warning: None,
+        })
+    }
+
+    /// The discrete problem the QP and the fallback share.
+    pub fn model(&self) -> &LqCar {
+        self.qp.car()
+    }
+
+    /// Samples whose QP was not solved (LQR fallback).
+    pub fn failures(&self) -> u64 {
+        self.failures
+    }
+
+    /// The last QP's outcome.
+    pub fn last(&self) -> Option<&QpResult> {
+        self.last.as_ref()
+    }
+
+    /// One MPC step from relative state `xi` at time `t`, s: the force to hold, N.
+    pub fn step(&mut self, t: f64, xi: &SVector<f64, 4>) -> f64 {
+        let period = self.qp.car().period;
+        let n = self.cfg.preview.min(self.cfg.horizon + 1);
+        match self.preview.as_mut() {
+            Some(pv) if n > 0 => pv.velocities(t, period, n, &mut self.w),
+            _ => self.w.fill(0.0),
+        }
+        let start = Instant::now();
+        let res = self.qp.solve(xi, self.force, &self.w);
+        self.solve_time = start.elapsed().as_secs_f64();
+        if self.times.len() < self.times.capacity() {
+            self.times.push(self.solve_time);
+        }
+        let (lo, hi) = self.hard_box();
+        self.fallback = res.status != SolverStatus::Solved;
+        self.force = if self.fallback {
+            self.failures += 1;
+            if self.failures <= MAX_WARNINGS {
+                self.warning = Some(format!(
+                    "mpc: QP status {:?} after {} iterations at t = {t} s; clamped LQR command used{}",
+                    res.status,
+                    res.iterations,
+                    if self.failures == MAX_WARNINGS {
+                        " (further failures are counted, not warned)"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+            self.qp.car().lqr_force(xi).clamp(lo, hi)
+        } else {
+            // Interior-point iterates meet the inequalities to the solver's tolerance (~1e-8
+            // relative); projecting onto the hard box makes the force and rate limits exact.
+            res.force.clamp(lo, hi)
+        };
+        self.last = Some(res);
+        self.force
+    }
+
+    /// The forces allowed this sample: within the force limits and within one sample's rate
+    /// limit of the held command (never empty: the held command is inside the force box).
+    fn hard_box(&self) -> (f64, f64) {
+        let lim = self.qp.limits();
+        let lo = (-lim.force_max).max(self.force - lim.force_step);
+        let hi = lim.force_max.min(self.force + lim.force_step);
+        (lo, hi)
+    }
+}
+
+const SIGNALS: [SignalInfo; 6] = [
+    SignalInfo::new(
+        "f_des",
+        "N",
+        "MPC force (first move of the QP, or the fallback)",
+    ),
+    SignalInfo::new(
+        "qp_status",
+        "",
+        "Clarabel SolverStatus code (1 solved; otherwise the clamped LQR command is used)",
+    ),
+    SignalInfo::new("qp_iterations", "", "interior-point iterations"),
+    SignalInfo::new("qp_solve_time", "s", "wall time of the QP update and solve"),
+    SignalInfo::new(
+        "travel_slack",
+        "m",
+        "predicted travel-limit violation at the next sample",
+    ),
+    SignalInfo::new(
+        "tyre_slack",
+        "N",
+        "predicted dynamic tyre force above the static load at the next sample",
+    ),
+];
+
+impl Controller<4, QuarterCar> for Mpc {
+    fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
+        let xi = LqCar::state(cx.x.as_slice(), cx.road);
+        Ok(self.step(cx.t, &xi))
+    }
+    fn signals(&self) -> &'static [SignalInfo] {
+        &SIGNALS
+    }
+    fn signal_values(&self, out: &mut [f64]) {
+        let r = self.last.unwrap_or(QpResult {
+            status: SolverStatus::Unsolved,
+            iterations: 0,
+            force: 0.0,
+            travel_slack: 0.0,
+            tyre_slack: 0.0,
+        });
+        out[0] = self.force;
+        out[1] = r.status as u32 as f64;
+        out[2] = f64::from(r.iterations);
+        out[3] = self.solve_time;
+        out[4] = r.travel_slack;
+        out[5] = r.tyre_slack;
+    }
+    fn desired_force(&self) -> Option<f64> {
+        Some(self.force)
+    }
+    fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
+        if let Some(w) = self.warning.take() {
+            emit(&w);
+        }
+    }
+    fn extra_metrics(&self, out: &mut MetricSet) {
+        let (median, p99, max) = solve_time_stats(&self.times);
+        out.insert("qp_solve_time_median", MetricValue::Real(median));
+        out.insert("qp_solve_time_p99", MetricValue::Real(p99));
+        out.insert("qp_solve_time_max", MetricValue::Real(max));
+        out.insert("qp_failures", MetricValue::Count(self.failures));
+    }
+}
+
+/// Median, 99th percentile (nearest rank) and maximum of `times`, s (zeros when empty).
+pub fn solve_time_stats(times: &[f64]) -> (f64, f64, f64) {
+    if times.is_empty() {
+        return (0.0, 0.0, 0.0);
+    }
+    let mut s = times.to_vec();
+    s.sort_by(f64::total_cmp);
+    let rank = |p: f64| s[((p * s.len() as f64).ceil() as usize).clamp(1, s.len()) - 1];
+    (rank(0.5), rank(0.99), s[s.len() - 1])
+}

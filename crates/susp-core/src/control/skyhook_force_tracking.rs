@@ -1,0 +1,41 @@
+//! Sliding force tracking of the sky-hook force with fixed nominal hydraulic parameters
+//! (seed 001, Alleyne & Hedrick, section IV): the law of [`super::force_tracking`] with
+//! θ̂ = (α, β, γ) of the nominal model.
+
+use super::force_tracking::{ForceTracking, ForceTrackingParams, SIGNALS};
+use super::{Context, Controller};
+use crate::SimError;
+use crate::plant::HydraulicQuarterCar;
+use crate::signal::SignalInfo;
+
+/// The fixed-parameter sliding force-tracking controller.
+#[derive(Debug, Clone, Copy)]
+pub struct SkyhookForceTracking {
+    law: ForceTracking,
+}
+
+impl SkyhookForceTracking {
+    /// The controller with law parameters `p` (its nominal α, β, γ are used as exact).
+    pub fn new(p: ForceTrackingParams) -> Self {
+        Self {
+            law: ForceTracking::new(p),
+        }
+    }
+}
+
+impl Controller<6, HydraulicQuarterCar> for SkyhookForceTracking {
+    fn update(&mut self, cx: &Context<'_, 6, HydraulicQuarterCar>) -> Result<f64, SimError> {
+        self.law.measure(cx);
+        let theta = self.law.p.hyd.coefficients(false);
+        Ok(self.law.command(cx, &theta, &theta))
+    }
+    fn signals(&self) -> &'static [SignalInfo] {
+        &SIGNALS
+    }
+    fn signal_values(&self, out: &mut [f64]) {
+        self.law.signal_values(out);
+    }
+    fn desired_force(&self) -> Option<f64> {
+        Some(self.law.last().f_des)
+    }
+}

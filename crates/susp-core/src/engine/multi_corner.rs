@@ -1,0 +1,183 @@
+//! Multi-corner models in the engine (std only): the road under each wheel, built from the
+//! scenario's `[road]`, and the dispatch of their controllers.
+//!
+//! - `axle-bumps`: explicit inputs, one 1 − cos bump under both front wheels and one under both
+//!   rear wheels at their own start times (seed 003).
+//! - A single-track `iso8608` road at the vehicle speed v: the front wheels see the profile at t, the rear wheels the same profile delayed
+//!   by the wheelbase over the speed, (a + b) / v. Before the profile reaches them (t < delay)
+//!   the rear wheels stand on its start height.
+//! - Left and right tracks are identical (full coherence). Independent or partially coherent
+//!   tracks are not implemented yet.
+
+use super::{Error, Hooks, Recorder, RoadValues, build_road, simulate};
+use crate::control::{Backstepping, BacksteppingGains, CornerSkyhook, OpenLoop, Passive};
+use crate::metrics::MetricSet;
+use crate::plant::{FullCar, HalfCar, MultiCorner, RoadSample};
+use crate::road::{Bump, Road};
+use crate::scenario::{AxleBumps, BodyParams, ControllerKind, RoadSpec, Scenario};
+use crate::signal::{InputVector, SignalInfo};
+
+/// Which full-car wheels (1 front-left, 2 front-right, 3 rear-left, 4 rear-right) are on the
+/// rear axle.
+pub const FULL_CAR_REAR: [bool; 4] = [false, false, true, true];
+/// Which half-car wheels (1 front, 2 rear) are on the rear axle.
+pub const HALF_CAR_REAR: [bool; 2] = [false, true];
+
+impl AxleBumps {
+    /// The bump under the front (`rear = false`) or rear axle: z_r = μ (1 − cos 2π(t − t₀)/D),
+    /// peak 2μ.
+    pub fn bump(&self, rear: bool) -> Bump {
+        Bump {
+            height: 2.0 * self.amplitude,
+            duration: self.duration,
+            start: if rear {
+                self.rear_start
+            } else {
+                self.front_start
+            },
+        }
+    }
+}
+
+/// The road under the wheels (`rear`: which are on the rear axle) of a vehicle with wheelbase `wheelbase` (m), as a function
+/// of time (a flat road when the spec is neither `axle-bumps` nor `iso8608`: the parser admits
+/// no other kind for multi-corner models).
+pub fn corner_road<const C: usize>(
+    spec: &RoadSpec,
+    rear: [bool; C],
+    wheelbase: f64,
+) -> impl FnMut(f64) -> [RoadSample; C] + Send {
+    // One generator per wheel: each keeps its own cursor moving forward in time.
+    let mut sources: Vec<(Box<dyn Road + Send>, f64)> = rear
+        .iter()
+        .map(|&rear| -> (Box<dyn Road + Send>, f64) {
+            match spec {
+                RoadSpec::AxleBumps(b) => (Box::new(b.bump(rear)), 0.0),
+                RoadSpec::Iso8608 { spec: iso, .. } if rear => {
+                    (build_road(spec), wheelbase / iso.speed)
+                }
+                _ => (build_road(spec), 0.0),
+            }
+        })
+        .collect();
+    move |t| {
+        let mut out = [RoadSample::default(); C];
+        for (o, (road, delay)) in out.iter_mut().zip(sources.iter_mut()) {
+            *o = road.sample((t - *delay).max(0.0));
+        }
+        out
+    }
+}
+
+/// Road log fields of wheels 1..4.
+const WHEEL_FIELDS: [SignalInfo; 8] = [
+    SignalInfo::new("height_1", "m", "road height under wheel 1"),
+    SignalInfo::new("velocity_1", "m/s", "road vertical velocity under wheel 1"),
+    SignalInfo::new("height_2", "m", "road height under wheel 2"),
+    SignalInfo::new("velocity_2", "m/s", "road vertical velocity under wheel 2"),
+    SignalInfo::new("height_3", "m", "road height under wheel 3"),
+    SignalInfo::new("velocity_3", "m/s", "road vertical velocity under wheel 3"),
+    SignalInfo::new("height_4", "m", "road height under wheel 4"),
+    SignalInfo::new("velocity_4", "m/s", "road vertical velocity under wheel 4"),
+];
+
+impl<const C: usize> RoadValues for [RoadSample; C]
+where
+    [RoadSample; C]: Default,
+{
+    fn fields() -> Vec<SignalInfo> {
+        WHEEL_FIELDS[..2 * C].to_vec()
+    }
+    fn write(&self, out: &mut Vec<f64>) {
+        for s in self {
+            out.push(s.height);
+            out.push(s.velocity);
+        }
+    }
+}
+
+/// Runs a scenario of a multi-corner model: builds the per-wheel road, the plant and the
+/// controller, and dispatches to [`simulate`] for the model's state size.
+pub fn run(
+    scn: &Scenario,
+    body: BodyParams,
+    recorders: &mut [&mut dyn Recorder],
+    hooks: &mut Hooks<'_>,
+) -> Result<MetricSet, Error> {
+    let nominal = scn.controller.nominal.body.unwrap_or(body);
+    match (body, nominal) {
+        (BodyParams::Full(p), BodyParams::Full(n)) => {
+            let road = corner_road(&scn.road, FULL_CAR_REAR, p.a + p.b);
+            drive(
+                scn,
+                &FullCar::new(p),
+                FullCar::new(n),
+                road,
+                recorders,
+                hooks,
+            )
+        }
+        (BodyParams::Half(p), BodyParams::Half(n)) => {
+            let road = corner_road(&scn.road, HALF_CAR_REAR, p.a + p.b);
+            drive(
+                scn,
+                &HalfCar::new(p),
+                HalfCar::new(n),
+                road,
+                recorders,
+                hooks,
+            )
+        }
+        _ => unreachable!("the nominal model is a preset of the simulated model"),
+    }
+}
+
+/// The controller of the scenario on a multi-corner plant (`nominal`: its model of the plant).
+fn drive<const N: usize, const C: usize, P>(
+    scn: &Scenario,
+    plant: &P,
+    nominal: P,
+    road: impl FnMut(f64) -> [RoadSample; C],
+    recorders: &mut [&mut dyn Recorder],
+    hooks: &mut Hooks<'_>,
+) -> Result<MetricSet, Error>
+where
+    P: MultiCorner<N, C>,
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default,
+{
+    let sampled = scn.controller.rate.is_some();
+    match &scn.controller.kind {
+        ControllerKind::Skyhook { c_sky } => {
+            let mut c = CornerSkyhook::new(*c_sky, nominal);
+            simulate(scn, plant, &mut c, road, recorders, hooks)
+        }
+        ControllerKind::Backstepping(g) => {
+            let mut weights = [0.0; C];
+            weights.copy_from_slice(&g.weights[..C]);
+            let gains = BacksteppingGains {
+                eps0: g.eps0,
+                kappa: g.kappa,
+                m1: g.m1,
+                m2: g.m2,
+                c1: g.c1,
+                c2: g.c2,
+                weights,
+            };
+            let mut c = Backstepping::new(nominal, gains);
+            simulate(scn, plant, &mut c, road, recorders, hooks)
+        }
+        &ControllerKind::OpenLoop {
+            waveform,
+            amplitude,
+            offset,
+            frequency,
+            start,
+        } => {
+            let mut c = OpenLoop::new(waveform, amplitude, offset, frequency, start, sampled);
+            simulate(scn, plant, &mut c, road, recorders, hooks)
+        }
+        // The registry admits no other law for multi-corner models; passive is the default.
+        _ => simulate(scn, plant, &mut Passive, road, recorders, hooks),
+    }
+}

@@ -1,0 +1,152 @@
+//! What every multi-corner model (half car, full car) shares: the suspension corner between a
+//! rigid body and one wheel, and the [`MultiCorner`] view of a model that corner-wise control
+//! laws (per-corner sky-hook, the IFAC 2008 backstepping law) are written against.
+//!
+//! One corner i (seed 003, eqs. 4–7, in the sign convention of `plant/mod.rs`):
+//!
+//! ```text
+//! P_i  = k_si (z_si − z_ui) + b_si (z_si' − z_ui')      suspension force, compression < 0
+//! F_i  = −P_i + f_i                                     force on the body at the corner, up
+//! m_ui z_ui'' = P_i − f_i − k_ti (z_ui − z_ri)          wheel
+//! ```
+//!
+//! with f_i the actuator force (up on the body, down on the wheel). Tyres are linear springs
+//! without damping, as in the paper.
+
+use nalgebra::SVector;
+
+use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, RoadSample};
+use crate::signal::{InputVector, SignalInfo};
+
+/// Parameters of one suspension corner.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CornerParams {
+    /// Unsprung (wheel) mass m_u, kg.
+    pub mu: f64,
+    /// Suspension stiffness k_s, N/m.
+    pub ks: f64,
+    /// Suspension damping b_s, N s/m.
+    pub bs: f64,
+    /// Tyre stiffness k_t, N/m.
+    pub kt: f64,
+}
+
+impl CornerParams {
+    /// Suspension force P = k_s (z_s − z_u) + b_s (z_s' − z_u'), N (extension positive).
+    #[inline(always)]
+    pub fn susp_force(&self, zs: f64, vs: f64, zu: f64, vu: f64) -> f64 {
+        self.ks * (zs - zu) + self.bs * (vs - vu)
+    }
+}
+
+/// Corner kinematics of a body state: heights and velocities of the body at each corner.
+#[derive(Debug, Clone, Copy)]
+pub struct CornerMotion<const C: usize> {
+    /// Body corner heights z_si, m.
+    pub zs: [f64; C],
+    /// Body corner velocities z_si', m/s.
+    pub vs: [f64; C],
+    /// Wheel heights z_ui, m.
+    pub zu: [f64; C],
+    /// Wheel velocities z_ui', m/s.
+    pub vu: [f64; C],
+}
+
+/// Forces of the corner springs, dampers, tyres and actuators.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CornerForces<const C: usize> {
+    /// Net vertical force on the body at each corner, F_i = −P_i + f_i, N.
+    pub body: [f64; C],
+    /// Wheel accelerations z_ui'', m/s².
+    pub wheel_accel: [f64; C],
+}
+
+/// Body forces and wheel accelerations of the corners (module doc).
+#[inline(always)]
+pub(crate) fn corner_forces<const C: usize>(
+    corners: &[CornerParams; C],
+    m: &CornerMotion<C>,
+    f: &[f64; C],
+    road: &[RoadSample; C],
+) -> CornerForces<C> {
+    let mut out = CornerForces {
+        body: [0.0; C],
+        wheel_accel: [0.0; C],
+    };
+    for i in 0..C {
+        let p = &corners[i];
+        let susp = p.susp_force(m.zs[i], m.vs[i], m.zu[i], m.vu[i]);
+        out.body[i] = f[i] - susp;
+        out.wheel_accel[i] = (susp - f[i] - p.kt * (m.zu[i] - road[i].height)) / p.mu;
+    }
+    out
+}
+
+/// Per-corner outputs (travel, tyre deflection and force, static load, actuator force).
+#[inline(always)]
+pub(crate) fn corner_outputs<const C: usize>(
+    corners: &[CornerParams; C],
+    m: &CornerMotion<C>,
+    f: &[f64; C],
+    road: &[RoadSample; C],
+    static_load: &[f64; C],
+) -> [CornerOutputs; MAX_CORNERS] {
+    let mut out = [CornerOutputs::default(); MAX_CORNERS];
+    for i in 0..C {
+        let defl = m.zu[i] - road[i].height;
+        out[i] = CornerOutputs {
+            susp_travel: m.zs[i] - m.zu[i],
+            susp_velocity: m.vs[i] - m.vu[i],
+            tyre_deflection: defl,
+            tyre_force: corners[i].kt * defl,
+            static_load: static_load[i],
+            actuator_force: f[i],
+        };
+    }
+    out
+}
+
+/// Body log fields of every multi-corner model, before the per-corner fields.
+pub const BODY_DERIVED: [SignalInfo; 3] = [
+    SignalInfo::new("heave_accel", "m/s^2", "body (CG) heave acceleration z''"),
+    SignalInfo::new(
+        "pitch_accel",
+        "rad/s^2",
+        "body pitch acceleration θ'' (nose up +)",
+    ),
+    SignalInfo::new(
+        "roll_accel",
+        "rad/s^2",
+        "body roll acceleration φ'' (left up +)",
+    ),
+];
+
+/// Writes the body fields ([`BODY_DERIVED`], without roll when `roll` is false) and then, per
+/// corner, travel, tyre deflection and actuator force.
+pub(crate) fn write_derived(y: &Outputs, roll: bool, out: &mut [f64]) {
+    let body = [y.sprung_accel, y.pitch_accel, y.roll_accel];
+    let nb = if roll { 3 } else { 2 };
+    out[..nb].copy_from_slice(&body[..nb]);
+    for (i, c) in y.corners().iter().enumerate() {
+        let o = nb + 3 * i;
+        out[o..o + 3].copy_from_slice(&[c.susp_travel, c.tyre_deflection, c.actuator_force]);
+    }
+}
+
+/// A plant whose body rests on `C` suspension corners, each with its own force actuator: what
+/// corner-wise laws need to know of it.
+pub trait MultiCorner<const N: usize, const C: usize>:
+    Plant<N, Input = [f64; C], Road = [RoadSample; C]>
+where
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default,
+{
+    /// Body (sprung) mass m_s, kg.
+    fn body_mass(&self) -> f64;
+    /// The corners' parameters.
+    fn corners(&self) -> &[CornerParams; C];
+    /// Body heave z and heave velocity z' at the centre of gravity, m and m/s.
+    fn heave(&self, x: &SVector<f64, N>) -> (f64, f64);
+    /// Heights and velocities of the body corners and the wheels.
+    fn motion(&self, x: &SVector<f64, N>) -> CornerMotion<C>;
+}

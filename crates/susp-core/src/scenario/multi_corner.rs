@@ -1,0 +1,240 @@
+//! Scenario side of the multi-corner models (seed 003): their presets and parameter keys, the
+//! `axle-bumps` road and the `backstepping` controller keys.
+
+use super::keys;
+use super::reader::Table;
+use super::{Model, RoadSpec, ScenarioError};
+use crate::control::BacksteppingGains;
+use crate::plant::full_car::IFAC_2008;
+use crate::plant::half_car::IFAC_2008_HALF;
+use crate::plant::{CornerParams, FullCarParams, HalfCarParams};
+
+/// Parameters of a multi-corner model (preset with the `[vehicle]` overrides).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BodyParams {
+    /// `model = "full-car"`.
+    Full(FullCarParams),
+    /// `model = "half-car"`.
+    Half(HalfCarParams),
+}
+
+/// A preset of a multi-corner model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyPreset {
+    /// Name used in scenarios.
+    pub name: &'static str,
+    /// Where the numbers come from.
+    pub source: &'static str,
+    /// The values.
+    pub params: BodyParams,
+}
+
+/// Presets of the multi-corner models.
+pub const BODY_PRESETS: &[BodyPreset] = &[
+    BodyPreset {
+        name: "ifac-2008",
+        source: "seed 003, IFAC 2008 full vehicle, Table 1 as printed (c = 1 m, d = 2 m)",
+        params: BodyParams::Full(IFAC_2008),
+    },
+    BodyPreset {
+        name: "ifac-2008-half",
+        source: "pitch-plane half of ifac-2008: half its body mass and pitch inertia, one Table 1 corner per axle (our choice)",
+        params: BodyParams::Half(IFAC_2008_HALF),
+    },
+];
+
+impl BodyParams {
+    /// Values in the order of the model's key list ([`keys::FULL_CAR_PARAMS`] or
+    /// [`keys::HALF_CAR_PARAMS`]).
+    pub fn values(&self) -> Vec<f64> {
+        match self {
+            BodyParams::Full(p) => vec![
+                p.ms, p.i_pitch, p.i_roll, p.front.mu, p.rear.mu, p.front.ks, p.rear.ks,
+                p.front.bs, p.rear.bs, p.front.kt, p.rear.kt, p.a, p.b, p.c, p.d,
+            ],
+            BodyParams::Half(p) => vec![
+                p.ms, p.i_pitch, p.front.mu, p.rear.mu, p.front.ks, p.rear.ks, p.front.bs,
+                p.rear.bs, p.front.kt, p.rear.kt, p.a, p.b,
+            ],
+        }
+    }
+
+    /// The key list of this model's parameters.
+    pub fn keys(&self) -> &'static [keys::Key] {
+        match self {
+            BodyParams::Full(_) => keys::FULL_CAR_PARAMS,
+            BodyParams::Half(_) => keys::HALF_CAR_PARAMS,
+        }
+    }
+
+    fn with_values(&self, v: &[f64]) -> Self {
+        let corner = |mu, ks, bs, kt| CornerParams { mu, ks, bs, kt };
+        match self {
+            BodyParams::Full(_) => BodyParams::Full(FullCarParams {
+                ms: v[0],
+                i_pitch: v[1],
+                i_roll: v[2],
+                front: corner(v[3], v[5], v[7], v[9]),
+                rear: corner(v[4], v[6], v[8], v[10]),
+                a: v[11],
+                b: v[12],
+                c: v[13],
+                d: v[14],
+            }),
+            BodyParams::Half(_) => BodyParams::Half(HalfCarParams {
+                ms: v[0],
+                i_pitch: v[1],
+                front: corner(v[2], v[4], v[6], v[8]),
+                rear: corner(v[3], v[5], v[7], v[9]),
+                a: v[10],
+                b: v[11],
+            }),
+        }
+    }
+
+    /// Wheelbase a + b, m.
+    pub fn wheelbase(&self) -> f64 {
+        match self {
+            BodyParams::Full(p) => p.a + p.b,
+            BodyParams::Half(p) => p.a + p.b,
+        }
+    }
+}
+
+/// The model's default preset.
+pub(super) fn default_preset(model: Model) -> &'static str {
+    match model {
+        Model::FullCar => "ifac-2008",
+        Model::HalfCar => "ifac-2008-half",
+        _ => "alleyne-hedrick",
+    }
+}
+
+fn preset_fits(model: Model, preset: &str) -> bool {
+    match (model, BODY_PRESETS.iter().find(|p| p.name == preset)) {
+        (Model::FullCar, Some(p)) => matches!(p.params, BodyParams::Full(_)),
+        (Model::HalfCar, Some(p)) => matches!(p.params, BodyParams::Half(_)),
+        (Model::FullCar | Model::HalfCar, None) => false,
+        (_, b) => b.is_none(),
+    }
+}
+
+/// Whether `preset` belongs to `model`; otherwise the error names the presets that do.
+pub(super) fn check_preset(
+    t: &Table<'_, '_>,
+    model: Model,
+    preset: &str,
+) -> Result<(), ScenarioError> {
+    if preset_fits(model, preset) {
+        return Ok(());
+    }
+    let valid: Vec<&str> = keys::PRESET_NAMES
+        .iter()
+        .copied()
+        .filter(|n| preset_fits(model, n))
+        .collect();
+    Err(t.error(
+        "preset",
+        format!(
+            "preset \"{preset}\" is not a parameter set of model \"{}\" (its presets: {})",
+            model.name(),
+            super::reader::quoted(&valid)
+        ),
+        None,
+    ))
+}
+
+/// The preset `preset` of a multi-corner `model` with the parameter overrides of table `t`;
+/// the parameter keys of the other multi-corner model are rejected by the table's key check.
+pub(super) fn read_body(t: &mut Table<'_, '_>, preset: &str) -> Result<BodyParams, ScenarioError> {
+    let p = BODY_PRESETS
+        .iter()
+        .find(|p| p.name == preset)
+        .expect("check_preset accepted it")
+        .params;
+    let mut v = p.values();
+    for (slot, key) in v.iter_mut().zip(p.keys()) {
+        *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
+    }
+    Ok(p.with_values(&v))
+}
+
+/// Explicit per-axle bumps (seed 003): z_r = μ (1 − cos 2π(t − t₀)/D) for t₀ ≤ t ≤ t₀ + D.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxleBumps {
+    /// μ, m (peak 2μ).
+    pub amplitude: f64,
+    /// D, s.
+    pub duration: f64,
+    /// t₀ of the front wheels, s.
+    pub front_start: f64,
+    /// t₀ of the rear wheels, s.
+    pub rear_start: f64,
+}
+
+/// `[road] kind = "axle-bumps"`.
+pub(super) fn parse_axle_bumps(t: &mut Table<'_, '_>) -> Result<AxleBumps, ScenarioError> {
+    let k = keys::ROAD_AXLE_BUMPS;
+    Ok(AxleBumps {
+        amplitude: t.real_req(&k[0])?,
+        duration: t.real_req(&k[1])?,
+        front_start: t.real_req(&k[2])?,
+        rear_start: t.real_req(&k[3])?,
+    })
+}
+
+/// `[controller] kind = "backstepping"`: the gains, κ set to 0 by `filter = "linear"`.
+pub(super) fn parse_backstepping(
+    t: &mut Table<'_, '_>,
+) -> Result<BacksteppingGains<4>, ScenarioError> {
+    let k = keys::CTRL_BACKSTEPPING;
+    let linear = t.choice(&k[0])? == Some("linear");
+    let mut g = BacksteppingGains {
+        eps0: t.real_req(&k[1])?,
+        kappa: t.real_req(&k[2])?,
+        m1: t.real_req(&k[3])?,
+        m2: t.real_req(&k[4])?,
+        c1: t.real_req(&k[5])?,
+        c2: t.real_req(&k[6])?,
+        weights: [0.0; 4],
+    };
+    for (w, key) in g.weights.iter_mut().zip(&k[7..]) {
+        *w = t.real_req(key)?;
+    }
+    if linear {
+        g.kappa = 0.0;
+    }
+    Ok(g)
+}
+
+/// Which roads a model can drive on: `axle-bumps` needs several axles; a multi-corner model
+/// needs a road that says what each wheel sees (`axle-bumps`, or `iso8608` whose speed delays
+/// the rear axle).
+pub(super) fn check_road(
+    t: &Table<'_, '_>,
+    road: &RoadSpec,
+    model: Model,
+) -> Result<(), ScenarioError> {
+    let multi = matches!(model, Model::FullCar | Model::HalfCar);
+    let ok = match road {
+        RoadSpec::AxleBumps(_) => multi,
+        RoadSpec::Flat | RoadSpec::Iso8608 { .. } => true,
+        RoadSpec::Sine(_) | RoadSpec::Bump(_) => !multi,
+    };
+    if ok {
+        return Ok(());
+    }
+    let message = if multi {
+        format!(
+            "model \"{}\" needs a road for every wheel: kind \"axle-bumps\", \"iso8608\" (rear axle delayed by wheelbase / speed) or \"flat\"",
+            model.name()
+        )
+    } else {
+        format!(
+            "road kind \"axle-bumps\" needs a multi-corner model ({}), not \"{}\"",
+            super::reader::quoted(keys::MULTI_CORNER_MODELS),
+            model.name()
+        )
+    };
+    Err(t.error("kind", message, None))
+}

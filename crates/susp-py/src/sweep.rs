@@ -1,0 +1,207 @@
+//! Parameter studies from Python: the Rust side of `susp.sweep` (python/susp/_sweep.py).
+//!
+//! Three private functions: `_sweep_run` runs a whole study on the Rust thread pool;
+//! `_sweep_chunk` runs a range of sample indices and returns plain, picklable Python data, the
+//! unit of work an executor (Dask, Ray, a process pool) ships to workers; `_sweep_collect` folds
+//! those results, in index order, through the same `Summary` as `_sweep_run`. A study is
+//! identified by its scenario TOML text, so a chunk is a function of (text, start, stop) alone.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+use susp_core::engine::sweep::{self, SampleResult, Summary, SweepOptions};
+use susp_core::scenario::Scenario;
+
+use crate::{guard, json_to_py, load, scenario_err};
+
+/// How often a study on the Rust pool looks for Ctrl-C.
+const POLL: Duration = Duration::from_millis(50);
+
+fn parse(py: Python<'_>, text: &str, file: Option<&str>) -> PyResult<Scenario> {
+    let scn = guard(|| Scenario::parse(text, file))?.map_err(|e| scenario_err(py, &e))?;
+    if scn.perturbation.is_none() {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "the scenario has no [perturbation] table: use susp.run for a single run",
+        ));
+    }
+    Ok(scn)
+}
+
+fn nominal(py: Python<'_>, scn: &Scenario) -> PyResult<susp_core::metrics::MetricSet> {
+    py.detach(|| guard(|| sweep::nominal_metrics(scn)))?
+        .map_err(|e| crate::exc::SimulationError::new_err(format!("nominal run: {e}")))
+}
+
+/// `(text, file, total)`: the study's TOML text, file name and number of samples.
+#[pyfunction]
+fn _sweep_plan(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+) -> PyResult<(String, Option<String>, usize)> {
+    let scn = load(py, scenario)?;
+    let total = match &scn.perturbation {
+        Some(p) => p.len(),
+        None => {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "the scenario has no [perturbation] table: use susp.run for a single run",
+            ));
+        }
+    };
+    Ok((scn.source, scn.file, total))
+}
+
+/// The whole study on `jobs` Rust threads (0: one per core): the report as a dict.
+#[pyfunction]
+#[pyo3(signature = (text, file, jobs = 0))]
+fn _sweep_run<'py>(
+    py: Python<'py>,
+    text: &str,
+    file: Option<&str>,
+    jobs: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let scn = parse(py, text, file)?;
+    let nominal = nominal(py, &scn)?;
+    let cancel = AtomicBool::new(false);
+    let opts = SweepOptions {
+        jobs,
+        keep_samples: true,
+        cancel: Some(&cancel),
+        ..SweepOptions::default()
+    };
+    // The study runs without the GIL; this thread wakes every POLL to look for Ctrl-C.
+    let (report, interrupted) = py.detach(|| {
+        std::thread::scope(|s| {
+            let h = s.spawn(|| guard(|| sweep::sweep(&scn, &nominal, &opts)));
+            let mut interrupted = None;
+            while !h.is_finished() {
+                std::thread::sleep(POLL);
+                if interrupted.is_none()
+                    && let Err(e) = Python::attach(|py| py.check_signals())
+                {
+                    cancel.store(true, Ordering::Relaxed);
+                    interrupted = Some(e);
+                }
+            }
+            (h.join().expect("guarded"), interrupted)
+        })
+    });
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    let report = report?.map_err(pyo3::exceptions::PyRuntimeError::new_err)?;
+    json_to_py(py, &report.to_json())
+}
+
+/// Samples `start..stop`: a list of `(index, values, road_seed, metrics, error)` with `values`
+/// the parameter values, `metrics` a dict (None when the sample failed) and `error` a string
+/// (None when it ran).
+#[pyfunction]
+#[pyo3(signature = (text, file, start, stop, jobs = 1))]
+fn _sweep_chunk<'py>(
+    py: Python<'py>,
+    text: &str,
+    file: Option<&str>,
+    start: usize,
+    stop: usize,
+    jobs: usize,
+) -> PyResult<Bound<'py, PyList>> {
+    let scn = parse(py, text, file)?;
+    let raw = py
+        .detach(|| guard(|| sweep::run_chunk(&scn, start..stop.max(start), jobs)))?
+        .map_err(pyo3::exceptions::PyValueError::new_err)?;
+    let out = PyList::empty(py);
+    for (s, outcome) in raw {
+        let (metrics, error) = match outcome {
+            Ok(m) => {
+                let d = PyDict::new(py);
+                for x in m.as_slice() {
+                    d.set_item(x.name, x.value.as_f64())?;
+                }
+                (d.into_any(), py.None().into_bound(py))
+            }
+            Err(e) => (py.None().into_bound(py), e.into_pyobject(py)?.into_any()),
+        };
+        let item = PyTuple::new(
+            py,
+            [
+                s.index.into_pyobject(py)?.into_any(),
+                PyList::new(py, &s.values)?.into_any(),
+                s.road_seed.into_pyobject(py)?.into_any(),
+                metrics,
+                error,
+            ],
+        )?;
+        out.append(item)?;
+    }
+    Ok(out)
+}
+
+/// One sample as a chunk returns it: index, parameter values, road seed, metrics or error.
+type ChunkItem = (usize, Vec<f64>, Option<u64>, Option<Vec<(String, f64)>>, Option<String>);
+
+/// The report (a dict) of a study from its chunks' results, concatenated in index order.
+#[pyfunction]
+fn _sweep_collect<'py>(
+    py: Python<'py>,
+    text: &str,
+    file: Option<&str>,
+    results: &Bound<'py, PyList>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let scn = parse(py, text, file)?;
+    let nominal = nominal(py, &scn)?;
+    let mut summary = Summary::new(&scn, &nominal, true);
+    for item in results.iter() {
+        let (index, values, road_seed, metrics, error): ChunkItem = {
+            let t = item.cast::<PyTuple>()?;
+            let metrics = t.get_item(3)?;
+            let metrics = if metrics.is_none() {
+                None
+            } else {
+                let d = metrics.cast::<PyDict>()?;
+                Some(
+                    d.iter()
+                        .map(|(k, v)| Ok((k.extract::<String>()?, v.extract::<f64>()?)))
+                        .collect::<PyResult<Vec<_>>>()?,
+                )
+            };
+            (
+                t.get_item(0)?.extract()?,
+                t.get_item(1)?.extract()?,
+                t.get_item(2)?.extract()?,
+                metrics,
+                t.get_item(4)?.extract()?,
+            )
+        };
+        let outcome = match (metrics, error) {
+            (Some(m), _) => Ok(summary.align(&m)),
+            (None, e) => Err(e.unwrap_or_else(|| "failed".into())),
+        };
+        summary
+            .push(SampleResult {
+                index,
+                values,
+                road_seed,
+                outcome,
+            })
+            .map_err(pyo3::exceptions::PyValueError::new_err)?;
+    }
+    let report = summary.finish(false);
+    if report.completed != report.total {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "{} sample results for a study of {}",
+            report.completed, report.total
+        )));
+    }
+    json_to_py(py, &report.to_json())
+}
+
+/// Adds the study functions to the extension module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_sweep_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(_sweep_run, m)?)?;
+    m.add_function(wrap_pyfunction!(_sweep_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(_sweep_collect, m)?)?;
+    Ok(())
+}

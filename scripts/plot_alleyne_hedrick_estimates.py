@@ -1,0 +1,95 @@
+#!/usr/bin/env python3
+"""Plot of the hydraulic-parameter estimates of seed 001 (Alleyne & Hedrick) converging to two
+sets of values: docs/reproductions/alleyne-hedrick-estimates.png.
+
+Runs the release CLI (`cargo build --release -p susp-cli` first) on the asymmetric-valve
+scenarios of scenarios/alleyne-hedrick/, reads the `/control` topic of the MCAP logs (package
+`mcap`) and plots each estimate over the controller's nominal value (its initial estimate), with
+the plant's true values as dashed lines. Needs `pip install mcap matplotlib`.
+
+Usage: scripts/plot_alleyne_hedrick_estimates.py [--susp PATH] [--out PNG]
+"""
+
+import argparse
+import json
+import pathlib
+import subprocess
+import tempfile
+import tomllib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from mcap.reader import make_reader  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+SCENARIOS = ROOT / "scenarios" / "alleyne-hedrick"
+# Nominal (initial-estimate) values: the `alleyne-hedrick` preset (crates/susp-core/src/plant/params.rs).
+NOMINAL = {"alpha": 4.515e13, "beta": 1.0, "gamma": 1.545e9}
+PARAMS = ("alpha", "beta", "gamma")
+COLOURS = {"alpha": "tab:blue", "beta": "tab:green", "gamma": "tab:red"}
+GREEK = {"alpha": "α", "beta": "β", "gamma": "γ"}
+
+
+def truth(scenario):
+    """The plant's (α, β, γ) for x_v ≥ 0 and x_v < 0, over the nominal values."""
+    v = tomllib.loads(scenario.read_text())["vehicle"]
+    pos = {p: v.get(p, NOMINAL[p]) / NOMINAL[p] for p in PARAMS}
+    neg = {p: v.get(f"{p}_neg", v.get(p, NOMINAL[p])) / NOMINAL[p] for p in PARAMS}
+    return pos, neg
+
+
+def control_log(susp, scenario, out_dir):
+    """Time and `/control` fields of one run, as lists."""
+    log = pathlib.Path(out_dir) / (scenario.stem + ".mcap")
+    subprocess.run([susp, "run", str(scenario), "-o", str(log)], check=True, capture_output=True)
+    t, rows = [], []
+    with open(log, "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(topics=["/control"]):
+            rows.append(json.loads(message.data))
+            t.append(message.log_time * 1e-9)
+    return t, {k: [r[k] for r in rows] for k in rows[0]}
+
+
+def panel(ax, t, log, sets, pos, neg, title):
+    for p in PARAMS:
+        for suffix, style, label in sets:
+            ax.plot(t, [v / NOMINAL[p] for v in log[f"{p}_hat{suffix}"]], style,
+                    color=COLOURS[p], lw=1.0, label=f"{GREEK[p]}̂{label}")
+        for value in {pos[p], neg[p]}:
+            ax.axhline(value, color=COLOURS[p], ls="--", lw=0.6)
+    ax.set_ylim(0.0, 1.6)
+    ax.set_title(title, fontsize=9)
+    ax.set_ylabel("estimate / nominal")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=3, loc="upper right")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--susp", default=str(ROOT / "target" / "release" / "susp"))
+    ap.add_argument("--out", default=str(ROOT / "docs" / "reproductions" / "alleyne-hedrick-estimates.png"))
+    a = ap.parse_args()
+    regional = SCENARIOS / "regional-asym-valve-sine-2hz.toml"
+    standard = SCENARIOS / "adaptive-asym-valve-sine-2hz.toml"
+    pos, neg = truth(regional)
+    fig, axes = plt.subplots(2, 1, figsize=(7.5, 6.0), sharex=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        t, log = control_log(a.susp, regional, tmp)
+        panel(axes[0], t, log, [("_pos", "-", "₊ (x_v ≥ 0)"), ("_neg", ":", "₋ (x_v < 0)")], pos, neg,
+              "adaptive-regional: θ̂₊ (solid) and θ̂₋ (dotted); dashed: true values of each region")
+        t, log = control_log(a.susp, standard, tmp)
+        panel(axes[1], t, log, [("", "-", "")], pos, neg,
+              "adaptive-force-tracking (one set) on the same asymmetric valve")
+    axes[1].set_xlabel("t (s)")
+    fig.suptitle("Seed 001, 2 Hz 1.27 cm sine, asymmetric valve: true α = 1.3 α₀, γ₊ = 1.2 γ₀, γ₋ = 0.8 γ₀ "
+                 "(β = 3 β₀, off scale)",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=80)
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()

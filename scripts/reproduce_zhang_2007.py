@@ -1,0 +1,223 @@
+#!/usr/bin/env python3
+"""Regenerates docs/reproductions/zhang-2007.md from scenarios/zhang-2007/ (seed 002).
+
+Runs the release CLI (`target/release/susp run --json --no-log`, or $SUSP) on every shipped
+scenario, tabulates the metrics and checks the paper's qualitative claims against them. The
+verdicts are computed from the numbers, never written by hand.
+
+    python3 scripts/reproduce_zhang_2007.py           # rewrite the doc
+    python3 scripts/reproduce_zhang_2007.py --check   # exit 1 if the committed doc is stale
+
+Stdlib only.
+"""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SCEN = ROOT / "scenarios" / "zhang-2007"
+DOC = ROOT / "docs" / "reproductions" / "zhang-2007.md"
+
+CONTROLLERS = [
+    ("passive", "passive"),
+    ("smc", "SMC (static)"),
+    ("dsmc", "dynamic SMC"),
+    ("dsmc-fuzzy", "fuzzy dynamic SMC"),
+    ("lqg", "LQG"),
+]
+ROADS = [("iso-c", "ISO 8608 class C, 20 m/s"), ("bump", "5 cm bump, 10 m/s")]
+PLANTS = [("nominal", "nominal"), ("heavy", "m_s, k_s +30 %"), ("light", "m_s, k_s −30 %")]
+METRICS = [
+    ("sprung_accel_rms", "z_s'' RMS (m/s²)", 3),
+    ("sprung_accel_wk_rms", "a_w RMS (m/s²)", 3),
+    ("susp_travel_peak", "travel peak (m)", 4),
+    ("tyre_load_ratio_rms", "tyre load ratio RMS", 3),
+    ("actuator_force_rms", "F RMS (N)", 0),
+    ("actuator_force_rate_rms", "F' RMS (N/s)", 0),
+    ("force_tracking_rms", "F − F_d RMS (N)", 1),
+]
+
+
+def susp_binary():
+    env = os.environ.get("SUSP") or os.environ.get("SUSP_BIN")
+    if env:
+        return env
+    for target in (os.environ.get("CARGO_TARGET_DIR"), str(ROOT / "target")):
+        if target and (Path(target) / "release" / "susp").exists():
+            return str(Path(target) / "release" / "susp")
+    sys.exit("build the CLI first: cargo build --release -p susp-cli (or set SUSP)")
+
+
+def run_all():
+    files = sorted(SCEN.glob("*.toml"))
+    out = subprocess.run(
+        [susp_binary(), "run", "--json", "--no-log", *map(str, files)],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    results = json.loads(out)
+    return {f.stem: r["metrics"] for f, r in zip(files, results)}
+
+
+def fmt(v, digits):
+    if v is None:
+        return "—"
+    return f"{v:.{digits}f}" if digits else f"{v:.0f}"
+
+
+def claims(m):
+    """(claim, verdict, evidence) rows computed from the metrics."""
+    acc = lambda c, r, p: m[f"{c}-{r}-{p}"]["sprung_accel_rms"]
+    rate = lambda c, r, p: m[f"{c}-{r}-{p}"]["actuator_force_rate_rms"]
+    rows = []
+    for road, road_name in ROADS:
+        wins = [
+            (p, acc("dsmc-fuzzy", road, p), acc("lqg", road, p), acc("smc", road, p))
+            for p, _ in PLANTS
+        ]
+        better = all(f < lq and f < s for _, f, lq, s in wins)
+        ev = "; ".join(f"{p}: {f:.3f} vs LQG {lq:.3f}, SMC {s:.3f}" for p, f, lq, s in wins)
+        rows.append(
+            (
+                f"fuzzy dynamic SMC has the lowest body acceleration ({road_name}), every plant",
+                "reproduced" if better else "not reproduced",
+                ev,
+            )
+        )
+        spread = {
+            c: max(acc(c, road, p) for p, _ in PLANTS) / min(acc(c, road, p) for p, _ in PLANTS)
+            for c in ("dsmc-fuzzy", "lqg", "smc")
+        }
+        robust = spread["dsmc-fuzzy"] < min(spread["lqg"], spread["smc"])
+        rows.append(
+            (
+                f"fuzzy dynamic SMC is the most robust to ±30 % m_s, k_s ({road_name}: max/min of z_s'' RMS over the plants)",
+                "reproduced" if robust else "not reproduced",
+                ", ".join(f"{c} {v:.3f}" for c, v in spread.items()),
+            )
+        )
+        smooth = {c: rate(c, road, "nominal") for c in ("dsmc-fuzzy", "dsmc", "lqg", "smc")}
+        less = smooth["dsmc-fuzzy"] < min(smooth["lqg"], smooth["smc"])
+        rows.append(
+            (
+                f"fuzzy dynamic SMC has the smoothest force, lowest F' RMS ({road_name}, nominal)",
+                "reproduced" if less else "not reproduced",
+                ", ".join(f"{c} {v:.0f} N/s" for c, v in smooth.items()),
+            )
+        )
+        beats_passive = all(
+            acc(c, road, "nominal") < acc("passive", road, "nominal")
+            for c in ("dsmc-fuzzy", "dsmc", "smc", "lqg")
+        )
+        rows.append(
+            (
+                f"every active law beats passive on body acceleration ({road_name}, nominal; implied by the paper)",
+                "reproduced" if beats_passive else "not reproduced",
+                f"passive {acc('passive', road, 'nominal'):.3f}; "
+                + ", ".join(
+                    f"{c} {acc(c, road, 'nominal'):.3f}"
+                    for c in ("dsmc-fuzzy", "dsmc", "smc", "lqg")
+                ),
+            )
+        )
+    return rows
+
+
+def render(m):
+    lines = [
+        "# Reproduction: Zhang et al. 2007 (seed 002)",
+        "",
+        "<!-- generated by scripts/reproduce_zhang_2007.py from scenarios/zhang-2007/; do not edit -->",
+        "",
+        "Two-loop control of a fast-valve hydraulic actuator (Alleyne–Hedrick parameters): a",
+        "feedback-linearising inner force loop (λ_t = 1300, λ_c = 2200, k_c = 20,",
+        "F_max = 0.95 P_s A) commanded by a conventional sliding mode, a dynamic sliding mode (control",
+        "variable F_d'), the dynamic sliding mode with our fuzzy switching-gain tuner, or LQG (LQR on a",
+        "Kalman estimate from noisy body acceleration and travel). The extracted paper text stops",
+        "before its results, its parameters, sliding surface, gains and rule base; everything not",
+        "in the text is our choice, documented in the code (`control/sliding.rs`, `control/fuzzy.rs`,",
+        "`control/lqg.rs`) and in `scenarios/zhang-2007/`. No scenario was tuned to make a claim",
+        "hold: the sliding laws share one surface (λ = 2 1/s, chosen for comfort with the travel",
+        "inside ±8 cm), the LQG uses the key defaults.",
+        "",
+        "Plants: nominal, and m_s and k_s together +30 % (377 kg, 21 855.6 N/m) or −30 %",
+        "(203 kg, 11 768.4 N/m); the controllers keep the nominal model. Metrics over t ∈ [1, 10] s",
+        "on the road, [0, 4] s on the bump. `actuator_force_rate_rms` is the RMS of",
+        "(F_k − F_k−1)/dt on the 0.1 ms grid, our chattering measure.",
+        "",
+        "## Claims",
+        "",
+        "| claim (paper) | ours | evidence |",
+        "|---|---|---|",
+    ]
+    for claim, verdict, ev in claims(m):
+        lines.append(f"| {claim} | **{verdict}** | {ev} |")
+    for road, road_name in ROADS:
+        lines += ["", f"## {road_name}", ""]
+        lines.append("| controller | plant | " + " | ".join(h for _, h, _ in METRICS) + " |")
+        lines.append("|---|---|" + "---|" * len(METRICS))
+        for c, cname in CONTROLLERS:
+            for p, pname in PLANTS:
+                row = m[f"{c}-{road}-{p}"]
+                vals = [fmt(row.get(k), d) for k, _, d in METRICS]
+                lines.append(f"| {cname} | {pname} | " + " | ".join(vals) + " |")
+    lines += [
+        "",
+        "## Discussion",
+        "",
+        "The verdicts above are computed from the table. Where a claim is not reproduced, part of",
+        "the reason may be on our side (the paper's surface, gains and rule base are unknown to us),",
+        "but the numbers are what our implementation gives. With the same surface,",
+        "the static and the dynamic sliding laws drive the same ideal sliding dynamics and the inner",
+        "loop tracks both demands closely, so their body accelerations nearly coincide; the fuzzy",
+        "tuner only changes how fast σ reaches its boundary layer, which is a small part of the",
+        "motion. Our LQG weights are the key defaults, not the paper's (unknown), so the comfort",
+        "ranking between LQG and the sliding laws reflects our weight choice as much as the method.",
+        "The static SMC's F_d' is a backward difference of F_d, which on this noise-free, full-state",
+        "simulation does not chatter much; the paper's conventional SMC may have used a sign",
+        "function or a thinner layer.",
+        "",
+        "Our LQG estimates the body velocity from body acceleration and travel only. A common",
+        "velocity of body and wheel is nearly indistinguishable from road slope under the",
+        "road-velocity noise model, so that estimator mode is slow (the unit test",
+        "`filter_converges_on_the_noise_free_model` measures ≈ 0.06 1/s) and the regulator acts on",
+        "a drifting estimate: on the −30 % plant its travel peak is "
+        + f"{m['lqg-iso-c-light']['susp_travel_peak']:.3f} m on the road and "
+        + f"{m['lqg-bump-light']['susp_travel_peak']:.3f} m on the bump (limit 0.08 m),",
+        "which is a weakness of this LQG design, not necessarily of the paper's.",
+        "",
+    ]
+    for road, road_name in ROADS:
+        spread = {
+            cname: max(m[f"{c}-{road}-{p}"]["sprung_accel_rms"] for p, _ in PLANTS)
+            / min(m[f"{c}-{road}-{p}"]["sprung_accel_rms"] for p, _ in PLANTS)
+            for c, cname in CONTROLLERS
+            if c != "passive"
+        }
+        best = min(spread, key=spread.get)
+        lines.append(
+            f"- {road_name}: the least sensitive law to the ±30 % perturbation is {best} "
+            f"(max/min of z_s'' RMS {spread[best]:.3f})."
+        )
+    lines.append("")
+    return "\n".join(lines)
+
+
+def main():
+    text = render(run_all())
+    if "--check" in sys.argv:
+        if not DOC.exists() or DOC.read_text() != text:
+            sys.exit(f"{DOC} is stale: run python3 scripts/reproduce_zhang_2007.py")
+        print(f"{DOC} is up to date")
+        return
+    DOC.parent.mkdir(parents=True, exist_ok=True)
+    DOC.write_text(text)
+    print(f"wrote {DOC}")
+
+
+if __name__ == "__main__":
+    main()

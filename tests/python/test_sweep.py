@@ -1,0 +1,136 @@
+"""susp.sweep: parameter studies in-process, on executors (threads, processes, a dask
+LocalCluster), and against the CLI, bit for bit."""
+
+from __future__ import annotations
+
+import json
+import math
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import susp
+from conftest import Cli
+from support import ROOT
+
+MC = """
+name = "py-study"
+[sim]
+duration = 0.5
+dt = 1e-3
+[vehicle]
+model = "quarter-car"
+preset = "alleyne-hedrick"
+[road]
+kind = "sine"
+amplitude = 0.01
+frequency = 1.5
+[controller]
+kind = "skyhook"
+[perturbation]
+sampling = "monte-carlo"
+samples = 30
+seed = 5
+ms = { rel = 0.3 }
+kt = { dist = "normal", rel_std = 0.1 }
+"""
+
+DIVERGING = """
+name = "py-div"
+[sim]
+duration = 1.0
+dt = 1e-4
+[vehicle]
+model = "quarter-car-hydraulic"
+preset = "alleyne-hedrick"
+[road]
+kind = "flat"
+[controller]
+kind = "open-loop"
+waveform = "constant"
+offset = 1e-3
+[perturbation]
+sampling = "grid"
+levels = 4
+ps = { min = 1.0e5, max = 1.0e7 }
+"""
+
+
+def same(a: susp.SweepResult, b: susp.SweepResult) -> None:
+    assert a.report == b.report
+
+
+@pytest.fixture(scope="module")
+def in_process() -> susp.SweepResult:
+    return susp.sweep(MC)
+
+
+def test_result_arrays_and_statistics(in_process: susp.SweepResult) -> None:
+    r = in_process
+    assert len(r) == r.total == r.completed == 30 and r.failed == 0
+    assert r.parameter_names == ["ms", "kt"]
+    assert np.all((r.parameters["ms"] >= 0.7 * 290) & (r.parameters["ms"] <= 1.3 * 290))
+    x = r.metrics["sprung_accel_rms"]
+    st = r.statistics["sprung_accel_rms"]
+    # Independent truth: numpy's mean, std (ddof = 1) and default (linear) percentiles.
+    assert st["mean"] == pytest.approx(x.mean(), rel=1e-12)
+    assert st["std"] == pytest.approx(x.std(ddof=1), rel=1e-9)
+    for q, p in (("p5", 5), ("p50", 50), ("p95", 95)):
+        assert st[q] == pytest.approx(np.percentile(x, p), rel=1e-12)
+    assert r.worst is not None and r.worst["index"] == int(np.argmax(x))
+    assert st["nominal"] == susp.run(MC.split("[perturbation]")[0]).metrics["sprung_accel_rms"]
+
+
+def test_thread_count_does_not_matter(in_process: susp.SweepResult) -> None:
+    same(in_process, susp.sweep(MC, jobs=1))
+    same(in_process, susp.sweep(MC, jobs=2))
+
+
+def test_any_executor_gives_the_same_result(in_process: susp.SweepResult) -> None:
+    with ThreadPoolExecutor(3) as ex:
+        same(in_process, susp.sweep(MC, executor=ex, chunk=7))
+        same(in_process, susp.sweep(MC, executor=ex, chunk=1))
+
+
+def test_dask_local_cluster_equals_in_process(in_process: susp.SweepResult) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        r = susp.sweep(MC, executor=client.get_executor(), chunk=4)
+    same(in_process, r)
+
+
+def test_cli_and_python_agree_bit_for_bit(
+    in_process: susp.SweepResult, cli: Cli, tmp_path: Path
+) -> None:
+    f = tmp_path / "mc.toml"
+    f.write_text(MC)
+    for jobs in ("1", "2"):
+        doc = json.loads(cli("run", f, "--json", "--no-log", "--jobs", jobs).stdout)
+        assert doc == in_process.report
+
+
+def test_a_diverging_sample_is_reported_and_the_others_returned() -> None:
+    r = susp.sweep(DIVERGING)
+    assert r.completed == 4 and 0 < r.failed < 4
+    assert list(r.status[:1]) == ["failed"] and r.errors[0] and "invariant" in r.errors[0]
+    assert math.isnan(r.metrics["sprung_accel_rms"][0])
+    assert np.all(np.isfinite(r.metrics["sprung_accel_rms"][r.ok]))
+    assert r.statistics["sprung_accel_rms"]["count"] == 4 - r.failed
+    with ThreadPoolExecutor(2) as ex:
+        same(r, susp.sweep(DIVERGING, executor=ex, chunk=3))
+
+
+def test_corners_from_a_file_and_errors() -> None:
+    r = susp.sweep(ROOT / "scenarios/hashemipour-2014/sliding-bump-corners.toml")
+    assert r.total == 5
+    assert list(r.parameters["ms"]) == [290.0, 203.0, 377.0, 203.0, 377.0]
+    assert list(r.parameters["kt"]) == [190000.0, 114000.0, 114000.0, 266000.0, 266000.0]
+    with pytest.raises(ValueError, match="no \\[perturbation\\]"):
+        susp.sweep(MC.split("[perturbation]")[0])
+    with pytest.raises(susp.ScenarioError) as e:
+        susp.sweep(MC.replace("ms = {", "mss = {"))
+    assert e.value.key == "perturbation.mss"

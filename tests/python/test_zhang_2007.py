@@ -1,0 +1,40 @@
+"""Seed 002 (Zhang et al. 2007): the committed reproduction document matches the shipped
+scenarios, and the facts we do reproduce hold on the CLI output.
+
+Skipped when the release CLI is not built.
+"""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = os.environ.get("SUSP_BIN", str(ROOT / "target" / "release" / "susp"))
+SCEN = ROOT / "scenarios" / "zhang-2007"
+
+pytestmark = pytest.mark.skipif(not os.path.exists(BIN), reason="release CLI not built")
+
+
+def test_zhang_2007_doc_is_up_to_date():
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "reproduce_zhang_2007.py"), "--check"],
+                       capture_output=True, text=True, env={**os.environ, "SUSP_BIN": BIN})
+    assert r.returncode == 0, r.stderr
+
+
+def metrics(*stems):
+    files = [str(SCEN / f"{s}.toml") for s in stems]
+    out = subprocess.run([BIN, "run", "--json", "--no-log", *files], check=True,
+                         capture_output=True, text=True).stdout
+    return [r["metrics"] for r in json.loads(out)]
+
+
+@pytest.mark.parametrize("road", ["iso-c", "bump"])
+def test_sliding_laws_beat_passive_and_track_their_force(road):
+    passive, *active = metrics(*(f"{c}-{road}-nominal" for c in ("passive", "smc", "dsmc", "dsmc-fuzzy")))
+    for m in active:
+        assert m["sprung_accel_rms"] < 0.7 * passive["sprung_accel_rms"]
+        # The inner loop makes F follow F_d to a few per cent.
+        assert m["force_tracking_rms"] < 0.05 * m["actuator_force_rms"]
