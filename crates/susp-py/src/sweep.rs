@@ -139,7 +139,13 @@ fn _sweep_chunk<'py>(
 }
 
 /// One sample as a chunk returns it: index, parameter values, road seed, metrics or error.
-type ChunkItem = (usize, Vec<f64>, Option<u64>, Option<Vec<(String, f64)>>, Option<String>);
+type ChunkItem = (
+    usize,
+    Vec<f64>,
+    Option<u64>,
+    Option<Vec<(String, f64)>>,
+    Option<String>,
+);
 
 /// The report (a dict) of a study from its chunks' results, concatenated in index order.
 #[pyfunction]
