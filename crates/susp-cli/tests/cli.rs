@@ -112,6 +112,36 @@ fn files_in(dir: &Path) -> Vec<String> {
     v
 }
 
+/// Expands `{a,b}` alternatives and `[x]` optional parts of a file pattern.
+fn expand_pattern(p: &str) -> Vec<String> {
+    let open = p.find(['{', '[']);
+    let Some(i) = open else {
+        return vec![p.to_owned()];
+    };
+    let close = if &p[i..=i] == "{" { '}' } else { ']' };
+    let j = i + p[i..].find(close).expect("balanced pattern");
+    let (head, inner, tail) = (&p[..i], &p[i + 1..j], &p[j + 1..]);
+    let options: Vec<&str> = if close == '}' {
+        inner.split(',').collect()
+    } else {
+        vec![inner, ""]
+    };
+    options
+        .iter()
+        .flat_map(|o| expand_pattern(&format!("{head}{o}{tail}")))
+        .collect()
+}
+
+#[test]
+fn patterns_expand() {
+    let mut v = expand_pattern("a/{b,c}-d[-e].toml");
+    v.sort();
+    assert_eq!(
+        v,
+        ["a/b-d-e.toml", "a/b-d.toml", "a/c-d-e.toml", "a/c-d.toml"]
+    );
+}
+
 fn is_mcap(p: &Path) -> bool {
     let b = std::fs::read(p).unwrap_or_default();
     b.len() > 16 && b.starts_with(b"\x89MCAP0\r\n") && b.ends_with(b"\x89MCAP0\r\n")
@@ -645,7 +675,19 @@ fn scenario_readme_documents_every_key() {
         "scenarios/README.md does not document: {missing:?}"
     );
 
-    // Every shipped scenario is listed.
+    // Every shipped scenario is listed, literally or by a shell-style pattern in backticks
+    // (`a/{b,c}-d[-e].toml`: braces list alternatives, brackets an optional part).
+    let listed: std::collections::BTreeSet<String> = doc
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|t| t.ends_with(".toml"))
+        .flat_map(expand_pattern)
+        .chain(
+            doc.split([' ', ',', '\n'])
+                .map(|w| w.trim_end_matches('.').to_owned()),
+        )
+        .collect();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     for sub in files_in(&root) {
         let dir = root.join(&sub);
@@ -653,7 +695,7 @@ fn scenario_readme_documents_every_key() {
             for f in files_in(&dir).into_iter().filter(|f| f.ends_with(".toml")) {
                 let rel = format!("{sub}/{f}");
                 assert!(
-                    doc.contains(&rel),
+                    listed.contains(&rel),
                     "scenarios/README.md does not list {rel}"
                 );
             }

@@ -18,7 +18,7 @@ pub enum SimError {
     },
     /// A physical invariant of the model was violated.
     #[error(
-        "invariant violated at t = {time:.6} s: |{state}| = {value:.6e} {unit} reaches the bound {bound:.6e} {unit} ({what})"
+        "invariant violated at t = {time:.6} s: {state} = {value:.6e} {unit}, |{state}| reaches the bound {bound:.6e} {unit} ({what})"
     )]
     Invariant {
         /// Simulation time, s.

@@ -111,7 +111,7 @@ the fixed law unstable. So the fixed-law row below is for the benign sign; with 
 on top of α = 1.3 α₀, β = 3 β₀: α (bulk modulus over volume) is a cylinder property and does not depend on the spool direction. \
 (An earlier draft also made α and β region-dependent; the fixed law then drove |P_L| to P_s within 0.2 s.)").unwrap();
     writeln!(w, "* Adaptation. θ̂_i' = ρ_i θ_0,i² s φ_i with ρ_α = ρ_β = ρ_γ = 1e-15 1/Pa² (relative rates ρ θ_0 s φ_i of order 1e-2 1/s for α and γ); \
-no projection (the report's estimates are free). The key default 1e-13 makes γ̂ cross zero within 35 ms. \
+no projection (the report's estimates are free). ρ = 1e-13 drives γ̂ through zero within 0.05 s (the run stops); 1e-14 runs and tracks somewhat better, 1e-15 is the key default. \
 With equal normalised gains β̂ hardly moves: β P_L is ≈ 1e-3 of the α A v and γ x_v √· terms of P_L', so β is nearly unexcited.\n").unwrap();
 
     // 1 Hz body-mode test.

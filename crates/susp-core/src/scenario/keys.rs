@@ -1037,7 +1037,7 @@ pub const CTRL_ADAPTIVE: &[Key] = &[
         "1/Pa^2",
         0.0,
         1.0,
-        Default::Real(1e-13),
+        Default::Real(1e-15),
         "adaptation gain ρ_α (relative to the nominal α squared; 0 freezes α̂)",
     ),
     real(
@@ -1045,7 +1045,7 @@ pub const CTRL_ADAPTIVE: &[Key] = &[
         "1/Pa^2",
         0.0,
         1.0,
-        Default::Real(1e-13),
+        Default::Real(1e-15),
         "adaptation gain ρ_β (relative to the nominal β squared; 0 freezes β̂)",
     ),
     real(
@@ -1053,7 +1053,7 @@ pub const CTRL_ADAPTIVE: &[Key] = &[
         "1/Pa^2",
         0.0,
         1.0,
-        Default::Real(1e-13),
+        Default::Real(1e-15),
         "adaptation gain ρ_γ (relative to the nominal γ squared; 0 freezes γ̂)",
     ),
     Key {
