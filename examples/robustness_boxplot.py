@@ -50,8 +50,9 @@ def main(argv: list[str] | None = None) -> Path:
         if args.dask:
             from distributed import Client, LocalCluster
 
-            cluster = stack.enter_context(LocalCluster(dashboard_address=None))
-            executor = stack.enter_context(Client(cluster)).get_executor()
+            # distributed ships no type information.
+            cluster = stack.enter_context(LocalCluster(dashboard_address=None))  # type: ignore[no-untyped-call]
+            executor = stack.enter_context(Client(cluster)).get_executor()  # type: ignore[no-untyped-call]
         results = [(label, susp.sweep(SCENARIOS / f, executor=executor)) for label, f in studies]
     fig, ax = plt.subplots(figsize=(7, 4.5))
     data = [r.metrics[METRIC][r.ok] for _, r in results]
@@ -74,7 +75,8 @@ def main(argv: list[str] | None = None) -> Path:
             f"{label.replace(chr(10), ' ')}: nominal {s['nominal']:.4f}, "
             f"min {s['min']:.4f}, max {s['max']:.4f} m/s² over {s['count']} samples"
         )
-    return args.out
+    out: Path = args.out
+    return out
 
 
 if __name__ == "__main__":

@@ -36,4 +36,4 @@ cargo build --release -p susp-cli
 "$VENV/bin/python" -m pip install --quiet "./crates/susp-py[test]"
 
 step "pytest"
-SUSP_BIN="$PWD/target/release/susp" "$VENV/bin/python" -m pytest tests/python -q
+SUSP_BIN="${CARGO_TARGET_DIR:-$PWD/target}/release/susp" "$VENV/bin/python" -m pytest tests/python -q

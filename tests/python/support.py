@@ -14,7 +14,23 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-__all__ = ["ROOT", "SCENARIOS", "SCENARIO_DIR", "tomllib", "scenario_id"]
+__all__ = ["ROOT", "SCENARIOS", "SCENARIO_DIR", "tomllib", "scenario_id", "is_timing", "run_or_error"]
+
+
+def is_timing(metric: str) -> bool:
+    """Wall-clock solver timings (MPC): measured, so never equal between two runs."""
+    return metric.startswith("qp_solve_time_")
+
+
+def run_or_error(scenario: object) -> "object":
+    """`susp.run(scenario)`, or the `SimulationError` of a scenario that stops by design (the
+    robustness variants whose controllers drive the load pressure to the supply pressure)."""
+    import susp
+
+    try:
+        return susp.run(scenario)  # type: ignore[arg-type]
+    except susp.SimulationError as e:
+        return e
 
 
 def scenario_id(p: Path) -> str:

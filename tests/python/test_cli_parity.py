@@ -15,7 +15,7 @@ import pytest
 
 import susp
 from conftest import Cli
-from support import SCENARIOS, scenario_id, tomllib
+from support import SCENARIOS, is_timing, run_or_error, scenario_id, tomllib
 
 
 def bits(x: float) -> bytes:
@@ -26,7 +26,9 @@ def assert_metrics_identical(py: dict[str, Any], cli: dict[str, Any]) -> None:
     assert sorted(py) == sorted(cli), "same metric names"
     for name, want in cli.items():
         got = py[name]
-        if isinstance(want, bool) or isinstance(got, bool):
+        if is_timing(name):
+            assert isinstance(got, float) and math.isfinite(got) and got >= 0.0, name
+        elif isinstance(want, bool) or isinstance(got, bool):
             assert type(got) is type(want) and got == want, name
         elif want is None:  # the CLI's JSON writes a non-finite value as null
             assert isinstance(got, float) and not math.isfinite(got), name
@@ -35,12 +37,19 @@ def assert_metrics_identical(py: dict[str, Any], cli: dict[str, Any]) -> None:
             assert bits(float(got)) == bits(float(want)), f"{name}: {got!r} != {want!r}"
 
 
-def assert_results_identical(a: susp.Result, b: susp.Result) -> None:
+def assert_results_identical(a: object, b: object) -> None:
+    if isinstance(a, susp.SimulationError):
+        assert isinstance(b, susp.SimulationError), "both forms stop"
+        assert (str(a), a.time, a.state) == (str(b), b.time, b.state)
+        return
+    assert isinstance(a, susp.Result) and isinstance(b, susp.Result)
     assert a.name == b.name
     assert_metrics_identical(a.metrics, b.metrics)
     assert list(a.signals) == list(b.signals)
     for k in a.signals:
-        assert np.array_equal(a.signals[k], b.signals[k]), k
+        # Solver statistics logged by the MPC are wall-clock measurements.
+        if not k.startswith("qp_solve_time"):
+            assert np.array_equal(a.signals[k], b.signals[k]), k
     assert a.units == b.units
     assert a.scenario == b.scenario
 
@@ -51,23 +60,36 @@ def test_every_scenario_is_covered() -> None:
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=scenario_id)
 def test_metrics_match_cli_bit_for_bit(path: Path, cli: Cli) -> None:
-    doc = json.loads(cli("run", "--json", "--no-log", path).stdout)
-    r = susp.run(path)
-    assert r.name == doc["name"]
-    assert_metrics_identical(r.metrics, doc["metrics"])
+    proc = cli("run", "--json", "--no-log", path, check=False)
+    r = run_or_error(path)
+    if isinstance(r, susp.SimulationError):
+        # A run that stops: the CLI exits 1 naming the same error.
+        assert proc.returncode == 1 and str(r) in proc.stderr, proc.stderr
+        return
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)
+    assert isinstance(r, susp.Result) and r.name == doc["name"]
+    if "statistics" in doc:
+        # A perturbation study: susp.run runs its nominal scenario, the CLI the whole sweep.
+        nominal = {k: v["nominal"] for k, v in doc["statistics"].items()}
+        # The statistics hold every metric as a number (true = 1.0).
+        assert_metrics_identical({k: float(r.metrics[k]) for k in nominal}, nominal)
+    else:
+        assert_metrics_identical(r.metrics, doc["metrics"])
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=scenario_id)
 def test_dict_text_and_path_forms_agree(path: Path) -> None:
-    from_path = susp.run(path)
-    from_str_path = susp.run(str(path))
+    from_path = run_or_error(path)
+    from_str_path = run_or_error(str(path))
     text = path.read_text()
-    from_text = susp.run(text)
+    from_text = run_or_error(text)
     with path.open("rb") as f:
-        from_dict = susp.run(tomllib.load(f))
+        from_dict = run_or_error(tomllib.load(f))
+    others = [from_str_path, from_text, from_dict]
     # The resolved scenario is a complete scenario itself.
-    from_resolved = susp.run(from_path.scenario)
-    for other in (from_str_path, from_text, from_dict, from_resolved):
+    others.append(run_or_error(susp.check(path)))
+    for other in others:
         assert_results_identical(from_path, other)
 
 
@@ -84,7 +106,9 @@ def test_pathlike_and_relative_path(monkeypatch: pytest.MonkeyPatch) -> None:
 
 def test_check_returns_the_resolved_scenario() -> None:
     for path in SCENARIOS:
-        assert susp.check(path) == susp.run(path).scenario
+        r = run_or_error(path)
+        if isinstance(r, susp.Result):
+            assert susp.check(path) == r.scenario
 
 
 def test_resolved_scenario_fills_in_defaults_and_preset() -> None:

@@ -18,6 +18,10 @@ __all__ = [
     "SimulationError",
     "SuspError",
     "__version__",
+    "_sweep_chunk",
+    "_sweep_collect",
+    "_sweep_plan",
+    "_sweep_run",
     "care",
     "check",
     "controllers",
@@ -330,11 +334,11 @@ def dare(a: npt.ArrayLike, b: npt.ArrayLike, q: npt.ArrayLike, r: npt.ArrayLike,
     """
 
 # Parameter studies: the Rust side of susp.sweep (python/susp/_sweep.py); private.
-def _sweep_plan(scenario: _Scenario, /) -> tuple[str, str | None, int]: ...
+def _sweep_plan(scenario: _Scenario) -> tuple[str, str | None, int]: ...
 def _sweep_run(text: str, file: str | None, jobs: int = 0) -> dict[str, Any]: ...
 def _sweep_chunk(
     text: str, file: str | None, start: int, stop: int, jobs: int = 1
 ) -> builtins.list[tuple[Any, ...]]: ...
 def _sweep_collect(
-    text: str, file: str | None, results: builtins.list[tuple[Any, ...]], /
+    text: str, file: str | None, results: builtins.list[tuple[Any, ...]]
 ) -> dict[str, Any]: ...
