@@ -495,26 +495,13 @@ pub(crate) fn care_named<const N: usize, const M: usize>(
     }
 
     let k = p.rinv_bt * x;
-    let (eig, abscissa, radius) = closed_loop(&(a - b * k))?;
-    if abscissa.is_nan() || abscissa >= 0.0 {
-        return Err(RiccatiError::NotStabilising { abscissa, radius });
-    }
-    let diagnostics = Diagnostics {
+    let stats = Polish {
         residual: rel,
         symmetry_error,
-        spectral_abscissa: abscissa,
-        spectral_radius: radius,
         iterations,
         newton_steps,
     };
-    Ok((
-        RiccatiSolution {
-            s: x,
-            closed_loop_eigenvalues: eig,
-            diagnostics,
-        },
-        k,
-    ))
+    solution(a, b, x, k, stats, false)
 }
 
 /// DARE with the argument names used in errors; also returns K = (R + BᵀSB)⁻¹BᵀSA.
@@ -594,17 +581,50 @@ pub(crate) fn dare_named<const N: usize, const M: usize>(
         newton_steps += 1;
     }
 
+    let stats = Polish {
+        residual: rel,
+        symmetry_error,
+        iterations,
+        newton_steps,
+    };
+    solution(a, b, x, k, stats, true)
+}
+
+/// What the solver reports about its own iterations.
+struct Polish {
+    residual: f64,
+    symmetry_error: f64,
+    iterations: usize,
+    newton_steps: usize,
+}
+
+/// The solution with its diagnostics, or `NotStabilising` when A − BK is not Hurwitz
+/// (continuous) or Schur (discrete): a non-stabilising matrix is never reported as a solution.
+fn solution<const N: usize, const M: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, M>,
+    x: SMatrix<f64, N, N>,
+    k: SMatrix<f64, M, N>,
+    stats: Polish,
+    discrete: bool,
+) -> Result<(RiccatiSolution<N>, SMatrix<f64, M, N>), RiccatiError> {
     let (eig, abscissa, radius) = closed_loop(&(a - b * k))?;
-    if radius.is_nan() || radius >= 1.0 {
+    let stable = if discrete {
+        radius < 1.0
+    } else {
+        abscissa < 0.0
+    };
+    // NaN compares false, so it is not stable either.
+    if !stable {
         return Err(RiccatiError::NotStabilising { abscissa, radius });
     }
     let diagnostics = Diagnostics {
-        residual: rel,
-        symmetry_error,
+        residual: stats.residual,
+        symmetry_error: stats.symmetry_error,
         spectral_abscissa: abscissa,
         spectral_radius: radius,
-        iterations,
-        newton_steps,
+        iterations: stats.iterations,
+        newton_steps: stats.newton_steps,
     };
     Ok((
         RiccatiSolution {
