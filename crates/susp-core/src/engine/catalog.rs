@@ -41,14 +41,7 @@ pub fn catalog() -> Value {
     let models: Vec<Value> = keys::MODELS
         .iter()
         .map(|(name, doc)| {
-            let params: &[&[Key]] = if *name == "quarter-car" {
-                &[keys::CAR_PARAMS]
-            } else if *name == "quarter-car-force-actuator" {
-                &[keys::CAR_PARAMS, keys::FORCE_ACTUATOR_PARAMS]
-            } else {
-                &[keys::CAR_PARAMS, keys::HYD_PARAMS, keys::HYD_PLANT]
-            };
-            json!({"name": name, "doc": doc, "keys": keys_json(params)})
+            json!({"name": name, "doc": doc, "keys": keys_json(keys::model_params(name))})
         })
         .collect();
     let presets: Vec<Value> = PRESETS
@@ -81,11 +74,21 @@ pub fn catalog() -> Value {
     let controllers: Vec<Value> = keys::CONTROLLERS
         .iter()
         .map(|c| {
-            let mut ks: Vec<&[Key]> = vec![c.keys];
+            let mut ks: Vec<&Key> = c.keys.iter().collect();
             if c.nominal {
-                ks.extend([keys::NOMINAL, keys::CAR_PARAMS, keys::HYD_PARAMS]);
+                // The nominal model's parameters: those of every model the law drives, once.
+                let groups = c.models.iter().flat_map(|m| keys::model_params(m).iter());
+                for k in core::iter::once(&keys::NOMINAL)
+                    .chain(groups.filter(|g| !keys::PLANT_ONLY.contains(g)))
+                    .flat_map(|g| g.iter())
+                {
+                    if !ks.iter().any(|seen| seen.name == k.name) {
+                        ks.push(k);
+                    }
+                }
             }
-            json!({"name": c.name, "doc": c.doc, "models": c.models, "nominal_model": c.nominal, "keys": keys_json(&ks)})
+            let ks = Value::Array(ks.into_iter().map(key_json).collect());
+            json!({"name": c.name, "doc": c.doc, "models": c.models, "nominal_model": c.nominal, "keys": ks})
         })
         .collect();
     let roads = json!([

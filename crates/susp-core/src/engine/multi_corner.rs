@@ -8,11 +8,13 @@
 //!   the rear wheels stand on its start height.
 //! - Left and right tracks are identical (full coherence). Independent or partially coherent
 //!   tracks are not implemented yet.
+//! - Every corner's actuator has the scenario's [`CornerActuator`](crate::plant::CornerActuator)
+//!   dynamics (ideal by default).
 
 use super::{Error, Hooks, Recorder, RoadValues, build_road, simulate};
 use crate::control::{Backstepping, BacksteppingGains, CornerSkyhook, OpenLoop, Passive};
 use crate::metrics::MetricSet;
-use crate::plant::{FullCar, HalfCar, MultiCorner, RoadSample};
+use crate::plant::{Actuated, FullCar, HalfCar, MultiCorner, RoadSample};
 use crate::road::{Bump, Road};
 use crate::scenario::{AxleBumps, BodyParams, ControllerKind, RoadSpec, Scenario};
 use crate::signal::{InputVector, SignalInfo};
@@ -108,9 +110,9 @@ pub fn run(
     match (body, nominal) {
         (BodyParams::Full(p), BodyParams::Full(n)) => {
             let road = corner_road(&scn.road, FULL_CAR_REAR, p.a + p.b);
-            drive(
+            actuated::<14, 4, 18, _>(
                 scn,
-                &FullCar::new(p),
+                FullCar::new(p),
                 FullCar::new(n),
                 road,
                 recorders,
@@ -119,9 +121,9 @@ pub fn run(
         }
         (BodyParams::Half(p), BodyParams::Half(n)) => {
             let road = corner_road(&scn.road, HALF_CAR_REAR, p.a + p.b);
-            drive(
+            actuated::<8, 2, 10, _>(
                 scn,
-                &HalfCar::new(p),
+                HalfCar::new(p),
                 HalfCar::new(n),
                 road,
                 recorders,
@@ -129,6 +131,31 @@ pub fn run(
             )
         }
         _ => unreachable!("the nominal model is a preset of the simulated model"),
+    }
+}
+
+/// `plant` (N states, C corners) behind the scenario's corner actuators: N states when they do
+/// not lag, L = N + C when they do. The controller's model is wrapped alike so that it reads
+/// the same state vector.
+fn actuated<const N: usize, const C: usize, const L: usize, P>(
+    scn: &Scenario,
+    plant: P,
+    nominal: P,
+    road: impl FnMut(f64) -> [RoadSample; C],
+    recorders: &mut [&mut dyn Recorder],
+    hooks: &mut Hooks<'_>,
+) -> Result<MetricSet, Error>
+where
+    P: MultiCorner<N, C>,
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default,
+{
+    let act = scn.vehicle.actuator;
+    let (plant, nominal) = (Actuated::new(plant, act), Actuated::new(nominal, act));
+    if act.lagged() {
+        drive::<L, C, _>(scn, &plant, nominal, road, recorders, hooks)
+    } else {
+        drive::<N, C, _>(scn, &plant, nominal, road, recorders, hooks)
     }
 }
 

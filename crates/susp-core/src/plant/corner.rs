@@ -149,4 +149,7 @@ where
     fn heave(&self, x: &SVector<f64, N>) -> (f64, f64);
     /// Heights and velocities of the body corners and the wheels.
     fn motion(&self, x: &SVector<f64, N>) -> CornerMotion<C>;
+    /// The model's state names followed by those of the C actuator force states (what
+    /// [`super::corner_actuator::Actuated`] integrates when the actuators lag).
+    fn states_with_forces(&self) -> &'static [SignalInfo];
 }

@@ -38,6 +38,7 @@ use super::corner::{
     BODY_DERIVED, CornerMotion, CornerParams, MultiCorner, corner_forces, corner_outputs,
     write_derived,
 };
+use super::corner_actuator::with_force_states;
 use super::{Outputs, Plant, RoadSample};
 use crate::GRAVITY;
 use crate::num::sincos;
@@ -212,6 +213,8 @@ const STATES: [SignalInfo; 14] = [
     SignalInfo::new("z_u4_dot", "m/s", "rear-right wheel velocity"),
 ];
 
+static STATES_WITH_FORCES: [SignalInfo; 18] = with_force_states(&STATES);
+
 /// Actuator inputs of the four corners.
 pub const FORCE_INPUTS_4: [SignalInfo; 4] = [
     SignalInfo::new("force_1", "N", "front-left actuator force, up on the body"),
@@ -337,5 +340,8 @@ impl MultiCorner<14, 4> for FullCar {
     }
     fn motion(&self, x: &SVector<f64, 14>) -> CornerMotion<4> {
         self.kinematics(x).0
+    }
+    fn states_with_forces(&self) -> &'static [SignalInfo] {
+        &STATES_WITH_FORCES
     }
 }

@@ -20,6 +20,7 @@ use super::corner::{
     BODY_DERIVED, CornerMotion, CornerParams, MultiCorner, corner_forces, corner_outputs,
     write_derived,
 };
+use super::corner_actuator::with_force_states;
 use super::full_car::{IFAC_2008, corner_fields};
 use super::{Outputs, Plant, RoadSample};
 use crate::GRAVITY;
@@ -124,6 +125,8 @@ const STATES: [SignalInfo; 8] = [
     SignalInfo::new("z_u2_dot", "m/s", "rear wheel velocity"),
 ];
 
+static STATES_WITH_FORCES: [SignalInfo; 10] = with_force_states(&STATES);
+
 const INPUTS: [SignalInfo; 2] = [
     SignalInfo::new("force_1", "N", "front actuator force, up on the body"),
     SignalInfo::new("force_2", "N", "rear actuator force, up on the body"),
@@ -219,5 +222,8 @@ impl MultiCorner<8, 2> for HalfCar {
     }
     fn motion(&self, x: &SVector<f64, 8>) -> CornerMotion<2> {
         self.kinematics(x).0
+    }
+    fn states_with_forces(&self) -> &'static [SignalInfo] {
+        &STATES_WITH_FORCES
     }
 }

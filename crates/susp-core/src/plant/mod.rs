@@ -11,6 +11,7 @@ use crate::SimError;
 use crate::signal::{InputVector, SignalInfo};
 
 pub mod corner;
+pub mod corner_actuator;
 pub mod force_actuator;
 pub mod full_car;
 pub mod half_car;
@@ -19,6 +20,7 @@ pub mod params;
 pub mod quarter_car;
 
 pub use corner::{CornerParams, MultiCorner};
+pub use corner_actuator::{Actuated, CornerActuator};
 pub use force_actuator::ForceActuatorQuarterCar;
 pub use full_car::{FullCar, FullCarParams};
 pub use half_car::{HalfCar, HalfCarParams};

@@ -207,17 +207,34 @@ pub const MODELS: &[(&str, &str)] = &[
     ),
     (
         "full-car",
-        "7-DOF full vehicle (heave, pitch, roll, four wheels) with sin θ / sin φ corner kinematics, one ideal force actuator per corner (inputs: force_1..4, N)",
+        "7-DOF full vehicle (heave, pitch, roll, four wheels) with sin θ / sin φ corner kinematics, one force actuator per corner, ideal unless the actuator_* keys add saturation, lag and rate limit (inputs: force_1..4, N)",
     ),
     (
         "half-car",
-        "4-DOF pitch-plane half car (heave, pitch, front and rear wheels), one ideal force actuator per corner (inputs: force_1, force_2, N)",
+        "4-DOF pitch-plane half car (heave, pitch, front and rear wheels), one force actuator per corner, ideal unless the actuator_* keys add saturation, lag and rate limit (inputs: force_1, force_2, N)",
     ),
     (
         "quarter-car-force-actuator",
         "quarter car with the fast-valve hydraulic force actuator, 5 states (input: valve opening, m; seed 002)",
     ),
 ];
+
+/// The `[vehicle]` parameter key groups of model `name` (after `model` and `preset`): what a
+/// scenario may override and `[perturbation]` may vary.
+pub fn model_params(name: &str) -> &'static [&'static [Key]] {
+    match name {
+        "quarter-car" => &[CAR_PARAMS],
+        "quarter-car-force-actuator" => &[CAR_PARAMS, FORCE_ACTUATOR_PARAMS],
+        "quarter-car-hydraulic" => &[CAR_PARAMS, HYD_PARAMS, HYD_PLANT],
+        "full-car" => &[FULL_CAR_PARAMS, CORNER_ACTUATOR],
+        "half-car" => &[HALF_CAR_PARAMS, CORNER_ACTUATOR],
+        _ => &[],
+    }
+}
+
+/// Parameter groups of the simulated plant only: a controller's nominal model is ideal (no seal
+/// friction, a symmetric valve, ideal corner actuators), so these are not among its keys.
+pub const PLANT_ONLY: &[&[Key]] = &[HYD_PLANT, CORNER_ACTUATOR];
 
 /// Model names.
 pub const MODEL_NAMES: &[&str] = &[
@@ -1192,6 +1209,33 @@ pub const HALF_CAR_PARAMS: &[Key] = &[
     CG_REAR,
 ];
 
+/// Corner actuator dynamics of the multi-corner models (`[vehicle]`, the same at every corner;
+/// see `plant/corner_actuator.rs`). The defaults are ideal actuators.
+pub const CORNER_ACTUATOR: &[Key] = &[
+    real(
+        "actuator_tau",
+        "s",
+        0.0,
+        1.0,
+        Default::Real(0.0),
+        "first-order lag τ of each corner's force actuator, τ f' = sat(f_c) − f (0: no lag)",
+    ),
+    pos(
+        "actuator_force_max",
+        "N",
+        1e6,
+        Default::Optional,
+        "saturation of each commanded corner force, |f| ≤ actuator_force_max (absent: none)",
+    ),
+    pos(
+        "actuator_rate_max",
+        "N/s",
+        1e9,
+        Default::Optional,
+        "rate limit |f'| ≤ actuator_rate_max of each lagged corner force (needs actuator_tau > 0; absent: none)",
+    ),
+];
+
 /// `[road] kind = "axle-bumps"` (multi-corner models): z_r = μ (1 − cos 2π(t − t₀)/D) under
 /// both front wheels from `front_start` and both rear wheels from `rear_start` (seed 003).
 pub const ROAD_AXLE_BUMPS: &[Key] = &[
@@ -1304,6 +1348,7 @@ const ALL: &[&[Key]] = &[
     CAR_PARAMS,
     HYD_PARAMS,
     HYD_PLANT,
+    CORNER_ACTUATOR,
     ROAD,
     ROAD_SINE,
     ROAD_BUMP,

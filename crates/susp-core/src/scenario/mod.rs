@@ -31,7 +31,8 @@ use crate::control::Waveform;
 use crate::integrate::Method;
 use crate::plant::params::{self, Preset};
 use crate::plant::{
-    FullCar, HalfCar, HydraulicParams, HydraulicQuarterCar, Plant, QuarterCar, QuarterCarParams,
+    CornerActuator, FullCar, HalfCar, HydraulicParams, HydraulicQuarterCar, Plant, QuarterCar,
+    QuarterCarParams,
 };
 use crate::road::iso8608::{ClassLevel, Iso8608, RoadClass};
 use crate::road::{Bump, Sine};
@@ -103,6 +104,9 @@ pub struct Vehicle {
     /// then the only parameters; multi-corner models leave those at the alleyne-hedrick values
     /// and never read them).
     pub body: Option<BodyParams>,
+    /// Corner actuator dynamics of a multi-corner model (ideal for the quarter cars, which
+    /// model their actuator in the plant).
+    pub actuator: CornerActuator,
 }
 
 /// How an ISO 8608 profile is generated.
@@ -411,18 +415,9 @@ fn parse_root(
     let mut resolved = top.out;
     // Suggestions for an unknown key come from the keys valid for the chosen model or kind
     // only: a bump key on a sine road is not "did you mean `height`?".
-    let vehicle_keys: &[&[keys::Key]] = match vehicle.model {
-        Model::QuarterCar => &[keys::VEHICLE, keys::CAR_PARAMS],
-        Model::ForceActuator => &[keys::VEHICLE, keys::CAR_PARAMS, keys::FORCE_ACTUATOR_PARAMS],
-        Model::FullCar => &[keys::VEHICLE, keys::FULL_CAR_PARAMS],
-        Model::HalfCar => &[keys::VEHICLE, keys::HALF_CAR_PARAMS],
-        Model::Hydraulic => &[
-            keys::VEHICLE,
-            keys::CAR_PARAMS,
-            keys::HYD_PARAMS,
-            keys::HYD_PLANT,
-        ],
-    };
+    let vehicle_keys: Vec<&[keys::Key]> = core::iter::once(keys::VEHICLE)
+        .chain(keys::model_params(vehicle.model.name()).iter().copied())
+        .collect();
     let road_keys: &[&[keys::Key]] = match road {
         RoadSpec::Flat => &[keys::ROAD],
         RoadSpec::Sine(_) => &[keys::ROAD, keys::ROAD_SINE],
@@ -441,14 +436,14 @@ fn parse_root(
             vehicle_keys[1..]
                 .iter()
                 .copied()
-                .filter(|g| *g != keys::HYD_PLANT),
+                .filter(|g| !keys::PLANT_ONLY.contains(g)),
         );
         controller_keys.push(keys::NOMINAL);
     }
     let controller_keys = &controller_keys[..];
     for (t, keys) in [
         (sim_t, &[keys::SIM][..]),
-        (veh_t, vehicle_keys),
+        (veh_t, &vehicle_keys[..]),
         (road_t, road_keys),
         (ctl_t, controller_keys),
         (lim_t, &[keys::LIMITS][..]),
@@ -598,6 +593,9 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
     if model == Model::Hydraulic {
         read_plant_actuator(t, &mut v.hyd)?;
     }
+    if v.body.is_some() {
+        v.actuator = multi_corner::read_actuator(t)?;
+    }
     Ok(v)
 }
 
@@ -641,6 +639,7 @@ fn read_params(
             car: unused.car,
             hyd: unused.hydraulic,
             body: Some(body),
+            actuator: CornerActuator::IDEAL,
         });
     }
     let preset: &Preset = params::preset(preset_name).expect("PRESET_NAMES lists every preset");
@@ -689,6 +688,7 @@ fn read_params(
         car,
         hyd,
         body: None,
+        actuator: CornerActuator::IDEAL,
     })
 }
 
@@ -987,7 +987,14 @@ fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<(), Sce
             Some(BodyParams::Full(p)) => fastest_mode(&FullCar::new(p)),
             Some(BodyParams::Half(p)) => fastest_mode(&HalfCar::new(p)),
             None => unreachable!("multi-corner models carry their body parameters"),
-        },
+        }
+        // The lag's mode −1/τ: the force states do not depend on the vehicle's, so the
+        // Jacobian is block triangular and its eigenvalues are the union of the blocks'.
+        .max(if vehicle.actuator.lagged() {
+            1.0 / vehicle.actuator.tau
+        } else {
+            0.0
+        }),
     };
     let dt_max = RK4_STABILITY / rho;
     if sim.dt > dt_max {

@@ -7,7 +7,7 @@ use super::{Model, RoadSpec, ScenarioError};
 use crate::control::BacksteppingGains;
 use crate::plant::full_car::IFAC_2008;
 use crate::plant::half_car::IFAC_2008_HALF;
-use crate::plant::{CornerParams, FullCarParams, HalfCarParams};
+use crate::plant::{CornerActuator, CornerParams, FullCarParams, HalfCarParams};
 
 /// Parameters of a multi-corner model (preset with the `[vehicle]` overrides).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -157,6 +157,27 @@ pub(super) fn read_body(t: &mut Table<'_, '_>, preset: &str) -> Result<BodyParam
         *slot = t.real(key, Some(*slot))?.unwrap_or(*slot);
     }
     Ok(p.with_values(&v))
+}
+
+/// The corner actuator dynamics ([`keys::CORNER_ACTUATOR`]); a rate limit needs a lag, since it
+/// acts on the lag's force state.
+pub(super) fn read_actuator(t: &mut Table<'_, '_>) -> Result<CornerActuator, ScenarioError> {
+    let k = keys::CORNER_ACTUATOR;
+    let tau = t.real_req(&k[0])?;
+    let force_max = t.real(&k[1], None)?;
+    let rate_max = t.real(&k[2], None)?;
+    if rate_max.is_some() && tau == 0.0 {
+        return Err(t.error(
+            k[2].name,
+            "a rate limit acts on the lagged actuator force: it needs actuator_tau > 0".into(),
+            Some("set actuator_tau (s), e.g. the actuator's time constant".into()),
+        ));
+    }
+    Ok(CornerActuator {
+        tau,
+        force_max: force_max.unwrap_or(f64::INFINITY),
+        rate_max: rate_max.unwrap_or(f64::INFINITY),
+    })
 }
 
 /// Explicit per-axle bumps (seed 003): z_r = μ (1 − cos 2π(t − t₀)/D) for t₀ ≤ t ≤ t₀ + D.
