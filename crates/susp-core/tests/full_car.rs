@@ -4,7 +4,7 @@
 
 use nalgebra::{DMatrix, SMatrix, SVector};
 use susp_core::control::{Backstepping, BacksteppingGains, Context, Controller};
-use susp_core::engine::multi_corner::{FULL_CAR_REAR, corner_road};
+use susp_core::engine::multi_corner::{FULL_CAR_WHEELS, corner_road};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::integrate::rk4_step;
 use susp_core::linalg::eigenvalues;
@@ -230,7 +230,7 @@ fn passive_full_car_energy_balance() {
         rear_start = 1.0"#,
         r#"kind = "passive""#,
     );
-    let mut road = corner_road(&scn.road, FULL_CAR_REAR, p.a + p.b);
+    let mut road = corner_road(&scn.road, FULL_CAR_WHEELS, p.a + p.b, p.c + p.d);
     let h = 1e-4;
     let mut x = car.equilibrium(&road(0.0));
     let e0 = energy(&p, &x, &road(0.0));
@@ -278,8 +278,8 @@ fn rear_wheels_see_the_front_profile_delayed_by_wheelbase_over_speed() {
     );
     let wheelbase = IFAC_2008.a + IFAC_2008.b;
     let delay = wheelbase / 15.0;
-    let mut road = corner_road(&scn.road, FULL_CAR_REAR, wheelbase);
-    let mut front = corner_road(&scn.road, FULL_CAR_REAR, wheelbase);
+    let mut road = corner_road(&scn.road, FULL_CAR_WHEELS, wheelbase, 3.0);
+    let mut front = corner_road(&scn.road, FULL_CAR_WHEELS, wheelbase, 3.0);
     let mut moved = 0.0f64;
     for k in 0..2000 {
         let t = 1.0 + k as f64 * 1e-3;
@@ -296,7 +296,7 @@ fn rear_wheels_see_the_front_profile_delayed_by_wheelbase_over_speed() {
 
     // Explicit axle bumps: μ (1 − cos 8πt) under the front wheels on [0.5, 0.75] s.
     let scn = scenario(r#"model = "full-car""#, BUMPS, r#"kind = "passive""#);
-    let mut road = corner_road(&scn.road, FULL_CAR_REAR, wheelbase);
+    let mut road = corner_road(&scn.road, FULL_CAR_WHEELS, wheelbase, 3.0);
     let t = 0.6;
     let want = 0.025 * (1.0 - (8.0 * std::f64::consts::PI * (t - 0.5)).cos());
     let r = road(t);
@@ -316,7 +316,12 @@ fn backstepping_errors_obey_the_lyapunov_decrease() {
         amplitude = 0.06"#,
         r#"kind = "backstepping""#,
     );
-    let mut road = corner_road(&scn.road, FULL_CAR_REAR, IFAC_2008.a + IFAC_2008.b);
+    let mut road = corner_road(
+        &scn.road,
+        FULL_CAR_WHEELS,
+        IFAC_2008.a + IFAC_2008.b,
+        IFAC_2008.c + IFAC_2008.d,
+    );
     let mut c = Backstepping::new(car, BacksteppingGains::IFAC_2008);
     // Start away from zero error: the body is raised 5 cm above its wheels.
     let mut x = SVector::<f64, 14>::zeros();

@@ -54,7 +54,7 @@ pub struct Hooks<'a> {
 /// Number of cosines of the harmonic ISO 8608 road (32 per octave over the default band).
 pub const HARMONICS: usize = 256;
 
-/// The road a scenario describes.
+/// The road a scenario describes (the left track of a full car).
 pub fn build_road(spec: &RoadSpec) -> Box<dyn Road + Send> {
     match spec {
         RoadSpec::Flat => Box::new(Flat),
@@ -73,6 +73,7 @@ pub fn build_road(spec: &RoadSpec) -> Box<dyn Road + Send> {
             method: IsoMethod::FilteredNoise,
             seed,
             dx,
+            ..
         } => Box::new(FilteredNoiseRoad::new(spec, *dx, *seed)),
     }
 }

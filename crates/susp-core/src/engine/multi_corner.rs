@@ -3,27 +3,67 @@
 //!
 //! - `axle-bumps`: explicit inputs, one 1 − cos bump under both front wheels and one under both
 //!   rear wheels at their own start times (seed 003).
-//! - A single-track `iso8608` road at the vehicle speed v: the front wheels see the profile at t, the rear wheels the same profile delayed
-//!   by the wheelbase over the speed, (a + b) / v. Before the profile reaches them (t < delay)
-//!   the rear wheels stand on its start height.
-//! - Left and right tracks are identical (full coherence). Independent or partially coherent
-//!   tracks are not implemented yet.
+//! - An `iso8608` road at the vehicle speed v: the front wheels see their track's profile at t,
+//!   the rear wheels the same profile delayed by the wheelbase over the speed, (a + b) / v.
+//!   Before the profile reaches them (t < delay) the rear wheels stand on its start height.
+//! - Left and right tracks (full car, `[road] tracks`): identical (full coherence), independent
+//!   (the right track from ChaCha8 stream 1 of the seed), or correlated by the isotropic
+//!   coherence γ(n) of [`crate::road::parallel_track`] for the track width c + d (harmonic
+//!   method: [`HarmonicRoad::parallel`]).
 //! - Every corner's actuator has the scenario's [`CornerActuator`](crate::plant::CornerActuator)
 //!   dynamics (ideal by default).
 
-use super::{Error, Hooks, Recorder, RoadValues, build_road, simulate};
+use super::{Error, HARMONICS, Hooks, Recorder, RoadValues, build_road, simulate};
 use crate::control::{Backstepping, BacksteppingGains, CornerSkyhook, OpenLoop, Passive};
 use crate::metrics::MetricSet;
 use crate::plant::{Actuated, FullCar, HalfCar, MultiCorner, RoadSample};
-use crate::road::{Bump, Road};
-use crate::scenario::{AxleBumps, BodyParams, ControllerKind, RoadSpec, Scenario};
+use crate::road::parallel_track::isotropic_coherence;
+use crate::road::{Bump, FilteredNoiseRoad, HarmonicRoad, Road};
+use crate::scenario::{
+    AxleBumps, BodyParams, ControllerKind, IsoMethod, RoadSpec, Scenario, Tracks,
+};
 use crate::signal::{InputVector, SignalInfo};
 
-/// Which full-car wheels (1 front-left, 2 front-right, 3 rear-left, 4 rear-right) are on the
-/// rear axle.
-pub const FULL_CAR_REAR: [bool; 4] = [false, false, true, true];
-/// Which half-car wheels (1 front, 2 rear) are on the rear axle.
-pub const HALF_CAR_REAR: [bool; 2] = [false, true];
+/// Where a wheel runs: on the rear axle (it sees the front profile delayed by wheelbase /
+/// speed) and on the right track.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Wheel {
+    /// On the rear axle.
+    pub rear: bool,
+    /// On the right track.
+    pub right: bool,
+}
+
+/// The full car's wheels: 1 front-left, 2 front-right, 3 rear-left, 4 rear-right.
+pub const FULL_CAR_WHEELS: [Wheel; 4] = [
+    Wheel {
+        rear: false,
+        right: false,
+    },
+    Wheel {
+        rear: false,
+        right: true,
+    },
+    Wheel {
+        rear: true,
+        right: false,
+    },
+    Wheel {
+        rear: true,
+        right: true,
+    },
+];
+/// The half car's wheels: 1 front, 2 rear (one track).
+pub const HALF_CAR_WHEELS: [Wheel; 2] = [
+    Wheel {
+        rear: false,
+        right: false,
+    },
+    Wheel {
+        rear: true,
+        right: false,
+    },
+];
 
 impl AxleBumps {
     /// The bump under the front (`rear = false`) or rear axle: z_r = μ (1 − cos 2π(t − t₀)/D),
@@ -41,25 +81,56 @@ impl AxleBumps {
     }
 }
 
-/// The road under the wheels (`rear`: which are on the rear axle) of a vehicle with wheelbase `wheelbase` (m), as a function
-/// of time (a flat road when the spec is neither `axle-bumps` nor `iso8608`: the parser admits
-/// no other kind for multi-corner models).
+/// The ISO 8608 profile of the right track (`tracks`, `track_width` apart from the left one).
+fn right_track(spec: &RoadSpec, track_width: f64) -> Box<dyn Road + Send> {
+    match *spec {
+        RoadSpec::Iso8608 {
+            spec: iso,
+            method,
+            seed,
+            dx,
+            tracks,
+        } => match (tracks, method) {
+            (Tracks::Identical, _) => build_road(spec),
+            (Tracks::Independent, IsoMethod::FilteredNoise) => {
+                Box::new(FilteredNoiseRoad::on_stream(&iso, dx, seed, 1))
+            }
+            (Tracks::Independent, IsoMethod::Harmonic) => {
+                Box::new(HarmonicRoad::<HARMONICS>::parallel(&iso, seed, |_| 0.0))
+            }
+            (Tracks::Isotropic, _) => {
+                Box::new(HarmonicRoad::<HARMONICS>::parallel(&iso, seed, |n| {
+                    isotropic_coherence(iso.waviness, track_width, n)
+                }))
+            }
+        },
+        _ => build_road(spec),
+    }
+}
+
+/// The road under `wheels` of a vehicle with wheelbase `wheelbase` and track width
+/// `track_width` (m), as a function of time (a flat road when the spec is neither `axle-bumps`
+/// nor `iso8608`: the parser admits no other kind for multi-corner models).
 pub fn corner_road<const C: usize>(
     spec: &RoadSpec,
-    rear: [bool; C],
+    wheels: [Wheel; C],
     wheelbase: f64,
+    track_width: f64,
 ) -> impl FnMut(f64) -> [RoadSample; C] + Send {
     // One generator per wheel: each keeps its own cursor moving forward in time.
-    let mut sources: Vec<(Box<dyn Road + Send>, f64)> = rear
+    let mut sources: Vec<(Box<dyn Road + Send>, f64)> = wheels
         .iter()
-        .map(|&rear| -> (Box<dyn Road + Send>, f64) {
-            match spec {
-                RoadSpec::AxleBumps(b) => (Box::new(b.bump(rear)), 0.0),
-                RoadSpec::Iso8608 { spec: iso, .. } if rear => {
-                    (build_road(spec), wheelbase / iso.speed)
-                }
-                _ => (build_road(spec), 0.0),
-            }
+        .map(|w| -> (Box<dyn Road + Send>, f64) {
+            let delay = match spec {
+                RoadSpec::Iso8608 { spec: iso, .. } if w.rear => wheelbase / iso.speed,
+                _ => 0.0,
+            };
+            let road: Box<dyn Road + Send> = match spec {
+                RoadSpec::AxleBumps(b) => Box::new(b.bump(w.rear)),
+                _ if w.right => right_track(spec, track_width),
+                _ => build_road(spec),
+            };
+            (road, delay)
         })
         .collect();
     move |t| {
@@ -109,7 +180,7 @@ pub fn run(
     let nominal = scn.controller.nominal.body.unwrap_or(body);
     match (body, nominal) {
         (BodyParams::Full(p), BodyParams::Full(n)) => {
-            let road = corner_road(&scn.road, FULL_CAR_REAR, p.a + p.b);
+            let road = corner_road(&scn.road, FULL_CAR_WHEELS, p.a + p.b, p.c + p.d);
             actuated::<14, 4, 18, _>(
                 scn,
                 FullCar::new(p),
@@ -120,7 +191,7 @@ pub fn run(
             )
         }
         (BodyParams::Half(p), BodyParams::Half(n)) => {
-            let road = corner_road(&scn.road, HALF_CAR_REAR, p.a + p.b);
+            let road = corner_road(&scn.road, HALF_CAR_WHEELS, p.a + p.b, 0.0);
             actuated::<8, 2, 10, _>(
                 scn,
                 HalfCar::new(p),

@@ -141,23 +141,58 @@ pub struct HarmonicRoad<const K: usize> {
 impl<const K: usize> HarmonicRoad<K> {
     /// A profile of `spec` with phases drawn from `seed`.
     pub fn new(spec: &Iso8608, seed: u64) -> Self {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (amplitude, omega) = Self::lines(spec);
+        Self {
+            amplitude,
+            omega,
+            phase: phases(seed, 0),
+        }
+    }
+
+    /// The parallel track of `new(spec, seed)` with coherence γ(n) (`coherence`, a function of
+    /// the spatial frequency in cycles/m with values in [0, 1]): line k of the left track,
+    /// A_k cos(θ_k + φ_k), has on this track the partner
+    ///
+    /// ```text
+    /// A_k (γ_k cos(θ_k + φ_k) + √(1 − γ_k²) cos(θ_k + ψ_k)) = A_k R_k cos(θ_k + χ_k)
+    /// ```
+    ///
+    /// with ψ_k independent phases (ChaCha8 stream 1 of `seed`). Over the random phases both
+    /// tracks have power A_k²/2 per line and cross-power γ_k A_k²/2: the PSD of `spec` and the
+    /// coherence γ. γ ≡ 0 gives an independent track, γ ≡ 1 the same track.
+    pub fn parallel(spec: &Iso8608, seed: u64, coherence: impl Fn(f64) -> f64) -> Self {
+        let (amplitude, omega) = Self::lines(spec);
+        let (phi, psi) = (phases::<K>(seed, 0), phases::<K>(seed, 1));
+        let mut road = Self {
+            amplitude,
+            omega,
+            phase: [0.0; K],
+        };
+        for k in 0..K {
+            let g = coherence(omega[k] / (TAU * spec.speed)).clamp(0.0, 1.0);
+            let s = sqrt(1.0 - g * g);
+            let (re, im) = (
+                g * libm::cos(phi[k]) + s * libm::cos(psi[k]),
+                g * libm::sin(phi[k]) + s * libm::sin(psi[k]),
+            );
+            road.amplitude[k] *= libm::hypot(re, im);
+            road.phase[k] = libm::atan2(im, re);
+        }
+        road
+    }
+
+    /// Amplitudes A_k (m) and angular frequencies 2π n_k v (rad/s) of the lines (module doc).
+    fn lines(spec: &Iso8608) -> ([f64; K], [f64; K]) {
         let mut amplitude = [0.0; K];
         let mut omega = [0.0; K];
-        let mut phase = [0.0; K];
         let ratio = spec.n2 / spec.n1;
         for k in 0..K {
             let a = spec.n1 * powf(ratio, k as f64 / K as f64);
             let b = spec.n1 * powf(ratio, (k + 1) as f64 / K as f64);
             amplitude[k] = sqrt(2.0 * spec.band_power(a, b));
             omega[k] = TAU * sqrt(a * b) * spec.speed;
-            phase[k] = TAU * rng.random::<f64>();
         }
-        Self {
-            amplitude,
-            omega,
-            phase,
-        }
+        (amplitude, omega)
     }
 
     /// The profile at time `t`.
@@ -181,6 +216,13 @@ impl<const K: usize> Road for HarmonicRoad<K> {
     }
 }
 
+/// K phases uniform on [0, 2π) from ChaCha8 stream `stream` of `seed`.
+fn phases<const K: usize>(seed: u64, stream: u64) -> [f64; K] {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    core::array::from_fn(|_| TAU * rng.random::<f64>())
+}
+
 /// Length of the filtered-noise road's window of grid values kept for stepping back.
 const WINDOW: usize = 64;
 
@@ -193,6 +235,7 @@ pub struct FilteredNoiseRoad {
     stationary_std: f64,
     dt_grid: f64,
     seed: u64,
+    stream: u64,
     rng: ChaCha8Rng,
     /// Grid values z_k for k in (newest − WINDOW, newest].
     window: [f64; WINDOW],
@@ -202,6 +245,12 @@ pub struct FilteredNoiseRoad {
 impl FilteredNoiseRoad {
     /// A profile of `spec` (its waviness must be 2) on a spatial grid `dx` (m) from `seed`.
     pub fn new(spec: &Iso8608, dx: f64, seed: u64) -> Self {
+        Self::on_stream(spec, dx, seed, 0)
+    }
+
+    /// As [`FilteredNoiseRoad::new`], from ChaCha8 stream `stream` of `seed`: streams of one
+    /// seed are independent profiles (stream 1 is the right track of independent tracks).
+    pub fn on_stream(spec: &Iso8608, dx: f64, seed: u64, stream: u64) -> Self {
         let a = TAU * spec.n1 * spec.speed;
         let dt_grid = dx / spec.speed;
         let phi = crate::num::exp(-a * dt_grid);
@@ -212,6 +261,7 @@ impl FilteredNoiseRoad {
             stationary_std: sqrt(var),
             dt_grid,
             seed,
+            stream,
             rng: ChaCha8Rng::seed_from_u64(seed),
             window: [0.0; WINDOW],
             newest: 0,
@@ -227,6 +277,7 @@ impl FilteredNoiseRoad {
 
     fn restart(&mut self) {
         self.rng = ChaCha8Rng::seed_from_u64(self.seed);
+        self.rng.set_stream(self.stream);
         let z0: f64 = self.rng.sample(StandardNormal);
         self.window[0] = self.stationary_std * z0;
         self.newest = 0;

@@ -7,6 +7,7 @@ pub use crate::plant::RoadSample;
 
 pub mod bump;
 pub mod iso8608;
+pub mod parallel_track;
 pub mod sine;
 
 pub use bump::Bump;

@@ -522,7 +522,15 @@ pub const ROAD_ISO: &[Key] = &[
         Default::Real(0.02),
         "filtered-noise spatial grid",
     ),
+    choice(
+        "tracks",
+        TRACKS,
+        Default::Str("identical"),
+        "left and right tracks of a full car: the same profile, independent profiles, or the isotropic coherence γ(n) for the track width c + d (harmonic method)",
+    ),
 ];
+/// `[road] tracks` of an ISO 8608 road.
+pub const TRACKS: &[&str] = &["identical", "independent", "isotropic"];
 
 /// A controller kind: its name, meaning, the models it drives, its own keys, and whether it
 /// carries a nominal model (the `preset` and parameter keys of `[controller]`).

@@ -139,7 +139,21 @@ pub enum RoadSpec {
         seed: u64,
         /// Filtered-noise grid, m.
         dx: f64,
+        /// How the right track of a full car relates to the left one.
+        tracks: Tracks,
     },
+}
+
+/// The right wheel track of a full car on an ISO 8608 road, relative to the left one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tracks {
+    /// The same profile (full coherence).
+    Identical,
+    /// An independent profile of the same PSD (ChaCha8 stream 1 of the seed).
+    Independent,
+    /// Correlated by the isotropic coherence γ(n) for the track width
+    /// ([`crate::road::parallel_track`]).
+    Isotropic,
 }
 
 /// `[controller]` kind and its keys.
@@ -821,6 +835,18 @@ fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
     };
     let seed = t.int(&k[8])?.unwrap_or(0) as u64;
     let dx = t.real_req(&k[9])?;
+    let tracks = match t.choice(&k[10])?.unwrap_or("identical") {
+        "independent" => Tracks::Independent,
+        "isotropic" => Tracks::Isotropic,
+        _ => Tracks::Identical,
+    };
+    if method == IsoMethod::FilteredNoise && tracks == Tracks::Isotropic {
+        return Err(t.error(
+            "tracks",
+            "tracks = \"isotropic\" needs method = \"harmonic\": the coherence is imposed line by line".into(),
+            Some("use method = \"harmonic\", or tracks = \"independent\"".into()),
+        ));
+    }
     if method == IsoMethod::FilteredNoise && (waviness - 2.0).abs() > 1e-12 {
         return Err(t.error(
             "waviness",
@@ -839,6 +865,7 @@ fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
         method,
         seed,
         dx,
+        tracks,
     })
 }
 

@@ -3,7 +3,7 @@
 
 use super::keys;
 use super::reader::Table;
-use super::{Model, RoadSpec, ScenarioError};
+use super::{Model, RoadSpec, ScenarioError, Tracks};
 use crate::control::BacksteppingGains;
 use crate::plant::full_car::IFAC_2008;
 use crate::plant::half_car::IFAC_2008_HALF;
@@ -236,6 +236,19 @@ pub(super) fn check_road(
     road: &RoadSpec,
     model: Model,
 ) -> Result<(), ScenarioError> {
+    if let RoadSpec::Iso8608 { tracks, .. } = road
+        && *tracks != Tracks::Identical
+        && model != Model::FullCar
+    {
+        return Err(t.error(
+            "tracks",
+            format!(
+                "model \"{}\" runs on one track: `tracks` needs model \"full-car\"",
+                model.name()
+            ),
+            Some("remove `tracks`".into()),
+        ));
+    }
     let multi = matches!(model, Model::FullCar | Model::HalfCar);
     let ok = match road {
         RoadSpec::AxleBumps(_) => multi,
