@@ -214,12 +214,8 @@ fn case2(actuator: &str, dt: f64) -> Result<Scenario, String> {
 }
 
 fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    let i = c
-        .names
-        .iter()
-        .position(|n| n == name)
-        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names));
-    &c.data[i]
+    c.column(name)
+        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names))
 }
 
 fn run(actuator: &str) -> (f64, Columns) {

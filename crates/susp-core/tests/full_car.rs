@@ -150,12 +150,8 @@ fn scenario(vehicle: &str, road: &str, controller: &str) -> Scenario {
 }
 
 fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    let i = c
-        .names
-        .iter()
-        .position(|n| n == name)
-        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names));
-    &c.data[i]
+    c.column(name)
+        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names))
 }
 
 const BUMPS: &str = r#"kind = "axle-bumps"

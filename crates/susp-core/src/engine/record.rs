@@ -52,6 +52,14 @@ pub struct Columns {
     pub data: Vec<Vec<f64>>,
 }
 
+impl Columns {
+    /// The column `name` (a signal name, `t`, or `road_<field>`), if it was recorded.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        let i = self.names.iter().position(|n| n == name)?;
+        Some(&self.data[i])
+    }
+}
+
 impl Recorder for Columns {
     fn begin(&mut self, layout: &Layout) -> std::io::Result<()> {
         let mut push = |n: String, u: &str| {
