@@ -310,3 +310,119 @@ fn perturbation_errors_name_the_key_and_the_range() {
     .unwrap_err();
     assert_eq!(e.line, BASE.lines().count() + 4);
 }
+
+/// A shipped scenario shortened to 0.6 s, edited by `edit`, with `perturbation` as its study.
+fn shipped_study(file: &str, edit: &[(&str, &str)], perturbation: &str) -> Scenario {
+    let text = std::fs::read_to_string(format!(
+        "{}/../../scenarios/{file}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let mut text: String = text
+        .split("[perturbation]")
+        .next()
+        .unwrap()
+        .lines()
+        .map(|l| {
+            if l.starts_with("duration = ") {
+                "duration = 0.6\n".to_owned()
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    for (from, to) in edit {
+        assert!(text.contains(from), "{file} has {from}");
+        text = text.replace(from, to);
+    }
+    Scenario::parse(&format!("{text}\n[perturbation]\n{perturbation}"), None)
+        .unwrap_or_else(|e| panic!("{file}: {e}"))
+}
+
+/// Every sample of a study, run through the sweep (which integrates groups of samples side by
+/// side), gives exactly what the sample's scenario gives run alone: each metric bit for bit,
+/// and the same error for the samples that fail. Covers each controller family the lanes
+/// handle, full groups with failures and a partial last group (10 samples in groups of 4).
+#[test]
+fn grouped_samples_equal_their_runs_alone_bit_for_bit() {
+    // Supply pressures down to 1 MPa make some samples break |P_L| < P_s.
+    let mc = "sampling = \"monte-carlo\"\nsamples = 10\nseed = 9\nms = { rel = 0.3 }\nkt = { rel = 0.4 }\nps = { min = 1.0e6, max = 1.2e7 }";
+    let sliding = "hashemipour-2014/sliding-bump-corners.toml";
+    let studies = [
+        shipped_study("hashemipour-2014/pid-bump-corners.toml", &[], mc),
+        // Lyapunov stops under large m_s and k_t changes (docs/reproductions): small ones.
+        shipped_study(
+            "hashemipour-2014/lyapunov-bump-corners.toml",
+            &[],
+            &mc.replace("rel = 0.3", "rel = 0.02")
+                .replace("rel = 0.4", "rel = 0.02")
+                .replace("min = 1.0e6", "min = 9.0e6"),
+        ),
+        shipped_study(sliding, &[], mc),
+        // A controller sampled at its own rate.
+        shipped_study(
+            sliding,
+            &[(
+                "kind = \"sliding-two-surface\"",
+                "kind = \"sliding-two-surface\"\nrate = 1000.0",
+            )],
+            mc,
+        ),
+        // Dormand–Prince: the group's samples run one after another.
+        shipped_study(sliding, &[("method = \"rk4\"", "method = \"dopri5\"")], mc),
+        shipped_study(
+            "hashemipour-2014/passive-bump.toml",
+            &[],
+            "sampling = \"monte-carlo\"\nsamples = 10\nms = { rel = 0.3 }",
+        ),
+        // An open-loop command shared by the lanes, a sine road and a metrics window.
+        shipped_study(
+            "examples/hydraulic-open-loop-valve.toml",
+            &[
+                (
+                    "kind = \"flat\"",
+                    "kind = \"sine\"\namplitude = 0.01\nfrequency = 2.0",
+                ),
+                ("[limits]", "[metrics]\nwindow = [0.1, 0.5]\n[limits]"),
+            ],
+            mc,
+        ),
+    ];
+    for s in &studies {
+        let nominal = nominal_metrics(s).unwrap();
+        let opts = SweepOptions {
+            jobs: 2,
+            keep_samples: true,
+            ..SweepOptions::default()
+        };
+        let r = sweep(s, &nominal, &opts).unwrap();
+        let samples = r.samples.as_ref().unwrap();
+        assert_eq!(samples.len(), 10);
+        let mut failed = 0;
+        for got in samples {
+            let (_, scn) = s.sample_scenario(got.index).unwrap();
+            let alone = susp_core::engine::run(&scn, &mut [], &mut Default::default());
+            match (&got.outcome, alone) {
+                (Ok(v), Ok(m)) => {
+                    for (stat, x) in r.stats.iter().zip(v) {
+                        let y = m.get(stat.name).map_or(f64::NAN, |v| v.as_f64());
+                        assert_eq!(
+                            x.to_bits(),
+                            y.to_bits(),
+                            "{} sample {}: {} {x} vs {y}",
+                            s.name,
+                            got.index,
+                            stat.name
+                        );
+                    }
+                }
+                (Err(a), Err(b)) => {
+                    assert_eq!(*a, b.to_string());
+                    failed += 1;
+                }
+                (a, b) => panic!("{} sample {}: {a:?} vs {b:?}", s.name, got.index),
+            }
+        }
+        assert!(failed < 10, "{}: some samples run to the end", s.name);
+    }
+}

@@ -7,6 +7,7 @@
 
 mod api;
 mod catalog;
+mod lanes;
 mod lq;
 mod mcap_log;
 pub mod multi_corner;

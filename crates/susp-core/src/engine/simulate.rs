@@ -8,7 +8,7 @@ use super::record::{Layout, ROAD_FIELDS, Recorder};
 use super::{Error, Hooks};
 use crate::SimError;
 use crate::control::{Context, Controller};
-use crate::integrate::{Dopri5, Method, rk4_step};
+use crate::integrate::{Dopri5, Method, rk4_combine, rk4_stage};
 use crate::metrics::{Accumulator, ControlSample, MetricConfig, MetricSet};
 use crate::plant::{Outputs, Plant, RoadSample};
 use crate::scenario::Scenario;
@@ -35,21 +35,17 @@ impl RoadValues for RoadSample {
 /// How often the hooks are called, in grid samples.
 const HOOK_EVERY: u64 = 4096;
 
-struct Run<'r, 'a, 'b, const N: usize, P: Plant<N>> {
+struct Run<'r, 'a, const N: usize, P: Plant<N>> {
     plant: &'r P,
     acc: Accumulator,
     recorders: &'r mut [&'a mut dyn Recorder],
-    hooks: &'r mut Hooks<'b>,
     u: P::Input,
     continuous: bool,
     ctrl_every: u64,
     log_every: u64,
-    // Countdowns to the next control update, log sample and hook call: cheaper than a
-    // division per step.
+    // Countdowns to the next control update and log sample: cheaper than a division per step.
     to_ctrl: u64,
     to_log: u64,
-    to_hook: u64,
-    steps: u64,
     dt: f64,
     last_update: Option<f64>,
     plant_buf: Vec<f64>,
@@ -58,10 +54,47 @@ struct Run<'r, 'a, 'b, const N: usize, P: Plant<N>> {
     internals: Vec<f64>,
 }
 
-impl<const N: usize, P: Plant<N>> Run<'_, '_, '_, N, P>
+impl<'r, 'a, const N: usize, P: Plant<N>> Run<'r, 'a, N, P>
 where
     P::Road: RoadValues,
 {
+    fn new<C: Controller<N, P> + ?Sized>(
+        scn: &Scenario,
+        plant: &'r P,
+        ctrl: &C,
+        recorders: &'r mut [&'a mut dyn Recorder],
+        lay: &Layout,
+    ) -> Self {
+        let sim = &scn.sim;
+        let dt = sim.dt;
+        let ctrl_every = scn
+            .controller
+            .rate
+            .map_or(1, |r| (1.0 / (r * dt)).round().max(1.0) as u64);
+        let cfg = MetricConfig {
+            dt,
+            window: scn.window.unwrap_or((0.0, f64::INFINITY)),
+            travel_limit: scn.travel_limit,
+        };
+        Run {
+            plant,
+            acc: Accumulator::new(cfg),
+            recorders,
+            u: P::Input::default(),
+            continuous: scn.controller.rate.is_none() && ctrl.command_at(0.0).is_some(),
+            ctrl_every,
+            log_every: sim.log_every(),
+            to_ctrl: ctrl_every,
+            to_log: sim.log_every(),
+            dt,
+            last_update: None,
+            plant_buf: vec![0.0; lay.plant.len()],
+            road_buf: Vec::with_capacity(lay.road.len()),
+            ctrl_buf: Vec::with_capacity(lay.control.len()),
+            internals: vec![0.0; ctrl.signals().len()],
+        }
+    }
+
     /// Everything that happens at grid point k: measure, maybe update the controller, accumulate
     /// metrics, maybe log. Returns whether the held command changed.
     fn sample<C: Controller<N, P> + ?Sized>(
@@ -117,12 +150,6 @@ where
         if (k == 0 || countdown(&mut self.to_log, self.log_every)) && !self.recorders.is_empty() {
             self.log(ctrl, t, x, &y, road)?;
         }
-        if (k == 0 || countdown(&mut self.to_hook, HOOK_EVERY))
-            && let Some(progress) = self.hooks.progress.as_mut()
-            && !progress(k as f64 / self.steps.max(1) as f64)
-        {
-            return Err(SimError::Interrupted { time: t }.into());
-        }
         Ok(changed)
     }
 
@@ -147,35 +174,60 @@ where
         }
         Ok(())
     }
+
+    /// The run's metrics (or its error), handed to the recorders too.
+    fn finish<C: Controller<N, P> + ?Sized>(
+        self,
+        ctrl: &C,
+        duration: f64,
+        outcome: Result<(), Error>,
+    ) -> Result<MetricSet, Error> {
+        let mut metrics = self.acc.finish();
+        ctrl.extra_metrics(&mut metrics);
+        match outcome {
+            Ok(()) => {
+                for r in self.recorders.iter_mut() {
+                    r.end(duration, Ok(&metrics))?;
+                }
+                Ok(metrics)
+            }
+            Err(Error::Simulation(e)) => {
+                for r in self.recorders.iter_mut() {
+                    r.end(e.time(), Err(&e))?;
+                }
+                Err(Error::Simulation(e))
+            }
+            Err(e) => Err(e),
+        }
+    }
 }
 
-/// The last two values of a function of time. RK4 asks for the midpoint twice and for the end
-/// of a step again at the start of the next, so this halves the road and waveform evaluations
-/// (trig dominates them).
-struct TimeCache<T> {
-    slots: [(f64, T); 2],
-    next: usize,
+/// The caller's progress hook, polled every [`HOOK_EVERY`] grid points.
+struct Progress<'h, 'b> {
+    hooks: &'h mut Hooks<'b>,
+    to_hook: u64,
+    steps: u64,
 }
 
-impl<T: Copy + Default> TimeCache<T> {
-    fn new() -> Self {
+impl<'h, 'b> Progress<'h, 'b> {
+    fn new(hooks: &'h mut Hooks<'b>, steps: u64) -> Self {
         Self {
-            slots: [(f64::NAN, T::default()); 2],
-            next: 0,
+            hooks,
+            to_hook: HOOK_EVERY,
+            steps,
         }
     }
 
+    /// After grid point k at time t: an interruption if the hook asks for one.
     #[inline(always)]
-    fn get(&mut self, t: f64, f: impl FnOnce(f64) -> T) -> T {
-        for (ts, v) in &self.slots {
-            if *ts == t {
-                return *v;
-            }
+    fn poll(&mut self, k: u64, t: f64) -> Result<(), SimError> {
+        if (k == 0 || countdown(&mut self.to_hook, HOOK_EVERY))
+            && let Some(progress) = self.hooks.progress.as_mut()
+            && !progress(k as f64 / self.steps.max(1) as f64)
+        {
+            return Err(SimError::Interrupted { time: t });
         }
-        let v = f(t);
-        self.slots[self.next] = (t, v);
-        self.next ^= 1;
-        v
+        Ok(())
     }
 }
 
@@ -211,7 +263,7 @@ pub fn simulate<const N: usize, P, C, R>(
     scn: &Scenario,
     plant: &P,
     ctrl: &mut C,
-    mut raw_road: R,
+    mut road: R,
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error>
@@ -222,138 +274,270 @@ where
     R: FnMut(f64) -> P::Road,
 {
     let sim = &scn.sim;
-    let dt = sim.dt;
     let n = sim.steps();
-    let continuous = scn.controller.rate.is_none() && ctrl.command_at(0.0).is_some();
-    let ctrl_every = scn
-        .controller
-        .rate
-        .map_or(1, |r| (1.0 / (r * dt)).round().max(1.0) as u64);
-    let cfg = MetricConfig {
-        dt,
-        window: scn.window.unwrap_or((0.0, f64::INFINITY)),
-        travel_limit: scn.travel_limit,
-    };
-
-    let mut road_cache = TimeCache::new();
-    let mut road = |t: f64| road_cache.get(t, &mut raw_road);
-    let road0 = road(0.0);
-    let mut x = plant.equilibrium(&road0);
     let lay = layout(plant, ctrl);
     for r in recorders.iter_mut() {
         r.begin(&lay)?;
     }
-    let mut run = Run {
-        plant,
-        acc: Accumulator::new(cfg),
-        recorders,
-        hooks,
-        u: P::Input::default(),
-        continuous,
-        ctrl_every,
-        log_every: sim.log_every(),
-        to_ctrl: ctrl_every,
-        to_log: sim.log_every(),
-        to_hook: HOOK_EVERY,
-        steps: n,
-        dt,
-        last_update: None,
-        plant_buf: vec![0.0; lay.plant.len()],
-        road_buf: Vec::with_capacity(lay.road.len()),
-        ctrl_buf: Vec::with_capacity(lay.control.len()),
-        internals: vec![0.0; ctrl.signals().len()],
-    };
-
-    let outcome = match sim.method {
-        Method::Rk4 => rk4_loop(&mut run, ctrl, &mut road, &mut x, n),
+    let mut progress = Progress::new(hooks, n);
+    let run = Run::new(scn, plant, ctrl, recorders, &lay);
+    let x = plant.equilibrium(&road(0.0));
+    match sim.method {
+        Method::Rk4 => {
+            let mut lanes = [Lane {
+                run,
+                ctrl,
+                x,
+                stopped: None,
+            }];
+            rk4_loop(&mut lanes, &mut road, &mut progress, n);
+            let [lane] = lanes;
+            lane.finish(sim.duration)
+        }
         Method::Dopri5 { rtol, atol } => {
-            dopri5_loop(&mut run, ctrl, &mut road, &mut x, n, rtol, atol)
+            let mut run = run;
+            let mut x = x;
+            let outcome = dopri5_loop(
+                &mut run,
+                ctrl,
+                &mut road,
+                &mut progress,
+                &mut x,
+                n,
+                rtol,
+                atol,
+            );
+            run.finish(ctrl, sim.duration, outcome)
         }
-    };
-    let mut metrics = run.acc.finish();
-    ctrl.extra_metrics(&mut metrics);
-    match outcome {
-        Ok(()) => {
-            for r in run.recorders.iter_mut() {
-                r.end(sim.duration, Ok(&metrics))?;
-            }
-            Ok(metrics)
-        }
-        Err(Error::Simulation(e)) => {
-            for r in run.recorders.iter_mut() {
-                r.end(e.time(), Err(&e))?;
-            }
-            Err(Error::Simulation(e))
-        }
-        Err(e) => Err(e),
     }
 }
 
-fn rk4_loop<const N: usize, P, C, R>(
-    run: &mut Run<'_, '_, '_, N, P>,
-    ctrl: &mut C,
-    road: &mut R,
-    x: &mut SVector<f64, N>,
-    n: u64,
-) -> Result<(), Error>
+/// Simulates `L` plants that differ only in their parameters, each under its own controller,
+/// on one road, without recorders: the scenario's sim, controller, window and limits apply to
+/// all. With RK4 the lanes are integrated side by side, stage by stage, so their independent
+/// dependency chains (square roots, divisions) overlap in the CPU and the road and open-loop
+/// command are evaluated once per time for all of them. Each lane's arithmetic is exactly that
+/// of [`simulate`] on its own, so every result is the same bit for bit; a lane that fails stops
+/// alone. The controllers must be built from the same specification (an open-loop command is
+/// read from the first).
+pub fn simulate_lanes<const N: usize, P, C, R, const L: usize>(
+    scn: &Scenario,
+    plants: &[P; L],
+    ctrls: [&mut C; L],
+    mut road: R,
+    hooks: &mut Hooks<'_>,
+) -> [Result<MetricSet, Error>; L]
 where
     P: Plant<N>,
     P::Road: RoadValues,
     C: Controller<N, P> + ?Sized,
     R: FnMut(f64) -> P::Road,
 {
-    let dt = run.dt;
-    let plant = run.plant;
-    let mut cmd = TimeCache::new();
+    let sim = &scn.sim;
+    let n = sim.steps();
+    let mut progress = Progress::new(hooks, n);
+    let road0 = road(0.0);
+    let mut ctrls = ctrls.into_iter();
+    let mut lanes: [Lane<'_, '_, N, P, C>; L] = core::array::from_fn(|i| {
+        let ctrl = ctrls.next().expect("one controller per plant");
+        let lay = layout(&plants[i], &*ctrl);
+        Lane {
+            run: Run::new(scn, &plants[i], &*ctrl, &mut [], &lay),
+            ctrl,
+            x: plants[i].equilibrium(&road0),
+            stopped: None,
+        }
+    });
+    match sim.method {
+        Method::Rk4 => rk4_loop(&mut lanes, &mut road, &mut progress, n),
+        // Adaptive steps differ per plant: one after another, on the same road (a function
+        // of time).
+        Method::Dopri5 { rtol, atol } => {
+            for lane in &mut lanes {
+                if let Err(e) = dopri5_loop(
+                    &mut lane.run,
+                    &mut *lane.ctrl,
+                    &mut road,
+                    &mut progress,
+                    &mut lane.x,
+                    n,
+                    rtol,
+                    atol,
+                ) {
+                    lane.stopped = Some(e);
+                }
+            }
+        }
+    }
+    lanes.map(|lane| lane.finish(sim.duration))
+}
+
+/// One run of the RK4 lane loop: its bookkeeping, controller, state and, once it has stopped,
+/// why.
+struct Lane<'r, 'a, const N: usize, P: Plant<N>, C: ?Sized> {
+    run: Run<'r, 'a, N, P>,
+    ctrl: &'r mut C,
+    x: SVector<f64, N>,
+    stopped: Option<Error>,
+}
+
+impl<const N: usize, P: Plant<N>, C: Controller<N, P> + ?Sized> Lane<'_, '_, N, P, C>
+where
+    P::Road: RoadValues,
+{
+    fn finish(self, duration: f64) -> Result<MetricSet, Error> {
+        let outcome = self.stopped.map_or(Ok(()), Err);
+        self.run.finish(&*self.ctrl, duration, outcome)
+    }
+}
+
+/// The RK4 grid loop over `L` lanes (one for a plain run). Each lane's operations are those of
+/// a single run in the same order; only their interleaving differs.
+fn rk4_loop<const N: usize, P, C, R, const L: usize>(
+    lanes: &mut [Lane<'_, '_, N, P, C>; L],
+    road: &mut R,
+    progress: &mut Progress<'_, '_>,
+    n: u64,
+) where
+    P: Plant<N>,
+    P::Road: RoadValues,
+    C: Controller<N, P> + ?Sized,
+    R: FnMut(f64) -> P::Road,
+{
+    let Some(first) = lanes.first() else {
+        return;
+    };
+    let dt = first.run.dt;
+    let continuous = first.run.continuous;
+    // An open-loop command is a function of time shared by every lane (same specification).
+    let command = |lanes: &[Lane<'_, '_, N, P, C>; L], s: f64| -> P::Input {
+        lanes[0].ctrl.command_at(s).unwrap_or_default()
+    };
+    // Road and command at the grid point: the previous step's end values.
+    let mut r = road(0.0);
+    let mut c = if continuous {
+        command(lanes, 0.0)
+    } else {
+        P::Input::default()
+    };
+    let zero = SVector::<f64, N>::zeros();
     for k in 0..=n {
         let t = k as f64 * dt;
-        let r = road(t);
-        if run.continuous {
-            run.u = cmd.get(t, |s| ctrl.command_at(s).unwrap_or_default());
+        let mut live = 0;
+        for lane in lanes.iter_mut().filter(|l| l.stopped.is_none()) {
+            if continuous {
+                lane.run.u = c;
+            }
+            match lane.run.sample(&mut *lane.ctrl, k, t, &lane.x, &r) {
+                Ok(_) => live += 1,
+                Err(e) => lane.stopped = Some(e),
+            }
         }
-        run.sample(ctrl, k, t, x, &r)?;
+        if live == 0 {
+            return;
+        }
+        if let Err(e) = progress.poll(k, t) {
+            for lane in lanes.iter_mut().filter(|l| l.stopped.is_none()) {
+                lane.stopped = Some(e.clone().into());
+            }
+            return;
+        }
         if k == n {
             break;
         }
-        let k1 = plant.derivative(x, &run.u, &r);
-        // t + h then equals the next grid time exactly (Sterbenz), so the caches hit.
+        // t + h then equals the next grid time exactly (Sterbenz), so the end values serve as
+        // the next grid point's.
         let t_next = (k + 1) as f64 * dt;
         let h = t_next - t;
-        let next = if run.continuous {
-            let c: &C = ctrl;
-            rk4_step(
-                &mut |s, xs| {
-                    plant.derivative(
-                        xs,
-                        &cmd.get(s, |s| c.command_at(s).unwrap_or_default()),
-                        &road(s),
-                    )
-                },
-                t,
-                x,
-                h,
-                &k1,
-            )
+        let half = 0.5 * h;
+        let r_mid = road(t + half);
+        let r_end = road(t + h);
+        let (c_mid, c_end) = if continuous {
+            (command(lanes, t + half), command(lanes, t + h))
         } else {
-            let u = run.u;
-            rk4_step(
-                &mut |s, xs| plant.derivative(xs, &u, &road(s)),
-                t,
-                x,
-                h,
-                &k1,
-            )
+            (c, c)
         };
-        plant.check(t_next, &next)?;
-        *x = next;
+        // Stage by stage across the lanes, so that the lanes' chains overlap.
+        let held = |lane: &Lane<'_, '_, N, P, C>, cont: P::Input| {
+            if continuous { cont } else { lane.run.u }
+        };
+        let mut k1 = [zero; L];
+        let mut k2 = [zero; L];
+        let mut k3 = [zero; L];
+        let mut k4 = [zero; L];
+        for (l, k) in lanes.iter().zip(&mut k1) {
+            if l.stopped.is_none() {
+                *k = l.run.plant.derivative(&l.x, &l.run.u, &r);
+            }
+        }
+        for ((l, k), k_prev) in lanes.iter().zip(&mut k2).zip(&k1) {
+            if l.stopped.is_none() {
+                let xs = rk4_stage(&l.x, k_prev, half);
+                *k = l.run.plant.derivative(&xs, &held(l, c_mid), &r_mid);
+            }
+        }
+        for ((l, k), k_prev) in lanes.iter().zip(&mut k3).zip(&k2) {
+            if l.stopped.is_none() {
+                let xs = rk4_stage(&l.x, k_prev, half);
+                *k = l.run.plant.derivative(&xs, &held(l, c_mid), &r_mid);
+            }
+        }
+        for ((l, k), k_prev) in lanes.iter().zip(&mut k4).zip(&k3) {
+            if l.stopped.is_none() {
+                let xs = rk4_stage(&l.x, k_prev, h);
+                *k = l.run.plant.derivative(&xs, &held(l, c_end), &r_end);
+            }
+        }
+        for (i, lane) in lanes.iter_mut().enumerate() {
+            if lane.stopped.is_none() {
+                let next = rk4_combine(&lane.x, [&k1[i], &k2[i], &k3[i], &k4[i]], h);
+                match lane.run.plant.check(t_next, &next) {
+                    Ok(()) => lane.x = next,
+                    Err(e) => lane.stopped = Some(e.into()),
+                }
+            }
+        }
+        r = r_end;
+        c = c_end;
     }
-    Ok(())
 }
 
+/// The last two values of a function of time. Dormand–Prince asks for the road at the end of
+/// a step again at the start of the next, and at grid times inside accepted steps, so this
+/// saves repeated road evaluations (trig dominates them).
+struct TimeCache<T> {
+    slots: [(f64, T); 2],
+    next: usize,
+}
+
+impl<T: Copy + Default> TimeCache<T> {
+    fn new() -> Self {
+        Self {
+            slots: [(f64::NAN, T::default()); 2],
+            next: 0,
+        }
+    }
+
+    #[inline(always)]
+    fn get(&mut self, t: f64, f: impl FnOnce(f64) -> T) -> T {
+        for (ts, v) in &self.slots {
+            if *ts == t {
+                return *v;
+            }
+        }
+        let v = f(t);
+        self.slots[self.next] = (t, v);
+        self.next ^= 1;
+        v
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 fn dopri5_loop<const N: usize, P, C, R>(
-    run: &mut Run<'_, '_, '_, N, P>,
+    run: &mut Run<'_, '_, N, P>,
     ctrl: &mut C,
-    road: &mut R,
+    raw_road: &mut R,
+    progress: &mut Progress<'_, '_>,
     x: &mut SVector<f64, N>,
     n: u64,
     rtol: f64,
@@ -368,6 +552,8 @@ where
     let dt = run.dt;
     let plant = run.plant;
     let eps = 1e-9 * dt;
+    let mut road_cache = TimeCache::new();
+    let mut road = |t: f64| road_cache.get(t, &mut *raw_road);
     let mut dp = Dopri5::<N>::new(rtol, atol);
     let mut k = 0u64;
     let mut t = 0.0;
@@ -376,6 +562,7 @@ where
         run.u = ctrl.command_at(0.0).unwrap_or_default();
     }
     run.sample(ctrl, 0, 0.0, x, &r0)?;
+    progress.poll(0, 0.0)?;
     while k < n {
         let seg_end = if run.continuous {
             n
@@ -421,6 +608,7 @@ where
                     run.u = ctrl.command_at(tk).unwrap_or_default();
                 }
                 changed |= run.sample(ctrl, k, tk, &xk, &rk)?;
+                progress.poll(k, tk)?;
             }
             t = t_new;
             *x = x_new;

@@ -22,6 +22,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use rayon::prelude::*;
 use serde_json::{Map, Value, json};
 
+use super::lanes::{LANES, run_lanes};
 use super::{Error, Hooks, McapRecorder, Recorder, log_metadata, run};
 use crate::metrics::MetricSet;
 use crate::scenario::{Perturbation, Sample, Scenario};
@@ -366,21 +367,33 @@ fn run_raw(
     log_dir: Option<&PathBuf>,
     cancel: Option<&AtomicBool>,
 ) -> Option<RawSample> {
-    let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
-    if stop() {
+    if stopped(cancel) {
         return None;
     }
-    let (sample, scn) = match base.sample_scenario(index) {
-        Ok(x) => x,
+    match base.sample_scenario(index) {
+        Ok((sample, scn)) => run_sample(sample, &scn, log_dir, cancel),
         Err(e) => {
             let p = base.perturbation.as_ref()?;
-            return Some((p.sample(index, base.road_seed()), Err(e.to_string())));
+            Some((p.sample(index, base.road_seed()), Err(e.to_string())))
         }
-    };
+    }
+}
+
+fn stopped(cancel: Option<&AtomicBool>) -> bool {
+    cancel.is_some_and(|c| c.load(Ordering::Relaxed))
+}
+
+/// Runs one sample's scenario; `None` when `cancel` interrupted it.
+fn run_sample(
+    sample: Sample,
+    scn: &Scenario,
+    log_dir: Option<&PathBuf>,
+    cancel: Option<&AtomicBool>,
+) -> Option<RawSample> {
     let mut mcap = match log_dir {
         Some(d) => {
-            let path = d.join(format!("{}-{index:06}.mcap", base.name));
-            match McapRecorder::create(&path, log_metadata(&scn)) {
+            let path = d.join(format!("{}-{:06}.mcap", scn.name, sample.index));
+            match McapRecorder::create(&path, log_metadata(scn)) {
                 Ok(rec) => Some(rec),
                 Err(e) => {
                     return Some((
@@ -396,15 +409,78 @@ fn run_raw(
     if let Some(m) = mcap.as_mut() {
         recorders.push(m);
     }
-    let mut keep_going = |_: f64| !stop();
+    let mut keep_going = |_: f64| !stopped(cancel);
     let mut hooks = Hooks {
         progress: Some(&mut keep_going),
     };
-    let outcome = run(&scn, &mut recorders, &mut hooks).map_err(|e| e.to_string());
-    if outcome.is_err() && stop() {
+    let outcome = run(scn, &mut recorders, &mut hooks).map_err(|e| e.to_string());
+    interrupted_or(sample, outcome, cancel)
+}
+
+/// A finished sample, or `None` when it failed because `cancel` interrupted it.
+fn interrupted_or(
+    sample: Sample,
+    outcome: Result<MetricSet, String>,
+    cancel: Option<&AtomicBool>,
+) -> Option<RawSample> {
+    if outcome.is_err() && stopped(cancel) {
         return None;
     }
     Some((sample, outcome))
+}
+
+/// Runs the consecutive samples `range` (at most [`LANES`]), side by side in one run loop when
+/// they form a full group that [`run_lanes`] covers and nothing is logged, else one by one.
+/// Either way each sample's result is the same.
+fn run_group(
+    base: &Scenario,
+    range: Range<usize>,
+    log_dir: Option<&PathBuf>,
+    cancel: Option<&AtomicBool>,
+) -> Vec<Option<RawSample>> {
+    let one_by_one = |range: Range<usize>| {
+        range
+            .map(|i| run_raw(base, i, log_dir, cancel))
+            .collect::<Vec<_>>()
+    };
+    if log_dir.is_some() || range.len() != LANES || stopped(cancel) {
+        return one_by_one(range);
+    }
+    let mut built = Vec::with_capacity(LANES);
+    for i in range.clone() {
+        match base.sample_scenario(i) {
+            Ok(x) => built.push(x),
+            // The sample runs alone to report its error.
+            Err(_) => return one_by_one(range),
+        }
+    }
+    let (samples, scns): (Vec<Sample>, Vec<Scenario>) = built.into_iter().unzip();
+    let scns: [Scenario; LANES] = scns.try_into().expect("one scenario per index");
+    let mut keep_going = |_: f64| !stopped(cancel);
+    let mut hooks = Hooks {
+        progress: Some(&mut keep_going),
+    };
+    match run_lanes(&scns, &mut hooks) {
+        Some(results) => samples
+            .into_iter()
+            .zip(results)
+            .map(|(s, r)| interrupted_or(s, r.map_err(|e| e.to_string()), cancel))
+            .collect(),
+        None => samples
+            .into_iter()
+            .zip(&scns)
+            .map(|(s, scn)| run_sample(s, scn, log_dir, cancel))
+            .collect(),
+    }
+}
+
+/// `range` cut into the groups [`run_group`] takes.
+fn groups(range: Range<usize>) -> Vec<Range<usize>> {
+    range
+        .clone()
+        .step_by(LANES)
+        .map(|i| i..(i + LANES).min(range.end))
+        .collect()
 }
 
 impl SampleResult {
@@ -436,9 +512,9 @@ pub fn run_chunk(
     }
     let pool = pool(jobs)?;
     Ok(pool.install(|| {
-        range
+        groups(range)
             .into_par_iter()
-            .filter_map(|i| run_raw(base, i, None, None))
+            .flat_map_iter(|g| run_group(base, g, None, None).into_iter().flatten())
             .collect()
     }))
 }
@@ -473,25 +549,26 @@ pub fn sweep(
     let pool = pool(opts.jobs)?;
     let mut summary = Summary::new(base, nominal, opts.keep_samples);
     let names = summary.names.clone();
-    // Long enough blocks that the barrier at each block's end costs little (≤ one sample per
-    // thread in 32), short enough that Ctrl-C and memory stay prompt.
-    let block = 32 * pool.current_num_threads().max(1);
+    // Long enough blocks that the barrier at each block's end costs little (≤ one group of
+    // lanes per thread in 32), short enough that Ctrl-C and memory stay prompt.
+    let block = 32 * LANES * pool.current_num_threads().max(1);
     let done = AtomicUsize::new(0);
     let mut cancelled = false;
     let mut start = 0;
     while start < total && !cancelled {
         let end = (start + block).min(total);
         let results: Vec<Option<SampleResult>> = pool.install(|| {
-            (start..end)
+            groups(start..end)
                 .into_par_iter()
-                .map(|i| {
-                    let r = run_raw(base, i, opts.log_dir.as_ref(), opts.cancel)
-                        .map(|raw| SampleResult::new(raw, &names));
-                    let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                .flat_map_iter(|g| {
+                    let len = g.len();
+                    let rs = run_group(base, g, opts.log_dir.as_ref(), opts.cancel);
+                    let n = done.fetch_add(len, Ordering::Relaxed) + len;
                     if let Some(f) = opts.progress {
                         f(n);
                     }
-                    r
+                    rs.into_iter()
+                        .map(|r| r.map(|raw| SampleResult::new(raw, &names)))
                 })
                 .collect()
         });

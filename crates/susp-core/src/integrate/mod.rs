@@ -5,7 +5,7 @@ pub mod dopri5;
 pub mod rk4;
 
 pub use dopri5::Dopri5;
-pub use rk4::rk4_step;
+pub use rk4::{rk4_combine, rk4_stage, rk4_step};
 
 /// Integration method of a scenario's `[sim] method`.
 #[derive(Debug, Clone, Copy, PartialEq)]
