@@ -412,7 +412,7 @@ impl Accumulator {
     }
 
     /// Adds the sample at time `t`.
-    #[inline]
+    #[inline(always)]
     pub fn push(&mut self, t: f64, y: &Outputs, c: &ControlSample) {
         let aw = self.wk.process(y.sprung_accel);
         if t < self.cfg.window.0 || t > self.cfg.window.1 {
