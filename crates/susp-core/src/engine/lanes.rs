@@ -14,9 +14,9 @@ use crate::metrics::MetricSet;
 use crate::plant::{HydraulicQuarterCar, Plant, QuarterCar, RoadSample};
 use crate::scenario::{ControllerKind, Model, Scenario};
 
-/// Samples per group. Four chains keep the core's floating-point units busy while each waits
-/// on its square roots and divisions; more add register and cache pressure without more
-/// overlap (measured in `bench/sweep_throughput.py`).
+/// Samples per group: four independent chains of square roots and divisions keep the core's
+/// floating-point units busy where one leaves them waiting (`bench/sweep_throughput.py`: about
+/// half the time per step of one sample per loop; other widths were not measured).
 pub const LANES: usize = 4;
 
 /// The outcome of each sample of a group.

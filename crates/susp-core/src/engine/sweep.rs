@@ -1,9 +1,11 @@
 //! Parameter studies: every sample of a scenario's `[perturbation]` run in parallel, with
 //! streaming statistics, the worst case and the failures (std only).
 //!
-//! Samples run on a rayon pool in blocks of consecutive indices; each block's results are folded
-//! into the statistics in index order, so every number is the same on 1 thread or 64 (and the
-//! same when a Python executor runs the chunks on other machines and [`Summary`] folds them).
+//! Samples run on a rayon pool in blocks of consecutive indices (within a block, groups of four
+//! consecutive samples share one run loop, see `engine/lanes.rs`, and give the results of their
+//! runs alone); each block's results are folded into the statistics in index order, so every
+//! number is the same on 1 thread or 64 (and the same when a Python executor runs the chunks on
+//! other machines and [`Summary`] folds them).
 //! Memory is flat in the number of samples: a block holds its results only until they are
 //! folded, and per-sample results are kept only when asked.
 //!
