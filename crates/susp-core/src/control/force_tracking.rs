@@ -28,6 +28,10 @@
 //! only the unmodelled seal friction and any mass error enter it.
 //!
 //! The valve (x_v' = (u − x_v)/τ) follows x_v,des by one of two laws ([`ValveLaw`]).
+//!
+//! Another law can supply F_des and F_des' instead of the sky-hook
+//! ([`ForceTracking::measure_demand`], [`ForceTracking::command_demand`]): the `lqr` and `mpc`
+//! laws do so on the hydraulic plant ([`super::lq_outer`]).
 
 use super::Context;
 use crate::num::exp;
@@ -117,12 +121,21 @@ impl ForceTracking {
         }
     }
 
-    /// Measures F_des, s and the regressor at `cx`.
+    /// Measures F_des = −C z_s' (the sky-hook force), s and the regressor at `cx`.
     pub fn measure(&mut self, cx: &Context<'_, 6, HydraulicQuarterCar>) -> Sample {
+        self.measure_demand(cx, -self.p.law.c_sky * cx.x[1])
+    }
+
+    /// Measures s and the regressor at `cx` for a desired force `f_des` (N) given by another
+    /// law (the seam through which an outer loop, e.g. the MPC, drives this force loop).
+    pub fn measure_demand(
+        &mut self,
+        cx: &Context<'_, 6, HydraulicQuarterCar>,
+        f_des: f64,
+    ) -> Sample {
         let x = cx.x;
         let a = self.p.hyd.area;
         let (p_l, x_v) = (x[4], x[5]);
-        let f_des = -self.p.law.c_sky * x[1];
         self.last = Sample {
             f_des,
             force: cx.y.corners[0].actuator_force,
@@ -138,7 +151,8 @@ impl ForceTracking {
     }
 
     /// The valve command for the estimates `pos` (x_v ≥ 0) and `neg` (x_v < 0), after
-    /// [`ForceTracking::measure`] at the same sample.
+    /// [`ForceTracking::measure`] at the same sample: the sky-hook rate F_des' = −C z_s'' with
+    /// the nominal model's body acceleration.
     pub fn command(
         &mut self,
         cx: &Context<'_, 6, HydraulicQuarterCar>,
@@ -147,9 +161,23 @@ impl ForceTracking {
     ) -> f64 {
         let x = cx.x;
         let (car, h) = (&self.p.car, &self.p.hyd);
+        let accel = (h.area * x[4] - car.ks * (x[0] - x[2]) - car.bs * (x[1] - x[3])) / car.ms;
+        self.command_demand(cx, pos, neg, -self.p.law.c_sky * accel)
+    }
+
+    /// The valve command for a demand of rate `f_des_rate` (N/s), after
+    /// [`ForceTracking::measure_demand`] at the same sample (estimates as in
+    /// [`ForceTracking::command`]).
+    pub fn command_demand(
+        &mut self,
+        cx: &Context<'_, 6, HydraulicQuarterCar>,
+        pos: &Coefficients,
+        neg: &Coefficients,
+        f_des_rate: f64,
+    ) -> f64 {
+        let x = cx.x;
+        let h = &self.p.hyd;
         let (p_l, v_rel) = (x[4], x[1] - x[3]);
-        let accel = (h.area * p_l - car.ks * (x[0] - x[2]) - car.bs * v_rel) / car.ms;
-        let f_des_rate = -self.p.law.c_sky * accel;
         let wanted = f_des_rate / h.area - self.p.law.k * self.last.s;
         let numerator = |c: &Coefficients| c.beta * p_l + c.alpha * h.area * v_rel + wanted;
         let (n_pos, n_neg) = (numerator(pos), numerator(neg));

@@ -11,6 +11,8 @@ use super::lqg::LqgDesign;
 use super::sliding::{DsmcGains, SmcGains};
 use super::{Context, Controller};
 use crate::SimError;
+use crate::metrics::MetricSet;
+use crate::plant::Outputs;
 use crate::plant::force_actuator::ForceActuatorQuarterCar;
 use crate::signal::SignalInfo;
 
@@ -57,6 +59,22 @@ pub struct Measured {
     pub force: f64,
 }
 
+impl Measured {
+    /// The measurement of a quarter-car-like plant with state x = (z_s, z_s', z_u, z_u', …),
+    /// outputs `y` and actuator force `force` (N).
+    pub fn new(x: &[f64], y: &Outputs, force: f64) -> Self {
+        Self {
+            travel: x[0] - x[2],
+            susp_velocity: x[1] - x[3],
+            body_velocity: x[1],
+            wheel_velocity: x[3],
+            tyre_deflection: y.corners[0].tyre_deflection,
+            body_accel: y.sprung_accel,
+            force,
+        }
+    }
+}
+
 /// An outer law producing the inner loop's demand.
 pub trait OuterLoop {
     /// Log fields of the whole two-loop controller: [`DEMAND_SIGNALS`] first, then the law's own.
@@ -67,6 +85,12 @@ pub trait OuterLoop {
 
     /// Values of the law's own signals (after the demand signals), written into `out`.
     fn signal_values(&self, out: &mut [f64]);
+
+    /// Warnings raised since the last call (see [`Controller::drain_warnings`]).
+    fn drain_warnings(&mut self, _emit: &mut dyn FnMut(&str)) {}
+
+    /// The law's own metrics (see [`Controller::extra_metrics`]).
+    fn extra_metrics(&self, _out: &mut MetricSet) {}
 }
 
 /// Log fields every two-loop controller starts with.
@@ -105,16 +129,7 @@ impl<O: OuterLoop> TwoLoop<O> {
 
 impl<O: OuterLoop> Controller<5, ForceActuatorQuarterCar> for TwoLoop<O> {
     fn update(&mut self, cx: &Context<'_, 5, ForceActuatorQuarterCar>) -> Result<f64, SimError> {
-        let x = cx.x;
-        let m = Measured {
-            travel: x[0] - x[2],
-            susp_velocity: x[1] - x[3],
-            body_velocity: x[1],
-            wheel_velocity: x[3],
-            tyre_deflection: cx.y.corners[0].tyre_deflection,
-            body_accel: cx.y.sprung_accel,
-            force: x[4],
-        };
+        let m = Measured::new(cx.x.as_slice(), cx.y, cx.x[4]);
         let (f_d, f_d_dot) = self.outer.demand(cx.t, cx.dt, &m)?;
         self.f_d = f_d;
         self.f_d_dot = f_d_dot;
@@ -133,5 +148,11 @@ impl<O: OuterLoop> Controller<5, ForceActuatorQuarterCar> for TwoLoop<O> {
     }
     fn desired_force(&self) -> Option<f64> {
         Some(self.f_d)
+    }
+    fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
+        self.outer.drain_warnings(emit);
+    }
+    fn extra_metrics(&self, out: &mut MetricSet) {
+        self.outer.extra_metrics(out);
     }
 }
