@@ -2,7 +2,11 @@
 //! unconstrained optimum of the same sampled problem the `mpc` controller solves (see
 //! [`LqCar`]), F = sat_{F_max}(−K ξ).
 
+use nalgebra::SVector;
+
 use super::lq_car::{LqCar, LqWeights};
+use super::lq_outer::{LqLaw, TRACKING_SIGNALS, concat};
+use super::two_loop::DEMAND_SIGNALS;
 use super::{Context, Controller};
 use crate::SimError;
 use crate::linalg::RiccatiError;
@@ -45,16 +49,33 @@ impl Lqr {
 
 const SIGNALS: [SignalInfo; 1] = [SignalInfo::new("f_lqr", "N", "unclamped LQR force −K ξ")];
 
+impl LqLaw for Lqr {
+    const SIGNALS: &'static [SignalInfo] = &SIGNALS;
+    const TWO_LOOP_SIGNALS: &'static [SignalInfo] = &concat::<4>(&DEMAND_SIGNALS, &SIGNALS);
+    const TRACKING_SIGNALS: &'static [SignalInfo] = &concat::<5>(&TRACKING_SIGNALS, &SIGNALS);
+
+    fn force(&mut self, _t: f64, xi: &SVector<f64, 4>) -> f64 {
+        self.force = self.car.lqr_force(xi);
+        self.force.clamp(-self.force_max, self.force_max)
+    }
+    fn signal_values(&self, out: &mut [f64]) {
+        out[0] = self.force;
+    }
+}
+
 impl Controller<4, QuarterCar> for Lqr {
     fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
-        self.force = self.car.lqr_force(&LqCar::state(cx.x.as_slice(), cx.road));
-        Ok(self.force.clamp(-self.force_max, self.force_max))
+        Ok(LqLaw::force(
+            self,
+            cx.t,
+            &LqCar::state(cx.x.as_slice(), cx.road),
+        ))
     }
     fn signals(&self) -> &'static [SignalInfo] {
         &SIGNALS
     }
     fn signal_values(&self, out: &mut [f64]) {
-        out[0] = self.force;
+        LqLaw::signal_values(self, out);
     }
     fn desired_force(&self) -> Option<f64> {
         Some(self.force)

@@ -15,6 +15,7 @@ use crate::signal::SignalInfo;
 pub mod backstepping;
 pub mod corner_skyhook;
 pub mod lq_car;
+pub mod lq_outer;
 pub mod lqr;
 #[cfg(feature = "std")]
 pub mod mpc;

@@ -117,6 +117,9 @@ pub fn run(
             lq::run_lqr(scn, &car, weights, *force_max, road, recorders, hooks)
         }
         (ControllerKind::Mpc(cfg), _) => lq::run_mpc(scn, &car, cfg, road, recorders, hooks),
+        (ControllerKind::LqInner { law, inner, every }, _) => {
+            lq::run_inner(scn, law, inner, *every, road, recorders, hooks)
+        }
         (ControllerKind::TwoLoop { outer, inner }, _) => {
             two_loop::run(scn, outer, inner, road, recorders, hooks)
         }

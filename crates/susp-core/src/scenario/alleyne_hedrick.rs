@@ -19,8 +19,16 @@ pub enum ForceTrackingSpec {
 }
 
 fn law(t: &mut Table<'_, '_>) -> Result<ForceTrackingLaw, ScenarioError> {
+    let c_sky = t.real_req(&CTRL_FORCE_TRACKING[0])?;
+    tracking_law(t, c_sky)
+}
+
+/// The law's sliding and valve keys (all but `c_sky`), with sky-hook gain `c_sky`.
+pub(super) fn tracking_law(
+    t: &mut Table<'_, '_>,
+    c_sky: f64,
+) -> Result<ForceTrackingLaw, ScenarioError> {
     let k = CTRL_FORCE_TRACKING;
-    let c_sky = t.real_req(&k[0])?;
     let gain = t.real_req(&k[1])?;
     let second = t.choice(&k[2])? == Some("second-surface");
     let valve_gain = t.real_req(&k[3])?;

@@ -2,6 +2,7 @@
 //! meaning. The parser reads through these descriptions and `susp list` prints them, so the
 //! documentation cannot drift from what is accepted.
 
+pub mod lq_inner;
 pub mod two_loop;
 pub use two_loop::{CTRL_DSMC, CTRL_LQG, CTRL_SMC};
 
@@ -590,15 +591,15 @@ pub const CONTROLLERS: &[ControllerInfo] = &[
     },
     ControllerInfo {
         name: "lqr",
-        doc: "discrete LQR state feedback on the sampled car (same problem as mpc), clamped to ±force_max",
-        models: &["quarter-car"],
+        doc: "discrete LQR state feedback on the sampled car (same problem as mpc), clamped to ±force_max; on actuator models its force is tracked by the inner force loop",
+        models: LQ_MODELS,
         keys: CTRL_LQR,
         nominal: true,
     },
     ControllerInfo {
         name: "mpc",
-        doc: "constrained MPC on Clarabel: force and rate limits, soft travel and lift-off limits, road preview",
-        models: &["quarter-car"],
+        doc: "constrained MPC on Clarabel: force and rate limits, soft travel and lift-off limits, road preview; on actuator models its force is tracked by the inner force loop",
+        models: LQ_MODELS,
         keys: CTRL_MPC,
         nominal: true,
     },
@@ -909,15 +910,21 @@ const FORCE_MAX: Key = pos(
     Default::Real(3000.0),
     "actuator force limit ±force_max (hard)",
 );
-/// `kind = "lqr"`.
-pub const CTRL_LQR: &[Key] = &[W_ACCEL, W_TRAVEL, W_TYRE, W_FORCE, FORCE_MAX];
-/// `kind = "mpc"` (the [`CTRL_LQR`] keys first).
-pub const CTRL_MPC: &[Key] = &[
-    W_ACCEL,
-    W_TRAVEL,
-    W_TYRE,
-    W_FORCE,
-    FORCE_MAX,
+/// Models the `lqr` and `mpc` laws drive (the actuator models through an inner force loop).
+const LQ_MODELS: &[&str] = &[
+    "quarter-car",
+    "quarter-car-force-actuator",
+    "quarter-car-hydraulic",
+];
+/// The keys of the LQ problem, shared by `lqr` and `mpc`.
+const LQ: [Key; 5] = [W_ACCEL, W_TRAVEL, W_TYRE, W_FORCE, FORCE_MAX];
+/// `kind = "lqr"`: the LQ keys, then the inner-loop keys of [`lq_inner::ALL`].
+pub const CTRL_LQR: &[Key] = &lq_inner::join::<14>(&LQ, &lq_inner::ALL);
+/// `kind = "mpc"`: the LQ keys, the MPC's own, then the inner-loop keys.
+pub const CTRL_MPC: &[Key] =
+    &lq_inner::join::<20>(&lq_inner::join::<11>(&LQ, &MPC_OWN), &lq_inner::ALL);
+/// The MPC's own keys.
+const MPC_OWN: [Key; 6] = [
     pos(
         "force_rate_max",
         "N/s",

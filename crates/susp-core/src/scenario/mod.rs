@@ -23,6 +23,7 @@ use toml::de::DeTable;
 
 pub use alleyne_hedrick::ForceTrackingSpec;
 pub use error::ScenarioError;
+pub use mpc::{ForceLoop, LqDesign};
 pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
 pub use perturbation::{Dist, ParamRange, Perturbation, Sample, Sampling};
 use reader::{Source, Table, nearest, quoted};
@@ -178,6 +179,15 @@ pub enum ControllerKind {
     },
     /// Constrained MPC with road preview.
     Mpc(crate::control::MpcConfig),
+    /// `lqr` or `mpc` on an actuator model, its force tracked by an inner loop.
+    LqInner {
+        /// The law of the linear car.
+        law: LqDesign,
+        /// The inner force loop, at the controller rate.
+        inner: ForceLoop,
+        /// Inner samples per law sample (`rate` / `outer_rate`).
+        every: u32,
+    },
     /// An outer law over the feedback-linearising force loop (seed 002).
     TwoLoop {
         /// Outer law.
@@ -218,6 +228,7 @@ impl ControllerSpec {
             ControllerKind::ForceTracking(ForceTrackingSpec::Regional(..)) => "adaptive-regional",
             ControllerKind::Lqr { .. } => "lqr",
             ControllerKind::Mpc(_) => "mpc",
+            ControllerKind::LqInner { law, .. } => law.name(),
             ControllerKind::TwoLoop { outer, .. } => outer.name(),
             ControllerKind::Backstepping(_) => "backstepping",
         }

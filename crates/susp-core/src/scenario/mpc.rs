@@ -1,12 +1,48 @@
 //! `[controller]` keys of the `lqr` and `mpc` laws (the sampled LQ problem of
-//! [`LqCar`](crate::control::LqCar)).
+//! [`LqCar`](crate::control::LqCar)), directly on the linear quarter car or, on the actuator
+//! models, over an inner force loop ([`crate::control::lq_outer`]).
 
-use super::keys::{CTRL_LQR, CTRL_MPC};
+use super::keys::{CTRL_LQR, CTRL_MPC, lq_inner};
 use super::reader::Table;
-use super::{ControllerKind, ScenarioError, Vehicle};
+use super::{ControllerKind, Model, ScenarioError, Vehicle};
+use crate::control::force_linearising::InnerGains;
+use crate::control::force_tracking::ForceTrackingLaw;
 use crate::control::{LqCar, LqWeights, MpcConfig};
 
-/// The LQ weights, checked by solving the DARE of the nominal car at the controller `rate` (Hz).
+/// An `lqr` or `mpc` design of the linear quarter car.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LqDesign {
+    /// Clamped discrete LQR.
+    Lqr {
+        /// Stage-cost weights.
+        weights: LqWeights,
+        /// Force limit, N.
+        force_max: f64,
+    },
+    /// Constrained MPC with road preview.
+    Mpc(MpcConfig),
+}
+
+impl LqDesign {
+    /// The scenario `kind`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            LqDesign::Lqr { .. } => "lqr",
+            LqDesign::Mpc(_) => "mpc",
+        }
+    }
+}
+
+/// The inner loop tracking an LQ law's force on an actuator model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ForceLoop {
+    /// Feedback linearisation of the fast-valve actuator (seed 002).
+    Linearising(InnerGains),
+    /// Sliding force tracking on the hydraulic actuator (seed 001; `c_sky` = 0, unused).
+    Sliding(ForceTrackingLaw),
+}
+
+/// The LQ weights, checked by solving the DARE of the nominal car at the law's `rate` (Hz).
 fn weights(
     t: &mut Table<'_, '_>,
     nominal: &Vehicle,
@@ -29,25 +65,112 @@ fn weights(
     Ok(w)
 }
 
-/// `kind = "lqr"` or `"mpc"` sampled at `rate` Hz; None for other kinds.
+/// Rejects any of `keys` present in `t`: they belong to another model's inner loop.
+fn reject(
+    t: &Table<'_, '_>,
+    keys: &[super::keys::Key],
+    model: &str,
+    wanted: &str,
+) -> Result<(), ScenarioError> {
+    match keys.iter().find(|k| t.has(k.name)) {
+        Some(k) => Err(t.error(
+            k.name,
+            format!(
+                "`{}` is a key of {wanted}, which model \"{model}\" does not have",
+                k.name
+            ),
+            None,
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The inner loop of the actuator models and the law's rate (Hz); None on the linear car.
+/// `rate` is the controller rate (the inner loop's).
+fn force_loop(
+    t: &mut Table<'_, '_>,
+    nominal: &Vehicle,
+    rate: f64,
+) -> Result<(Option<(ForceLoop, u32)>, f64), ScenarioError> {
+    const LIN: &str = "the feedback-linearising loop (model \"quarter-car-force-actuator\")";
+    const SLI: &str = "the sliding force loop (model \"quarter-car-hydraulic\")";
+    let model = nominal.model.name();
+    let inner = match nominal.model {
+        Model::ForceActuator => {
+            reject(t, &lq_inner::SLIDING, model, SLI)?;
+            let k = &lq_inner::LINEARISING;
+            let h = &nominal.hyd;
+            ForceLoop::Linearising(InnerGains {
+                lambda_t: t.real_req(&k[0])?,
+                lambda_c: t.real_req(&k[1])?,
+                k_c: t.real_req(&k[2])?,
+                f_max: t.real_req(&k[3])? * h.ps * h.area,
+            })
+        }
+        Model::Hydraulic => {
+            reject(t, &lq_inner::LINEARISING, model, LIN)?;
+            ForceLoop::Sliding(super::alleyne_hedrick::tracking_law(t, 0.0)?)
+        }
+        _ => {
+            let why = "an inner force loop (models \"quarter-car-force-actuator\", \"quarter-car-hydraulic\")";
+            reject(t, &lq_inner::ALL, model, why)?;
+            return Ok((None, rate));
+        }
+    };
+    let outer = t.real(&lq_inner::OUTER_RATE, None)?.unwrap_or(rate);
+    let every = rate / outer;
+    // The law's samples must fall on the inner loop's, which hold it in between.
+    if every < 1.0 - 1e-9 || (every - every.round()).abs() > 1e-6 * every {
+        let lo = every.floor().max(1.0);
+        return Err(t.error(
+            "outer_rate",
+            format!(
+                "outer_rate = {outer} Hz must be the inner loop's rate {rate} Hz (`rate`, or 1/dt) divided by a whole number"
+            ),
+            Some(format!(
+                "outer_rate = {} or {} Hz would fit",
+                rate / lo,
+                rate / (lo + 1.0)
+            )),
+        ));
+    }
+    Ok((Some((inner, every.round() as u32)), outer))
+}
+
+/// The largest force the inner loop can deliver, N, and what limits it.
+fn force_ceiling(inner: &ForceLoop, nominal: &Vehicle) -> (f64, &'static str) {
+    match inner {
+        ForceLoop::Linearising(g) => (g.f_max, "the inner loop's saturation f_max_ratio P_s A"),
+        ForceLoop::Sliding(_) => (
+            nominal.hyd.ps * nominal.hyd.area,
+            "the actuator's stall force P_s A",
+        ),
+    }
+}
+
+/// `kind = "lqr"` or `"mpc"` with the controller sampled at `rate` Hz; None for other kinds.
 pub(super) fn parse(
     kind: &str,
     t: &mut Table<'_, '_>,
     nominal: &Vehicle,
     rate: f64,
 ) -> Result<Option<ControllerKind>, ScenarioError> {
-    Ok(Some(match kind {
-        "lqr" => ControllerKind::Lqr {
+    if kind != "lqr" && kind != "mpc" {
+        return Ok(None);
+    }
+    let (inner, rate) = force_loop(t, nominal, rate)?;
+    let design = match kind {
+        "lqr" => LqDesign::Lqr {
             weights: weights(t, nominal, rate)?,
             force_max: t.real_req(&CTRL_LQR[4])?,
         },
-        "mpc" => {
+        _ => {
             let k = CTRL_MPC;
             let weights = weights(t, nominal, rate)?;
             let int = |t: &mut Table<'_, '_>, i: usize| -> Result<i64, ScenarioError> {
                 Ok(t.int(&k[i])?.expect("has a default"))
             };
-            ControllerKind::Mpc(MpcConfig {
+            LqDesign::Mpc(MpcConfig {
                 weights,
                 force_max: t.real_req(&k[4])?,
                 force_rate_max: t.real_req(&k[5])?,
@@ -58,6 +181,32 @@ pub(super) fn parse(
                 preview_seed: int(t, 10)? as u64,
             })
         }
-        _ => return Ok(None),
+    };
+    Ok(Some(match inner {
+        None => match design {
+            LqDesign::Lqr { weights, force_max } => ControllerKind::Lqr { weights, force_max },
+            LqDesign::Mpc(cfg) => ControllerKind::Mpc(cfg),
+        },
+        Some((inner, every)) => {
+            let force_max = match design {
+                LqDesign::Lqr { force_max, .. } => force_max,
+                LqDesign::Mpc(c) => c.force_max,
+            };
+            let (ceiling, what) = force_ceiling(&inner, nominal);
+            if force_max >= ceiling {
+                return Err(t.error(
+                    "force_max",
+                    format!(
+                        "force_max = {force_max} N must be below {what} = {ceiling:.1} N of the nominal actuator"
+                    ),
+                    Some("lower force_max (the law's demands must be trackable)".into()),
+                ));
+            }
+            ControllerKind::LqInner {
+                law: design,
+                inner,
+                every,
+            }
+        }
     }))
 }

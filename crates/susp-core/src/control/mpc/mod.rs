@@ -33,6 +33,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::lq_car::{LqCar, LqWeights};
+use super::lq_outer::{LqLaw, TRACKING_SIGNALS, concat};
+use super::two_loop::DEMAND_SIGNALS;
 use super::{Context, Controller};
 use crate::SimError;
 use crate::linalg::RiccatiError;
@@ -249,13 +251,13 @@ const SIGNALS: [SignalInfo; 6] = [
     ),
 ];
 
-impl Controller<4, QuarterCar> for Mpc {
-    fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
-        let xi = LqCar::state(cx.x.as_slice(), cx.road);
-        Ok(self.step(cx.t, &xi))
-    }
-    fn signals(&self) -> &'static [SignalInfo] {
-        &SIGNALS
+impl LqLaw for Mpc {
+    const SIGNALS: &'static [SignalInfo] = &SIGNALS;
+    const TWO_LOOP_SIGNALS: &'static [SignalInfo] = &concat::<9>(&DEMAND_SIGNALS, &SIGNALS);
+    const TRACKING_SIGNALS: &'static [SignalInfo] = &concat::<10>(&TRACKING_SIGNALS, &SIGNALS);
+
+    fn force(&mut self, t: f64, xi: &SVector<f64, 4>) -> f64 {
+        self.step(t, xi)
     }
     fn signal_values(&self, out: &mut [f64]) {
         let r = self.last.unwrap_or(QpResult {
@@ -272,9 +274,6 @@ impl Controller<4, QuarterCar> for Mpc {
         out[4] = r.travel_slack;
         out[5] = r.tyre_slack;
     }
-    fn desired_force(&self) -> Option<f64> {
-        Some(self.force)
-    }
     fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
         if let Some(w) = self.warning.take() {
             emit(&w);
@@ -286,6 +285,28 @@ impl Controller<4, QuarterCar> for Mpc {
         out.insert("qp_solve_time_p99", MetricValue::Real(p99));
         out.insert("qp_solve_time_max", MetricValue::Real(max));
         out.insert("qp_failures", MetricValue::Count(self.failures));
+    }
+}
+
+impl Controller<4, QuarterCar> for Mpc {
+    fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
+        let xi = LqCar::state(cx.x.as_slice(), cx.road);
+        Ok(self.step(cx.t, &xi))
+    }
+    fn signals(&self) -> &'static [SignalInfo] {
+        &SIGNALS
+    }
+    fn signal_values(&self, out: &mut [f64]) {
+        LqLaw::signal_values(self, out);
+    }
+    fn desired_force(&self) -> Option<f64> {
+        Some(self.force)
+    }
+    fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
+        LqLaw::drain_warnings(self, emit);
+    }
+    fn extra_metrics(&self, out: &mut MetricSet) {
+        LqLaw::extra_metrics(self, out);
     }
 }
 
