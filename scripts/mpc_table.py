@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """Regenerates the comparison table of docs/mpc.md from scenarios/mpc/*.toml.
 
+Rows: every road × controller on the linear car, then the bump with the LQR and MPC laws over
+the force loops of the fast-valve and hydraulic actuators.
+
 Runs the release CLI (`target/release/susp`, or $SUSP_BIN) with `run --json --no-log` on every
 shipped MPC scenario and rewrites the block between the TABLE markers of docs/mpc.md.
 `--check` exits 1 instead when the committed table differs from a fresh run (solve times are
@@ -17,6 +20,7 @@ DOC = ROOT / "docs" / "mpc.md"
 BEGIN, END = "<!-- TABLE BEGIN -->", "<!-- TABLE END -->"
 ROADS = ["bump", "iso"]
 CTRLS = ["passive", "skyhook", "lqr", "mpc", "mpc-preview"]
+ACTUATED = [f"bump-{c}-{p}" for p in ["force-actuator", "hydraulic"] for c in ["lqr", "mpc", "mpc-preview"]]
 COLS = [
     ("sprung_accel_rms", "body accel RMS m/s²", 3),
     ("sprung_accel_peak", "body accel peak m/s²", 2),
@@ -24,6 +28,7 @@ COLS = [
     ("travel_limit_exceeded", "travel > ±8 cm", None),
     ("tyre_load_ratio_rms", "tyre load ratio RMS", 4),
     ("actuator_force_peak", "force peak N", 0),
+    ("force_tracking_rms", "force tracking RMS N", 1),
 ]
 TIMES = [("qp_solve_time_median", "QP median µs"), ("qp_solve_time_p99", "QP p99 µs")]
 
@@ -43,7 +48,8 @@ def fmt(v, digits):
 
 
 def table(with_times=True):
-    files = [ROOT / "scenarios" / "mpc" / f"{r}-{c}.toml" for r in ROADS for c in CTRLS]
+    names = [f"{r}-{c}" for r in ROADS for c in CTRLS] + ACTUATED
+    files = [ROOT / "scenarios" / "mpc" / f"{n}.toml" for n in names]
     results = run(files)
     head = ["scenario"] + [c[1] for c in COLS] + ([t[1] for t in TIMES] if with_times else [])
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
