@@ -7,7 +7,8 @@ the force loops of the fast-valve and hydraulic actuators.
 Runs the release CLI (`target/release/susp`, or $SUSP_BIN) with `run --json --no-log` on every
 shipped MPC scenario and rewrites the block between the TABLE markers of docs/mpc.md.
 `--check` exits 1 instead when the committed table differs from a fresh run (solve times are
-machine dependent, so they are reported but excluded from the check). Stdlib only.
+machine dependent, so they are reported but excluded from the check); `--doc PATH` works on
+another copy of the document. Stdlib only.
 """
 import json
 import os
@@ -64,7 +65,9 @@ def table(with_times=True):
 
 def main():
     check = "--check" in sys.argv
-    doc = DOC.read_text()
+    # --doc PATH: another copy of the document (the stale-check test corrupts one on purpose).
+    doc_path = pathlib.Path(sys.argv[sys.argv.index("--doc") + 1]) if "--doc" in sys.argv else DOC
+    doc = doc_path.read_text()
     pre, rest = doc.split(BEGIN)
     old, post = rest.split(END)
     if check:
@@ -73,7 +76,7 @@ def main():
             print("docs/mpc.md is stale: run scripts/mpc_table.py", file=sys.stderr)
             sys.exit(1)
         return
-    DOC.write_text(pre + BEGIN + "\n" + table() + "\n" + END + post)
+    doc_path.write_text(pre + BEGIN + "\n" + table() + "\n" + END + post)
 
 
 if __name__ == "__main__":
