@@ -1,8 +1,10 @@
-//! Truth tests of the constrained MPC (`kind = "mpc"`): the unconstrained MPC is the LQR of the
-//! same discrete problem, the hard limits hold exactly in closed loop, the soft ones up to the
-//! reported slack, and a problem infeasible as hard constraints still yields a command.
+//! Truth tests of the constrained MPC (`kind = "mpc"`), for both QP formulations: the
+//! unconstrained MPC is the LQR of the same discrete problem, the hard limits hold exactly in
+//! closed loop, the soft ones up to the reported slack, a problem infeasible as hard constraints
+//! still yields a command, and the sparse and condensed QPs have the same minimiser.
 
 use nalgebra::SVector;
+use susp_core::control::mpc::Formulation;
 use susp_core::control::{LqCar, LqWeights, Mpc, MpcConfig};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::plant::QuarterCarParams;
@@ -19,7 +21,9 @@ fn params() -> QuarterCarParams {
     }
 }
 
-fn config(force_max: f64, force_rate_max: f64) -> MpcConfig {
+const FORMULATIONS: [Formulation; 2] = [Formulation::Sparse, Formulation::Condensed];
+
+fn config(force_max: f64, force_rate_max: f64, formulation: Formulation) -> MpcConfig {
     MpcConfig {
         weights: LqWeights {
             accel: 1.0,
@@ -34,6 +38,7 @@ fn config(force_max: f64, force_rate_max: f64) -> MpcConfig {
         slack_penalty: 1e4,
         preview_noise: 0.0,
         preview_seed: 0,
+        formulation,
     }
 }
 
@@ -42,7 +47,14 @@ fn config(force_max: f64, force_rate_max: f64) -> MpcConfig {
 /// is the exact cost-to-go), so the two must agree to the solver's tolerance.
 #[test]
 fn unconstrained_mpc_is_the_lqr_of_the_same_problem() {
-    let mut mpc = Mpc::new(&params(), &config(1e6, 1e9), 200.0, Some(1.0), None, 16).unwrap();
+    for f in FORMULATIONS {
+        unconstrained_is_lqr(f);
+    }
+}
+
+fn unconstrained_is_lqr(formulation: Formulation) {
+    let cfg = config(1e6, 1e9, formulation);
+    let mut mpc = Mpc::new(&params(), &cfg, 200.0, Some(1.0), None, 16).unwrap();
     let car = *mpc.model();
     let states = [
         [0.01, 0.0, 0.0, 0.0],
@@ -60,7 +72,7 @@ fn unconstrained_mpc_is_the_lqr_of_the_same_problem() {
         assert_eq!(r.travel_slack, 0.0_f64.max(r.travel_slack));
         assert!(
             (got - want).abs() <= 1e-6 * want.abs().max(1.0),
-            "state {s:?}: mpc {got} N vs lqr {want} N"
+            "{formulation:?}, state {s:?}: mpc {got} N vs lqr {want} N"
         );
     }
 }
@@ -70,9 +82,16 @@ fn unconstrained_mpc_is_the_lqr_of_the_same_problem() {
 /// the reachable-set bound), the soft one is solved and reports the violation as slack.
 #[test]
 fn infeasible_hard_problem_still_returns_a_command() {
+    for f in FORMULATIONS {
+        infeasible_still_commands(f);
+    }
+}
+
+fn infeasible_still_commands(formulation: Formulation) {
     let travel = 0.05;
     let f_max = 100.0;
-    let mut mpc = Mpc::new(&params(), &config(f_max, 1e9), 200.0, Some(travel), None, 4).unwrap();
+    let cfg = config(f_max, 1e9, formulation);
+    let mut mpc = Mpc::new(&params(), &cfg, 200.0, Some(travel), None, 4).unwrap();
     let car: LqCar = *mpc.model();
     let xi = SVector::from([0.049, 3.0, 0.0, -3.0]);
     // |ξ_{1,1}| ≥ |(A_d ξ_0)_1| − |B_d,1| F_max > L for every admissible F_0.
@@ -104,6 +123,12 @@ fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
 /// the QP reported (plus the model error of holding the road velocity at its mean over a period).
 #[test]
 fn closed_loop_respects_hard_limits_and_soft_limits_up_to_slack() {
+    for f in ["sparse", "condensed"] {
+        closed_loop_limits(f);
+    }
+}
+
+fn closed_loop_limits(formulation: &str) {
     let toml = r#"
         name = "mpc-limits"
         [sim]
@@ -126,10 +151,11 @@ fn closed_loop_respects_hard_limits_and_soft_limits_up_to_slack() {
         preview = 20
         force_max = 1500.0
         force_rate_max = 40000.0
+        formulation = "FORMULATION"
         [limits]
         travel = 0.06
     "#;
-    let scn = Scenario::parse(toml, None).unwrap();
+    let scn = Scenario::parse(&toml.replace("FORMULATION", formulation), None).unwrap();
     let mut cols = Columns::default();
     let m = engine::run(&scn, &mut [&mut cols], &mut Hooks::default()).unwrap();
     let (t, f, zs, zu) = (
@@ -177,5 +203,55 @@ fn closed_loop_respects_hard_limits_and_soft_limits_up_to_slack() {
     assert_eq!(
         m.get("qp_failures").map(|v| format!("{v:?}")),
         Some("Count(0)".into())
+    );
+}
+
+/// The two formulations pose one problem: from states where the force, rate, travel and tyre
+/// constraints bind (and with a previewed road), their first moves and slacks agree to the
+/// solver's tolerance.
+#[test]
+fn sparse_and_condensed_have_the_same_minimiser() {
+    let mk = |f| {
+        let mut cfg = config(1500.0, 40000.0, f);
+        cfg.preview = 20;
+        let road = susp_core::road::Bump {
+            height: 0.1,
+            duration: 0.2,
+            start: 0.05,
+        };
+        let pv = susp_core::control::Preview::new(Box::new(road), 0.0, 0);
+        Mpc::new(&params(), &cfg, 200.0, Some(0.06), Some(pv), 8).unwrap()
+    };
+    let (mut sparse, mut condensed) = (mk(Formulation::Sparse), mk(Formulation::Condensed));
+    let states = [
+        [0.0, 0.0, 0.0, 0.0],
+        [0.055, 0.8, 0.0, -0.5],
+        [-0.05, -1.0, 0.004, 1.5],
+        [0.01, 0.3, -0.006, -2.0],
+    ];
+    let mut bound = false;
+    for (i, s) in states.iter().enumerate() {
+        let xi = SVector::from(*s);
+        let t = 0.02 * i as f64;
+        let (a, b) = (sparse.step(t, &xi), condensed.step(t, &xi));
+        let (ra, rb) = (*sparse.last().unwrap(), *condensed.last().unwrap());
+        assert_eq!(format!("{:?}", rb.status), "Solved");
+        assert!(
+            (a - b).abs() <= 1e-6 * a.abs().max(1.0),
+            "{s:?}: {a} vs {b} N"
+        );
+        assert!(
+            (ra.travel_slack - rb.travel_slack).abs() <= 1e-7,
+            "{ra:?} vs {rb:?}"
+        );
+        assert!(
+            (ra.tyre_slack - rb.tyre_slack).abs() <= 1e-4,
+            "{ra:?} vs {rb:?}"
+        );
+        bound |= a.abs() >= 1500.0 - 1e-6 || ra.travel_slack > 1e-6;
+    }
+    assert!(
+        bound,
+        "no constraint binds: the test would not compare constrained solutions"
     );
 }

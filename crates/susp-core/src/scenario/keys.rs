@@ -922,9 +922,11 @@ const LQ: [Key; 5] = [W_ACCEL, W_TRAVEL, W_TYRE, W_FORCE, FORCE_MAX];
 pub const CTRL_LQR: &[Key] = &lq_inner::join::<14>(&LQ, &lq_inner::ALL);
 /// `kind = "mpc"`: the LQ keys, the MPC's own, then the inner-loop keys.
 pub const CTRL_MPC: &[Key] =
-    &lq_inner::join::<20>(&lq_inner::join::<11>(&LQ, &MPC_OWN), &lq_inner::ALL);
+    &lq_inner::join::<21>(&lq_inner::join::<12>(&LQ, &MPC_OWN), &lq_inner::ALL);
+/// QP formulations of `kind = "mpc"`.
+pub const MPC_FORMULATIONS: &[&str] = &["sparse", "condensed"];
 /// The MPC's own keys.
-const MPC_OWN: [Key; 6] = [
+const MPC_OWN: [Key; 7] = [
     pos(
         "force_rate_max",
         "N/s",
@@ -971,6 +973,12 @@ const MPC_OWN: [Key; 6] = [
         default: Default::Int(0),
         doc: "seed of the preview noise (ChaCha8)",
     },
+    choice(
+        "formulation",
+        MPC_FORMULATIONS,
+        Default::Str("sparse"),
+        "QP posed with the states as variables (\"sparse\") or eliminated (\"condensed\"); same minimiser",
+    ),
 ];
 
 /// `[limits]`.

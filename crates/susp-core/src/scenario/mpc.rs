@@ -7,6 +7,7 @@ use super::reader::Table;
 use super::{ControllerKind, Model, ScenarioError, Vehicle};
 use crate::control::force_linearising::InnerGains;
 use crate::control::force_tracking::ForceTrackingLaw;
+use crate::control::mpc::Formulation;
 use crate::control::{LqCar, LqWeights, MpcConfig};
 
 /// An `lqr` or `mpc` design of the linear quarter car.
@@ -179,6 +180,10 @@ pub(super) fn parse(
                 slack_penalty: t.real_req(&k[8])?,
                 preview_noise: t.real_req(&k[9])?,
                 preview_seed: int(t, 10)? as u64,
+                formulation: match t.choice(&k[11])? {
+                    Some("condensed") => Formulation::Condensed,
+                    _ => Formulation::Sparse,
+                },
             })
         }
     };

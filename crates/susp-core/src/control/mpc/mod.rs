@@ -42,7 +42,7 @@ use crate::metrics::{MetricSet, MetricValue};
 use crate::plant::{QuarterCar, QuarterCarParams};
 use crate::road::Road;
 use crate::signal::SignalInfo;
-pub use qp::{MpcQp, QpLimits, QpResult};
+pub use qp::{Formulation, MpcQp, QpLimits, QpResult};
 
 /// `[controller] kind = "mpc"` settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,6 +63,8 @@ pub struct MpcConfig {
     pub preview_noise: f64,
     /// Seed of that noise.
     pub preview_seed: u64,
+    /// How the QP is posed to Clarabel.
+    pub formulation: Formulation,
 }
 
 /// A look-ahead road sensor: the road profile sampled ahead of the wheel, with optional noise.
@@ -145,6 +147,7 @@ impl Mpc {
             force_step: cfg.force_rate_max * period,
             travel,
             penalty: cfg.slack_penalty,
+            formulation: cfg.formulation,
         };
         Ok(Self {
             qp: MpcQp::new(&car, &lim),
