@@ -13,7 +13,7 @@ use crate::plant::{ForceActuatorQuarterCar, HydraulicQuarterCar, QuarterCar, Roa
 use crate::scenario::{ForceLoop, LqDesign, Scenario};
 
 /// The controller's sample rate, Hz (every grid step when `rate` is not given).
-fn rate(scn: &Scenario) -> f64 {
+pub(super) fn rate(scn: &Scenario) -> f64 {
     scn.controller.rate.unwrap_or(1.0 / scn.sim.dt)
 }
 

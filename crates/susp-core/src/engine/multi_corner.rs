@@ -13,7 +13,9 @@
 //! - Every corner's actuator has the scenario's [`CornerActuator`](crate::plant::CornerActuator)
 //!   dynamics (ideal by default).
 
+use super::lq::rate;
 use super::{Error, HARMONICS, Hooks, Recorder, RoadValues, build_road, simulate};
+use crate::control::mpc::{CornerMpc, CornerPreview};
 use crate::control::{Backstepping, BacksteppingGains, CornerSkyhook, OpenLoop, Passive};
 use crate::metrics::MetricSet;
 use crate::plant::{Actuated, FullCar, HalfCar, MultiCorner, RoadSample};
@@ -116,7 +118,7 @@ pub fn corner_road<const C: usize>(
     wheels: [Wheel; C],
     wheelbase: f64,
     track_width: f64,
-) -> impl FnMut(f64) -> [RoadSample; C] + Send {
+) -> impl FnMut(f64) -> [RoadSample; C] + Send + use<C> {
     // One generator per wheel: each keeps its own cursor moving forward in time.
     let mut sources: Vec<(Box<dyn Road + Send>, f64)> = wheels
         .iter()
@@ -169,6 +171,23 @@ where
     }
 }
 
+/// Where a vehicle's wheels run: what the per-wheel road of a scenario needs.
+#[derive(Debug, Clone, Copy)]
+struct Footprint<const C: usize> {
+    wheels: [Wheel; C],
+    /// a + b, m.
+    wheelbase: f64,
+    /// c + d, m (0 for one track).
+    track_width: f64,
+}
+
+impl<const C: usize> Footprint<C> {
+    /// A fresh instance of the scenario's road under the wheels.
+    fn road(&self, spec: &RoadSpec) -> impl FnMut(f64) -> [RoadSample; C] + Send + use<C> {
+        corner_road(spec, self.wheels, self.wheelbase, self.track_width)
+    }
+}
+
 /// Runs a scenario of a multi-corner model: builds the per-wheel road, the plant and the
 /// controller, and dispatches to [`simulate`] for the model's state size.
 pub fn run(
@@ -180,39 +199,34 @@ pub fn run(
     let nominal = scn.controller.nominal.body.unwrap_or(body);
     match (body, nominal) {
         (BodyParams::Full(p), BodyParams::Full(n)) => {
-            let road = corner_road(&scn.road, FULL_CAR_WHEELS, p.a + p.b, p.c + p.d);
-            actuated::<14, 4, 18, _>(
-                scn,
-                FullCar::new(p),
-                FullCar::new(n),
-                road,
-                recorders,
-                hooks,
-            )
+            let feet = Footprint {
+                wheels: FULL_CAR_WHEELS,
+                wheelbase: p.a + p.b,
+                track_width: p.c + p.d,
+            };
+            let models = (FullCar::new(p), FullCar::new(n));
+            actuated::<14, 4, 18, _>(scn, models, &feet, recorders, hooks)
         }
         (BodyParams::Half(p), BodyParams::Half(n)) => {
-            let road = corner_road(&scn.road, HALF_CAR_WHEELS, p.a + p.b, 0.0);
-            actuated::<8, 2, 10, _>(
-                scn,
-                HalfCar::new(p),
-                HalfCar::new(n),
-                road,
-                recorders,
-                hooks,
-            )
+            let feet = Footprint {
+                wheels: HALF_CAR_WHEELS,
+                wheelbase: p.a + p.b,
+                track_width: 0.0,
+            };
+            let models = (HalfCar::new(p), HalfCar::new(n));
+            actuated::<8, 2, 10, _>(scn, models, &feet, recorders, hooks)
         }
         _ => unreachable!("the nominal model is a preset of the simulated model"),
     }
 }
 
-/// `plant` (N states, C corners) behind the scenario's corner actuators: N states when they do
-/// not lag, L = N + C when they do. The controller's model is wrapped alike so that it reads
-/// the same state vector.
+/// The simulated model and the controller's (`models`, N states, C corners) behind the
+/// scenario's corner actuators: N states when they do not lag, L = N + C when they do. The
+/// controller's model is wrapped alike so that it reads the same state vector.
 fn actuated<const N: usize, const C: usize, const L: usize, P>(
     scn: &Scenario,
-    plant: P,
-    nominal: P,
-    road: impl FnMut(f64) -> [RoadSample; C],
+    models: (P, P),
+    feet: &Footprint<C>,
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error>
@@ -222,11 +236,11 @@ where
     [RoadSample; C]: Default,
 {
     let act = scn.vehicle.actuator;
-    let (plant, nominal) = (Actuated::new(plant, act), Actuated::new(nominal, act));
+    let (plant, nominal) = (Actuated::new(models.0, act), Actuated::new(models.1, act));
     if act.lagged() {
-        drive::<L, C, _>(scn, &plant, nominal, road, recorders, hooks)
+        drive::<L, C, _>(scn, &plant, nominal, feet, recorders, hooks)
     } else {
-        drive::<N, C, _>(scn, &plant, nominal, road, recorders, hooks)
+        drive::<N, C, _>(scn, &plant, nominal, feet, recorders, hooks)
     }
 }
 
@@ -235,7 +249,7 @@ fn drive<const N: usize, const C: usize, P>(
     scn: &Scenario,
     plant: &P,
     nominal: P,
-    road: impl FnMut(f64) -> [RoadSample; C],
+    feet: &Footprint<C>,
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error>
@@ -244,6 +258,7 @@ where
     [f64; C]: InputVector,
     [RoadSample; C]: Default,
 {
+    let road = feet.road(&scn.road);
     let sampled = scn.controller.rate.is_some();
     match &scn.controller.kind {
         ControllerKind::Skyhook { c_sky } => {
@@ -273,6 +288,24 @@ where
             start,
         } => {
             let mut c = OpenLoop::new(waveform, amplitude, offset, frequency, start, sampled);
+            simulate(scn, plant, &mut c, road, recorders, hooks)
+        }
+        ControllerKind::Lqr { weights, force_max } => {
+            let mut c = CornerMpc::lqr(nominal, weights, rate(scn), *force_max)
+                .expect("the parser solved this DARE");
+            simulate(scn, plant, &mut c, road, recorders, hooks)
+        }
+        ControllerKind::Mpc(cfg) => {
+            let sensor = (cfg.preview > 0).then(|| {
+                CornerPreview::new(
+                    Box::new(feet.road(&scn.road)),
+                    cfg.preview_noise,
+                    cfg.preview_seed,
+                )
+            });
+            let updates = (scn.sim.duration * rate(scn)).ceil() as usize + 1;
+            let mut c = CornerMpc::mpc(nominal, cfg, rate(scn), scn.travel_limit, sensor, updates)
+                .expect("the parser solved this DARE");
             simulate(scn, plant, &mut c, road, recorders, hooks)
         }
         // The registry admits no other law for multi-corner models; passive is the default.

@@ -940,6 +940,8 @@ const LQ_MODELS: &[&str] = &[
     "quarter-car",
     "quarter-car-force-actuator",
     "quarter-car-hydraulic",
+    "full-car",
+    "half-car",
 ];
 /// The keys of the LQ problem, shared by `lqr` and `mpc`.
 const LQ: [Key; 5] = [W_ACCEL, W_TRAVEL, W_TYRE, W_FORCE, FORCE_MAX];

@@ -4,11 +4,12 @@
 
 use super::keys::{CTRL_LQR, CTRL_MPC, lq_inner};
 use super::reader::Table;
-use super::{ControllerKind, Model, ScenarioError, Vehicle};
+use super::{BodyParams, ControllerKind, Model, ScenarioError, Vehicle};
 use crate::control::force_linearising::InnerGains;
 use crate::control::force_tracking::ForceTrackingLaw;
-use crate::control::mpc::Formulation;
+use crate::control::mpc::{CornerLq, Formulation};
 use crate::control::{LqCar, LqWeights, MpcConfig};
+use crate::plant::{FullCar, HalfCar};
 
 /// An `lqr` or `mpc` design of the linear quarter car.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,7 +57,13 @@ fn weights(
         tyre: t.real_req(&k[2])?,
         force: t.real_req(&k[3])?,
     };
-    LqCar::new(&nominal.car, &w, 1.0 / rate).map_err(|e| {
+    let period = 1.0 / rate;
+    let design = match nominal.body {
+        Some(BodyParams::Full(p)) => CornerLq::new(&FullCar::new(p), &w, period).map(|_| ()),
+        Some(BodyParams::Half(p)) => CornerLq::new(&HalfCar::new(p), &w, period).map(|_| ()),
+        None => LqCar::new(&nominal.car, &w, period).map(|_| ()),
+    };
+    design.map_err(|e| {
         t.error(
             "w_force",
             format!("the discrete LQR design failed: {e}"),

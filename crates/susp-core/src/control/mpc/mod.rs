@@ -22,6 +22,7 @@
 //! clamped to the force and force-rate limits; each such sample is counted (`qp_failures`) and
 //! warned in `/log`.
 
+pub mod corners;
 pub mod qp;
 
 use std::time::Instant;
@@ -42,6 +43,7 @@ use crate::metrics::{MetricSet, MetricValue};
 use crate::plant::{QuarterCar, QuarterCarParams};
 use crate::road::Road;
 use crate::signal::SignalInfo;
+pub use corners::{CornerLq, CornerMpc, CornerPreview};
 pub use qp::{Formulation, MpcQp, QpLimits, QpResult};
 
 /// `[controller] kind = "mpc"` settings.

@@ -92,33 +92,50 @@ pub struct QpResult {
 
 /// Triplet lists for a sparse matrix.
 #[derive(Default)]
-struct Triplets {
+pub(super) struct Triplets {
     i: Vec<usize>,
     j: Vec<usize>,
     v: Vec<f64>,
 }
 
 impl Triplets {
-    fn add(&mut self, i: usize, j: usize, v: f64) {
+    pub(super) fn add(&mut self, i: usize, j: usize, v: f64) {
         self.i.push(i);
         self.j.push(j);
         self.v.push(v);
     }
-    fn into_csc(self, m: usize, n: usize) -> CscMatrix<f64> {
+    pub(super) fn into_csc(self, m: usize, n: usize) -> CscMatrix<f64> {
         CscMatrix::new_from_triplets(m, n, self.i, self.j, self.v)
+    }
+}
+
+/// Clarabel settings of every MPC QP. Presolve off: data updates need it. Iterative refinement
+/// off: with the forces scaled to ũ = F/F_max the KKT systems are well conditioned, every
+/// interior-point iteration recomputes its residuals exactly, and refinement cost ~40 % of the
+/// solve time (docs/mpc.md, "Solve time") without changing any test or table value.
+pub(super) fn settings() -> DefaultSettings<f64> {
+    DefaultSettings {
+        verbose: false,
+        presolve_enable: false,
+        iterative_refinement_enable: false,
+        ..DefaultSettings::default()
     }
 }
 
 /// The inequality rows A z ≤ b under construction.
 #[derive(Default)]
-struct Rows {
-    a: Triplets,
-    b: Vec<f64>,
+pub(super) struct Rows {
+    pub(super) a: Triplets,
+    pub(super) b: Vec<f64>,
 }
 
 impl Rows {
     /// Appends the row Σ v_j z_j ≤ rhs; returns its index among these rows.
-    fn push(&mut self, entries: impl IntoIterator<Item = (usize, f64)>, rhs: f64) -> usize {
+    pub(super) fn push(
+        &mut self,
+        entries: impl IntoIterator<Item = (usize, f64)>,
+        rhs: f64,
+    ) -> usize {
         let row = self.b.len();
         for (j, v) in entries {
             self.a.add(row, j, v);
@@ -225,16 +242,7 @@ impl MpcQp {
         let b: Vec<f64> = eq.b.iter().chain(&ineq.b).copied().collect();
         let m = b.len();
         let cones: [SupportedConeT<f64>; 2] = [ZeroConeT(n_eq), NonnegativeConeT(m - n_eq)];
-        // Presolve off: data updates need it. Iterative refinement off: with the force scaled
-        // to ũ = F/F_max the KKT systems are well conditioned, every interior-point iteration
-        // recomputes its residuals exactly, and refinement cost ~40 % of the solve time
-        // (docs/mpc.md, "Solve time") without changing any test or table value.
-        let settings = DefaultSettings {
-            verbose: false,
-            presolve_enable: false,
-            iterative_refinement_enable: false,
-            ..DefaultSettings::default()
-        };
+        let settings = settings();
         let pm = p.into_csc(cols.n, cols.n);
         let am = a.into_csc(m, cols.n);
         let solver = DefaultSolver::new(&pm, &q, &am, &b, &cones, settings)
