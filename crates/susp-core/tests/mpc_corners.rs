@@ -272,3 +272,27 @@ fn the_mpc_model_includes_a_lagging_actuator() {
     );
     assert_eq!(Plant::<18>::states(&car)[14].name, "f_1");
 }
+
+#[test]
+fn full_car_mpc_keys_are_checked() {
+    let err = |ctrl: &str| {
+        let text = format!(
+            "name = \"t\"\n[sim]\nduration = 1.0\ndt = 1e-3\n[vehicle]\nmodel = \"full-car\"\n[road]\nkind = \"flat\"\n[controller]\nrate = 200.0\n{ctrl}\n"
+        );
+        Scenario::parse(&text, Some("fc.toml"))
+            .unwrap_err()
+            .to_string()
+    };
+    let e = err("kind = \"mpc\"\nformulation = \"condensed\"");
+    assert!(
+        e.contains("fc.toml") && e.contains("formulation") && e.contains("sparse"),
+        "{e}"
+    );
+    let e = err("kind = \"lqr\"\nw_accel = 0.0\nw_force = 0.0");
+    assert!(e.contains("LQR design failed"), "{e}");
+    let e = err("kind = \"mpc\"\nlambda_t = 1000.0");
+    assert!(
+        e.contains("lambda_t") && e.contains("inner force loop"),
+        "{e}"
+    );
+}

@@ -188,6 +188,16 @@ pub(super) fn parse(
                 preview_noise: t.real_req(&k[9])?,
                 preview_seed: int(t, 10)? as u64,
                 formulation: match t.choice(&k[11])? {
+                    Some("condensed") if nominal.body.is_some() => {
+                        return Err(t.error(
+                            "formulation",
+                            format!(
+                                "model \"{}\" has only the sparse formulation (one QP over the corner forces)",
+                                nominal.model.name()
+                            ),
+                            Some("remove `formulation`".into()),
+                        ));
+                    }
                     Some("condensed") => Formulation::Condensed,
                     _ => Formulation::Sparse,
                 },
