@@ -20,8 +20,8 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "cargo test --workspace"
 cargo test --workspace
 
-step "Riccati solvers in release (optimised numerics differ from debug)"
-cargo test --release -p susp-core --test riccati
+step "Riccati solvers and the multi-corner MPC in release (optimised numerics differ from debug; the full-car QPs take minutes unoptimised)"
+cargo test --release -p susp-core --test riccati --test mpc_corners
 
 step "no_std build of susp-core for thumbv7em-none-eabihf"
 cargo build -p susp-core --no-default-features --target thumbv7em-none-eabihf

@@ -2,6 +2,10 @@
 //! against the plant's own static equilibrium and frequencies, the unconstrained MPC against
 //! the LQR of the same discrete problem, the limits in closed loop, an infeasible-as-hard QP,
 //! and the full-car comparison on the IFAC 2008 bumps.
+//!
+//! Release builds only: a 520-variable Clarabel QP per 5 ms sample makes these runs take
+//! minutes unoptimised. `scripts/test.sh` runs this file with `--release`.
+#![cfg(not(debug_assertions))]
 
 use nalgebra::SVector;
 use susp_core::control::mpc::{CornerLq, CornerMpc, Formulation};

@@ -36,6 +36,7 @@
 //! road: the rear wheels see the front profile delayed) at t + jT, j ≤ `preview`, with optional
 //! seeded Gaussian height noise; beyond it the road is frozen at its last previewed height.
 
+use std::marker::PhantomData;
 use std::time::Instant;
 
 use clarabel::solver::{
@@ -295,7 +296,8 @@ impl Layout {
 
 /// The MPC (`qp` set) or clamped-LQR (`qp` None) controller of a multi-corner model `P`.
 pub struct CornerMpc<P, const N: usize, const C: usize> {
-    plant: P,
+    /// The law is designed for this model type (its values live on in `lq`).
+    model: PhantomData<fn() -> P>,
     lq: CornerLq<N, C>,
     force_max: f64,
     force_step: f64,
@@ -341,7 +343,6 @@ where
     pub fn lqr(plant: P, w: &LqWeights, rate: f64, force_max: f64) -> Result<Self, RiccatiError> {
         let lq = CornerLq::new(&plant, w, 1.0 / rate)?;
         Ok(Self::with(
-            plant,
             lq,
             force_max,
             f64::INFINITY,
@@ -371,7 +372,6 @@ where
         let step = cfg.force_rate_max / rate;
         let qp = build_qp(&lq, cfg, step, travel);
         Ok(Self::with(
-            plant,
             lq,
             cfg.force_max,
             step,
@@ -385,7 +385,6 @@ where
 
     #[allow(clippy::too_many_arguments)]
     fn with(
-        plant: P,
         lq: CornerLq<N, C>,
         force_max: f64,
         force_step: f64,
@@ -409,7 +408,7 @@ where
             ),
         };
         Self {
-            plant,
+            model: PhantomData,
             lq,
             force_max,
             force_step,
@@ -830,12 +829,5 @@ where
         out.insert("qp_solve_time_p99", MetricValue::Real(p99));
         out.insert("qp_solve_time_max", MetricValue::Real(max));
         out.insert("qp_failures", MetricValue::Count(self.failures));
-    }
-}
-
-impl<P, const N: usize, const C: usize> CornerMpc<P, N, C> {
-    /// The controller's model of the vehicle.
-    pub fn plant(&self) -> &P {
-        &self.plant
     }
 }
