@@ -48,12 +48,12 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::qp::{Rows, Triplets, settings};
-use super::{MpcConfig, solve_time_stats};
+use super::{MpcConfig, QpRecord};
 use crate::SimError;
 use crate::control::lq_car::LqWeights;
 use crate::control::{Context, Controller};
 use crate::linalg::{RiccatiError, dlqr};
-use crate::metrics::{MetricSet, MetricValue};
+use crate::metrics::MetricSet;
 use crate::plant::RoadSample;
 use crate::plant::corner::MultiCorner;
 use crate::signal::{InputVector, SignalInfo};
@@ -311,10 +311,7 @@ pub struct CornerMpc<P, const N: usize, const C: usize> {
     status: SolverStatus,
     iterations: u32,
     slack: (f64, f64),
-    solve_time: f64,
-    times: Vec<f64>,
-    failures: u64,
-    warning: Option<String>,
+    record: QpRecord,
 }
 
 struct Qp<const N: usize, const C: usize> {
@@ -324,9 +321,6 @@ struct Qp<const N: usize, const C: usize> {
     b: Vec<f64>,
     b0: Vec<f64>,
 }
-
-/// Most failure warnings written to `/log` (all are counted).
-const MAX_WARNINGS: u64 = 20;
 
 impl<P, const N: usize, const C: usize> CornerMpc<P, N, C>
 where
@@ -422,10 +416,7 @@ where
             status: SolverStatus::Unsolved,
             iterations: 0,
             slack: (0.0, 0.0),
-            solve_time: 0.0,
-            times: Vec::with_capacity(expected_updates + 1),
-            failures: 0,
-            warning: None,
+            record: QpRecord::with_capacity(expected_updates),
         }
     }
 
@@ -436,7 +427,7 @@ where
 
     /// Samples whose QP was not solved (LQR fallback).
     pub fn failures(&self) -> u64 {
-        self.failures
+        self.record.failures()
     }
 
     /// The forces allowed for corner `i` this sample (force limit, and one sample's rate limit
@@ -479,10 +470,7 @@ where
             self.force_max,
         );
         qp.solver.solve();
-        self.solve_time = start.elapsed().as_secs_f64();
-        if self.times.len() < self.times.capacity() {
-            self.times.push(self.solve_time);
-        }
+        self.record.timed(start);
         let sol = &qp.solver.solution;
         self.status = sol.status;
         self.iterations = sol.iterations;
@@ -509,19 +497,8 @@ where
             }
         }
         if !solved {
-            self.failures += 1;
-            if self.failures <= MAX_WARNINGS {
-                self.warning = Some(format!(
-                    "mpc: QP status {:?} after {} iterations at t = {t} s; clamped LQR forces used{}",
-                    self.status,
-                    self.iterations,
-                    if self.failures == MAX_WARNINGS {
-                        " (further failures are counted, not warned)"
-                    } else {
-                        ""
-                    }
-                ));
-            }
+            self.record
+                .failed(t, self.status, self.iterations, "clamped LQR forces");
         }
         self.slack = (travel_slack, tyre_slack);
         self.force = next;
@@ -809,25 +786,18 @@ where
             out.copy_from_slice(&[
                 self.status as u32 as f64,
                 f64::from(self.iterations),
-                self.solve_time,
+                self.record.solve_time(),
                 self.slack.0,
                 self.slack.1,
             ]);
         }
     }
     fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
-        if let Some(w) = self.warning.take() {
-            emit(&w);
-        }
+        self.record.drain_warnings(emit);
     }
     fn extra_metrics(&self, out: &mut MetricSet) {
-        if self.qp.is_none() {
-            return;
+        if self.qp.is_some() {
+            self.record.metrics(out);
         }
-        let (median, p99, max) = solve_time_stats(&self.times);
-        out.insert("qp_solve_time_median", MetricValue::Real(median));
-        out.insert("qp_solve_time_p99", MetricValue::Real(p99));
-        out.insert("qp_solve_time_max", MetricValue::Real(max));
-        out.insert("qp_failures", MetricValue::Count(self.failures));
     }
 }

@@ -110,6 +110,76 @@ impl Preview {
 /// Most failure warnings written to `/log` (all are counted).
 const MAX_WARNINGS: u64 = 20;
 
+/// What every MPC records about its QPs: the solve times (presized, so the run loop does not
+/// allocate), the failures with their first warnings, and the metrics made of them.
+#[derive(Debug, Clone, Default)]
+pub struct QpRecord {
+    solve_time: f64,
+    times: Vec<f64>,
+    failures: u64,
+    warning: Option<String>,
+}
+
+impl QpRecord {
+    /// Room for `expected` solve times.
+    pub fn with_capacity(expected: usize) -> Self {
+        Self {
+            times: Vec::with_capacity(expected + 1),
+            ..Self::default()
+        }
+    }
+
+    /// Records a solve that started at `start`.
+    pub fn timed(&mut self, start: Instant) {
+        self.solve_time = start.elapsed().as_secs_f64();
+        if self.times.len() < self.times.capacity() {
+            self.times.push(self.solve_time);
+        }
+    }
+
+    /// Counts a QP not solved at `t` (s), warning about the first [`MAX_WARNINGS`]; `fallback`
+    /// says what was used instead.
+    pub fn failed(&mut self, t: f64, status: SolverStatus, iterations: u32, fallback: &str) {
+        self.failures += 1;
+        if self.failures <= MAX_WARNINGS {
+            let more = if self.failures == MAX_WARNINGS {
+                " (further failures are counted, not warned)"
+            } else {
+                ""
+            };
+            self.warning = Some(format!(
+                "mpc: QP status {status:?} after {iterations} iterations at t = {t} s; {fallback} used{more}"
+            ));
+        }
+    }
+
+    /// Wall time of the last solve, s.
+    pub fn solve_time(&self) -> f64 {
+        self.solve_time
+    }
+
+    /// Samples whose QP was not solved.
+    pub fn failures(&self) -> u64 {
+        self.failures
+    }
+
+    /// Hands the pending warning to `emit`.
+    pub fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
+        if let Some(w) = self.warning.take() {
+            emit(&w);
+        }
+    }
+
+    /// `qp_solve_time_median`, `_p99`, `_max` (s) and `qp_failures`.
+    pub fn metrics(&self, out: &mut MetricSet) {
+        let (median, p99, max) = solve_time_stats(&self.times);
+        out.insert("qp_solve_time_median", MetricValue::Real(median));
+        out.insert("qp_solve_time_p99", MetricValue::Real(p99));
+        out.insert("qp_solve_time_max", MetricValue::Real(max));
+        out.insert("qp_failures", MetricValue::Count(self.failures));
+    }
+}
+
 /// The MPC controller on the linear quarter car.
 pub struct Mpc {
     qp: MpcQp,
@@ -118,11 +188,8 @@ pub struct Mpc {
     w: Vec<f64>,
     force: f64,
     last: Option<QpResult>,
-    solve_time: f64,
     fallback: bool,
-    times: Vec<f64>,
-    failures: u64,
-    warning: Option<String>,
+    record: QpRecord,
 }
 
 impl Mpc {
@@ -158,11 +225,8 @@ impl Mpc {
             w: vec![0.0; cfg.horizon + 1],
             force: 0.0,
             last: None,
-            solve_time: 0.0,
             fallback: false,
-            times: Vec::with_capacity(expected_updates + 1),
-            failures: 0,
-            warning: None,
+            record: QpRecord::with_capacity(expected_updates),
         })
     }
 
@@ -173,7 +237,7 @@ impl Mpc {
 
     /// Samples whose QP was not solved (LQR fallback).
     pub fn failures(&self) -> u64 {
-        self.failures
+        self.record.failures()
     }
 
     /// The last QP's outcome.
@@ -191,26 +255,12 @@ impl Mpc {
         }
         let start = Instant::now();
         let res = self.qp.solve(xi, self.force, &self.w);
-        self.solve_time = start.elapsed().as_secs_f64();
-        if self.times.len() < self.times.capacity() {
-            self.times.push(self.solve_time);
-        }
+        self.record.timed(start);
         let (lo, hi) = self.hard_box();
         self.fallback = res.status != SolverStatus::Solved;
         self.force = if self.fallback {
-            self.failures += 1;
-            if self.failures <= MAX_WARNINGS {
-                self.warning = Some(format!(
-                    "mpc: QP status {:?} after {} iterations at t = {t} s; clamped LQR command used{}",
-                    res.status,
-                    res.iterations,
-                    if self.failures == MAX_WARNINGS {
-                        " (further failures are counted, not warned)"
-                    } else {
-                        ""
-                    }
-                ));
-            }
+            self.record
+                .failed(t, res.status, res.iterations, "clamped LQR command");
             self.qp.car().lqr_force(xi).clamp(lo, hi)
         } else {
             // Interior-point iterates meet the inequalities to the solver's tolerance (~1e-8
@@ -275,21 +325,15 @@ impl LqLaw for Mpc {
         out[0] = self.force;
         out[1] = r.status as u32 as f64;
         out[2] = f64::from(r.iterations);
-        out[3] = self.solve_time;
+        out[3] = self.record.solve_time();
         out[4] = r.travel_slack;
         out[5] = r.tyre_slack;
     }
     fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
-        if let Some(w) = self.warning.take() {
-            emit(&w);
-        }
+        self.record.drain_warnings(emit);
     }
     fn extra_metrics(&self, out: &mut MetricSet) {
-        let (median, p99, max) = solve_time_stats(&self.times);
-        out.insert("qp_solve_time_median", MetricValue::Real(median));
-        out.insert("qp_solve_time_p99", MetricValue::Real(p99));
-        out.insert("qp_solve_time_max", MetricValue::Real(max));
-        out.insert("qp_failures", MetricValue::Count(self.failures));
+        self.record.metrics(out);
     }
 }
 
