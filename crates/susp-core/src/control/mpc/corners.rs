@@ -39,15 +39,13 @@
 use std::marker::PhantomData;
 use std::time::Instant;
 
-use clarabel::solver::{
-    DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT, ZeroConeT,
-};
+use clarabel::solver::{DefaultSolver, NonnegativeConeT, SolverStatus, SupportedConeT, ZeroConeT};
 use nalgebra::{DMatrix, SMatrix, SVector};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::qp::{Rows, Triplets, settings};
+use super::qp::{Rows, Triplets, settings, solve};
 use super::{MpcConfig, QpRecord};
 use crate::SimError;
 use crate::control::lq_car::LqWeights;
@@ -460,7 +458,7 @@ where
             self.r[k] = self.r[k - 1];
         }
         let start = Instant::now();
-        update(
+        update_and_solve(
             qp,
             &self.layout,
             &self.lq,
@@ -469,7 +467,6 @@ where
             &self.r,
             self.force_max,
         );
-        qp.solver.solve();
         self.record.timed(start);
         let sol = &qp.solver.solution;
         self.status = sol.status;
@@ -696,10 +693,10 @@ fn build_qp<const N: usize, const C: usize>(
     )
 }
 
-/// Writes this sample's data into q and b: the measured x̃_0 (dynamics and cross term), the
+/// Writes this sample's data into q and b and solves: the measured x̃_0 (dynamics and cross term), the
 /// held forces (rate rows), and the predicted road (its velocities drive the dynamics, its
 /// heights shift the absolute travel and tyre constraints).
-fn update<const N: usize, const C: usize>(
+fn update_and_solve<const N: usize, const C: usize>(
     qp: &mut Qp<N, C>,
     l: &Layout,
     lq: &CornerLq<N, C>,
@@ -741,12 +738,7 @@ fn update<const N: usize, const C: usize>(
             qp.b[l.tyre_row + 2 * (C * (k - 1) + i)] -= lq.kt[i] * wheel[i];
         }
     }
-    qp.solver
-        .update_q(&qp.q)
-        .expect("presolve is off, so data updates are allowed");
-    qp.solver
-        .update_b(&qp.b)
-        .expect("presolve is off, so data updates are allowed");
+    solve(&mut qp.solver, &qp.q, &qp.b);
 }
 
 const SIGNALS: [SignalInfo; 5] = [

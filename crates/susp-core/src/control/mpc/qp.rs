@@ -43,7 +43,7 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
-    ZeroConeT,
+    VectorProblemDataUpdate, ZeroConeT,
 };
 use nalgebra::{DMatrix, DVectorView, DVectorViewMut, SMatrix, SVector};
 
@@ -120,6 +120,21 @@ pub(super) fn settings() -> DefaultSettings<f64> {
         iterative_refinement_enable: false,
         ..DefaultSettings::default()
     }
+}
+
+/// Hands this sample's q and b to `solver` in place and solves.
+pub(super) fn solve<D: VectorProblemDataUpdate<f64>>(
+    solver: &mut DefaultSolver<f64>,
+    q: &D,
+    b: &D,
+) {
+    solver
+        .update_q(q)
+        .expect("presolve is off, so data updates are allowed");
+    solver
+        .update_b(b)
+        .expect("presolve is off, so data updates are allowed");
+    solver.solve();
 }
 
 /// The inequality rows A z ≤ b under construction.
@@ -330,13 +345,7 @@ impl MpcQp {
                 bs.gemv(1.0, bw, &w, 1.0);
             }
         }
-        self.solver
-            .update_q(&self.q)
-            .expect("presolve is off, so data updates are allowed");
-        self.solver
-            .update_b(&self.b)
-            .expect("presolve is off, so data updates are allowed");
-        self.solver.solve();
+        solve(&mut self.solver, &self.q, &self.b);
         let sol = &self.solver.solution;
         QpResult {
             status: sol.status,
