@@ -16,6 +16,8 @@ cargo fmt --all -- --check
 
 step "cargo clippy -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
+# The release-only test file (see below) is empty to the debug pass above.
+cargo clippy --release -p susp-core --test mpc_corners -- -D warnings
 
 step "cargo test --workspace"
 cargo test --workspace
