@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -69,3 +70,34 @@ def test_passive_vs_skyhook_writes_a_png(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert out.stat().st_size > 20_000
+
+
+def test_custom_controller_example_runs_and_logs(tmp_path: Path) -> None:
+    """crates/susp-core/examples/custom_controller.rs: a law written outside the crate, run
+    through `simulate` with a SimConfig (no TOML), beats passive and writes a readable MCAP with
+    its own signal (scripts/test.sh builds it in release)."""
+    import os
+
+    from mcap.reader import make_reader
+
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    exe = target / "release" / "examples" / "custom_controller"
+    if not exe.is_file():
+        pytest.fail(f"{exe} not built: cargo build --release -p susp-core --example custom_controller")
+    out = tmp_path / "custom.mcap"
+    proc = subprocess.run([str(exe), str(out)], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    rows = {line.split()[0]: line.split()[1:] for line in proc.stdout.splitlines()[1:-1]}
+    passive, limited = (float(v) for v in rows["sprung_accel_rms"])
+    assert 0.0 < limited < passive
+    assert float(rows["actuator_force_peak"][1]) <= 400.0 + 1e-9
+    with out.open("rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        assert summary is not None
+        topics = {c.topic for c in summary.channels.values()}
+        assert {"/plant", "/control", "/metrics"} <= topics
+        control = [json.loads(m.data) for _, ch, m in reader.iter_messages() if ch.topic == "/control"]
+    assert len(control) == 601  # 3 s at 200 Hz, both ends
+    assert all(abs(c["force"]) <= 400.0 for c in control)
+    assert any(abs(c["demand"]) > 400.0 for c in control)

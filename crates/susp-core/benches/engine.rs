@@ -93,7 +93,7 @@ mod hand {
 
 fn bench(c: &mut Criterion) {
     let scn = Scenario::parse(SCENARIO, None).expect("benchmark scenario is valid");
-    let steps = scn.sim.steps();
+    let steps = scn.config.steps();
     let mut g = c.benchmark_group("hydraulic_rk4_10s_dt1e-4");
     g.throughput(Throughput::Elements(steps));
     g.sample_size(30);

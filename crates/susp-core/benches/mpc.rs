@@ -9,7 +9,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
-use susp_core::control::mpc::Formulation;
+use susp_core::control::lq::mpc::Formulation;
 use susp_core::control::{LqWeights, Mpc, MpcConfig};
 use susp_core::engine::{self, Hooks};
 use susp_core::metrics::MetricValue;

@@ -3,8 +3,10 @@
 //! s' = −k s; the adaptive laws against their Lyapunov function.
 
 use nalgebra::SVector;
-use susp_core::control::adaptive_force_tracking::AdaptationParams;
-use susp_core::control::force_tracking::{ForceTrackingLaw, ForceTrackingParams, ValveLaw};
+use susp_core::control::hydraulic::adaptive_force_tracking::AdaptationParams;
+use susp_core::control::hydraulic::force_tracking::{
+    ForceTrackingLaw, ForceTrackingParams, ValveLaw,
+};
 use susp_core::control::{
     AdaptiveForceTracking, AdaptiveRegional, Context, Controller, SkyhookForceTracking,
 };

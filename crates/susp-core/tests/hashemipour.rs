@@ -5,8 +5,8 @@
 //! reproduce hold on the shipped scenarios.
 
 use nalgebra::{SMatrix, SVector};
-use susp_core::control::pid_reference::Pid;
-use susp_core::control::reference_model::{ReferenceDesign, SkyhookReference};
+use susp_core::control::hydraulic::pid_reference::Pid;
+use susp_core::control::hydraulic::reference_model::{ReferenceDesign, SkyhookReference};
 use susp_core::control::{Lyapunov, LyapunovGains, SlidingGains, SlidingTwoSurface};
 use susp_core::engine::{Hooks, run};
 use susp_core::integrate::rk4_step;

@@ -4,7 +4,7 @@
 //! still yields a command, and the sparse and condensed QPs have the same minimiser.
 
 use nalgebra::SVector;
-use susp_core::control::mpc::Formulation;
+use susp_core::control::lq::mpc::Formulation;
 use susp_core::control::{LqCar, LqWeights, Mpc, MpcConfig};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::plant::QuarterCarParams;

@@ -8,7 +8,7 @@
 #![cfg(not(debug_assertions))]
 
 use nalgebra::SVector;
-use susp_core::control::mpc::{CornerLq, CornerMpc, Formulation};
+use susp_core::control::lq::mpc::{CornerLq, CornerMpc, Formulation};
 use susp_core::control::{LqWeights, MpcConfig};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::plant::full_car::IFAC_2008;

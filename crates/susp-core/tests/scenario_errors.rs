@@ -84,7 +84,7 @@ fn edit(from: &str, to: &str) -> String {
 fn base_is_valid() {
     let s = Scenario::parse(BASE, Some(FILE)).expect("BASE parses");
     assert_eq!(s.name, "base");
-    assert_eq!(s.sim.steps(), 2000);
+    assert_eq!(s.config.steps(), 2000);
 }
 
 #[test]

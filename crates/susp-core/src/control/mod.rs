@@ -12,50 +12,33 @@ use crate::metrics::MetricSet;
 use crate::plant::{Outputs, Plant};
 use crate::signal::SignalInfo;
 
-pub mod backstepping;
-pub mod corner_skyhook;
-pub mod lq_car;
-pub mod lq_outer;
-pub mod lqr;
-#[cfg(feature = "std")]
-pub mod mpc;
+// Laws are grouped by the interface they sit on: any plant (top level), the multi-corner
+// models (`corner/`), the hydraulic actuator's internals (`hydraulic/`), the fast-valve force
+// loop (`two_loop/`) and the sampled linear-quadratic problem (`lq/`, with the MPC).
+pub mod corner;
+pub mod hydraulic;
+pub mod lq;
 pub mod open_loop;
 pub mod passive;
 pub mod skyhook;
-// Seed 000 (Hashemipour et al. 2014): reference model, PID, Lyapunov and two-surface sliding.
-pub mod hydraulic_inverse;
-pub mod lyapunov;
-pub mod pid_reference;
-pub mod reference_model;
-pub mod sliding_two_surface;
-// Seed 001 (Alleyne & Hedrick): sliding force tracking of a sky-hook force, with adaptation.
-pub mod adaptive_force_tracking;
-pub mod adaptive_regional;
-pub mod force_tracking;
-pub mod skyhook_force_tracking;
-// Seed 002 (Zhang et al. 2007): fast-valve force loop under sliding-mode, fuzzy and LQG outer loops.
-pub mod force_linearising;
-pub mod fuzzy;
-pub mod lqg;
-pub mod sliding;
 pub mod two_loop;
 
-pub use adaptive_force_tracking::AdaptiveForceTracking;
-pub use adaptive_regional::AdaptiveRegional;
-pub use backstepping::{Backstepping, BacksteppingGains};
-pub use corner_skyhook::CornerSkyhook;
-pub use lq_car::{LqCar, LqWeights};
-pub use lqr::Lqr;
-pub use lyapunov::{Lyapunov, LyapunovGains};
+pub use corner::backstepping::{Backstepping, BacksteppingGains};
+pub use corner::skyhook::CornerSkyhook;
+pub use hydraulic::adaptive_force_tracking::AdaptiveForceTracking;
+pub use hydraulic::adaptive_regional::AdaptiveRegional;
+pub use hydraulic::lyapunov::{Lyapunov, LyapunovGains};
+pub use hydraulic::pid_reference::{PidGains, PidReference};
+pub use hydraulic::reference_model::{ReferenceDesign, SkyhookReference};
+pub use hydraulic::skyhook_force_tracking::SkyhookForceTracking;
+pub use hydraulic::sliding_two_surface::{SlidingGains, SlidingTwoSurface};
+pub use lq::car::{LqCar, LqWeights};
+pub use lq::lqr::Lqr;
 #[cfg(feature = "std")]
-pub use mpc::{Mpc, MpcConfig, Preview};
+pub use lq::mpc::{Mpc, MpcConfig, Preview};
 pub use open_loop::{OpenLoop, Waveform};
 pub use passive::Passive;
-pub use pid_reference::{PidGains, PidReference};
-pub use reference_model::{ReferenceDesign, SkyhookReference};
 pub use skyhook::Skyhook;
-pub use skyhook_force_tracking::SkyhookForceTracking;
-pub use sliding_two_surface::{SlidingGains, SlidingTwoSurface};
 
 /// What a controller sees at one sample.
 #[derive(Debug)]

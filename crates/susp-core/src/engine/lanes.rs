@@ -117,7 +117,7 @@ where
     let mut ctrls = built.map(|c| c.expect("checked above"));
     let mut road = build_road(&scns[0].road);
     Some(simulate_lanes(
-        &scns[0],
+        &scns[0].config,
         &plants,
         ctrls.each_mut(),
         |t| road.sample(t),

@@ -3,10 +3,10 @@
 
 use super::record::Recorder;
 use super::{Error, Hooks, build_road, simulate};
-use crate::control::force_linearising::ForceLinearising;
-use crate::control::force_tracking::ForceTrackingParams;
-use crate::control::lq_outer::{ForceTracked, LqLaw, LqOuter};
+use crate::control::hydraulic::force_tracking::ForceTrackingParams;
+use crate::control::lq::outer::{ForceTracked, LqLaw, LqOuter};
 use crate::control::two_loop::TwoLoop;
+use crate::control::two_loop::force_linearising::ForceLinearising;
 use crate::control::{LqWeights, Lqr, Mpc, MpcConfig, Preview};
 use crate::metrics::MetricSet;
 use crate::plant::{ForceActuatorQuarterCar, HydraulicQuarterCar, QuarterCar, RoadSample};
@@ -29,7 +29,7 @@ pub(super) fn run_lqr(
 ) -> Result<MetricSet, Error> {
     let mut c = Lqr::new(&scn.controller.nominal.car, weights, rate(scn), force_max)
         .expect("the parser solved this DARE");
-    simulate(scn, car, &mut c, road, recorders, hooks)
+    simulate(&scn.config, car, &mut c, road, recorders, hooks)
 }
 
 /// Runs the MPC, with a preview sensor when `preview > 0`.
@@ -42,7 +42,7 @@ pub(super) fn run_mpc(
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error> {
     let mut c = mpc(scn, cfg, rate(scn));
-    simulate(scn, car, &mut c, road, recorders, hooks)
+    simulate(&scn.config, car, &mut c, road, recorders, hooks)
 }
 
 /// The MPC of the scenario sampled at `rate` Hz.
@@ -102,7 +102,7 @@ fn run_over<L: LqLaw>(
                 hyd: v.hyd,
             };
             let mut c = TwoLoop::new(outer, ForceLinearising::new(n.hyd, *gains));
-            simulate(scn, &plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, &plant, &mut c, road, recorders, hooks)
         }
         ForceLoop::Sliding(law) => {
             let plant = HydraulicQuarterCar {
@@ -115,7 +115,7 @@ fn run_over<L: LqLaw>(
                 hyd: n.hyd,
             };
             let mut c = ForceTracked::new(outer, p);
-            simulate(scn, &plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, &plant, &mut c, road, recorders, hooks)
         }
     }
 }

@@ -7,6 +7,7 @@
 
 mod api;
 mod catalog;
+mod config;
 mod lanes;
 mod lq;
 mod mcap_log;
@@ -20,12 +21,13 @@ use std::collections::BTreeMap;
 
 pub use api::{road_from_table, sample_road};
 pub use catalog::catalog;
+pub use config::{ConfigError, MAX_STEPS, SimConfig};
 pub use mcap_log::McapRecorder;
 pub use record::{Columns, Layout, Recorder};
 pub use simulate::{RoadValues, simulate};
 
 use crate::SimError;
-use crate::control::force_tracking::ForceTrackingParams;
+use crate::control::hydraulic::force_tracking::ForceTrackingParams;
 use crate::control::{AdaptiveForceTracking, AdaptiveRegional, SkyhookForceTracking};
 use crate::control::{Lyapunov, OpenLoop, Passive, PidReference, Skyhook, SlidingTwoSurface};
 use crate::metrics::MetricSet;
@@ -114,7 +116,9 @@ pub fn run(
     match (&scn.controller.kind, v.model) {
         // Passive means spring and damper only: a hydraulic cylinder with a closed valve would
         // still be a stiff spring, so the actuator is removed.
-        (ControllerKind::Passive, _) => simulate(scn, &car, &mut Passive, road, recorders, hooks),
+        (ControllerKind::Passive, _) => {
+            simulate(&scn.config, &car, &mut Passive, road, recorders, hooks)
+        }
         (ControllerKind::Lqr { weights, force_max }, _) => {
             lq::run_lqr(scn, &car, weights, *force_max, road, recorders, hooks)
         }
@@ -128,9 +132,14 @@ pub fn run(
         (ControllerKind::Backstepping(_), _) => {
             unreachable!("the registry restricts backstepping to multi-corner models")
         }
-        (ControllerKind::Skyhook { c_sky }, _) => {
-            simulate(scn, &car, &mut Skyhook::new(*c_sky), road, recorders, hooks)
-        }
+        (ControllerKind::Skyhook { c_sky }, _) => simulate(
+            &scn.config,
+            &car,
+            &mut Skyhook::new(*c_sky),
+            road,
+            recorders,
+            hooks,
+        ),
         (
             &ControllerKind::OpenLoop {
                 waveform,
@@ -143,14 +152,14 @@ pub fn run(
         ) => {
             let mut ol = OpenLoop::new(waveform, amplitude, offset, frequency, start, sampled);
             match model {
-                Model::QuarterCar => simulate(scn, &car, &mut ol, road, recorders, hooks),
-                Model::Hydraulic => simulate(scn, &hyd, &mut ol, road, recorders, hooks),
+                Model::QuarterCar => simulate(&scn.config, &car, &mut ol, road, recorders, hooks),
+                Model::Hydraulic => simulate(&scn.config, &hyd, &mut ol, road, recorders, hooks),
                 Model::ForceActuator => {
                     let fa = crate::plant::ForceActuatorQuarterCar {
                         car: v.car,
                         hyd: v.hyd,
                     };
-                    simulate(scn, &fa, &mut ol, road, recorders, hooks)
+                    simulate(&scn.config, &fa, &mut ol, road, recorders, hooks)
                 }
                 Model::FullCar | Model::HalfCar => unreachable!("multi_corner::run drives these"),
             }
@@ -159,15 +168,15 @@ pub fn run(
         // controller's nominal model, not the simulated one.
         (ControllerKind::PidReference(g), _) => {
             let mut c = PidReference::new(nominal_hydraulic(scn), *g).map_err(lqr_failed)?;
-            simulate(scn, &hyd, &mut c, road, recorders, hooks)
+            simulate(&scn.config, &hyd, &mut c, road, recorders, hooks)
         }
         (ControllerKind::Lyapunov(g), _) => {
             let mut c = Lyapunov::new(nominal_hydraulic(scn), *g);
-            simulate(scn, &hyd, &mut c, road, recorders, hooks)
+            simulate(&scn.config, &hyd, &mut c, road, recorders, hooks)
         }
         (ControllerKind::SlidingTwoSurface(g), _) => {
             let mut c = SlidingTwoSurface::new(nominal_hydraulic(scn), *g).map_err(lqr_failed)?;
-            simulate(scn, &hyd, &mut c, road, recorders, hooks)
+            simulate(&scn.config, &hyd, &mut c, road, recorders, hooks)
         }
         // Seed 001 force tracking: likewise hydraulic only, with the nominal model.
         (ControllerKind::ForceTracking(spec), _) => {
@@ -180,15 +189,15 @@ pub fn run(
             match *spec {
                 ForceTrackingSpec::Fixed(law) => {
                     let mut c = SkyhookForceTracking::new(params(law));
-                    simulate(scn, &hyd, &mut c, road, recorders, hooks)
+                    simulate(&scn.config, &hyd, &mut c, road, recorders, hooks)
                 }
                 ForceTrackingSpec::Adaptive(law, a) => {
                     let mut c = AdaptiveForceTracking::new(params(law), a);
-                    simulate(scn, &hyd, &mut c, road, recorders, hooks)
+                    simulate(&scn.config, &hyd, &mut c, road, recorders, hooks)
                 }
                 ForceTrackingSpec::Regional(law, a) => {
                     let mut c = AdaptiveRegional::new(params(law), a);
-                    simulate(scn, &hyd, &mut c, road, recorders, hooks)
+                    simulate(&scn.config, &hyd, &mut c, road, recorders, hooks)
                 }
             }
         }

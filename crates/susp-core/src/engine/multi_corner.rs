@@ -15,7 +15,7 @@
 
 use super::lq::rate;
 use super::{Error, HARMONICS, Hooks, Recorder, RoadValues, build_road, simulate};
-use crate::control::mpc::{CornerMpc, CornerPreview};
+use crate::control::lq::mpc::{CornerMpc, CornerPreview};
 use crate::control::{Backstepping, BacksteppingGains, CornerSkyhook, OpenLoop, Passive};
 use crate::metrics::MetricSet;
 use crate::plant::{Actuated, FullCar, HalfCar, MultiCorner, RoadSample};
@@ -263,7 +263,7 @@ where
     match &scn.controller.kind {
         ControllerKind::Skyhook { c_sky } => {
             let mut c = CornerSkyhook::new(*c_sky, nominal);
-            simulate(scn, plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
         }
         ControllerKind::Backstepping(g) => {
             let mut weights = [0.0; C];
@@ -278,7 +278,7 @@ where
                 weights,
             };
             let mut c = Backstepping::new(nominal, gains);
-            simulate(scn, plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
         }
         &ControllerKind::OpenLoop {
             waveform,
@@ -288,12 +288,12 @@ where
             start,
         } => {
             let mut c = OpenLoop::new(waveform, amplitude, offset, frequency, start, sampled);
-            simulate(scn, plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
         }
         ControllerKind::Lqr { weights, force_max } => {
             let mut c = CornerMpc::lqr(nominal, weights, rate(scn), *force_max)
                 .expect("the parser solved this DARE");
-            simulate(scn, plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
         }
         ControllerKind::Mpc(cfg) => {
             let sensor = (cfg.preview > 0).then(|| {
@@ -306,9 +306,9 @@ where
             let updates = (scn.sim.duration * rate(scn)).ceil() as usize + 1;
             let mut c = CornerMpc::mpc(nominal, cfg, rate(scn), scn.travel_limit, sensor, updates)
                 .expect("the parser solved this DARE");
-            simulate(scn, plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
         }
         // The registry admits no other law for multi-corner models; passive is the default.
-        _ => simulate(scn, plant, &mut Passive, road, recorders, hooks),
+        _ => simulate(&scn.config, plant, &mut Passive, road, recorders, hooks),
     }
 }

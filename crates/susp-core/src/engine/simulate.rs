@@ -4,14 +4,14 @@
 
 use nalgebra::SVector;
 
+use super::config::SimConfig;
 use super::record::{Layout, ROAD_FIELDS, Recorder};
 use super::{Error, Hooks};
 use crate::SimError;
 use crate::control::{Context, Controller};
 use crate::integrate::{Dopri5, Method, rk4_combine, rk4_stage};
-use crate::metrics::{Accumulator, ControlSample, MetricConfig, MetricSet};
+use crate::metrics::{Accumulator, ControlSample, MetricSet};
 use crate::plant::{Outputs, Plant, RoadSample};
-use crate::scenario::Scenario;
 use crate::signal::{InputVector, SignalInfo};
 
 /// A plant's road input as log fields.
@@ -59,34 +59,24 @@ where
     P::Road: RoadValues,
 {
     fn new<C: Controller<N, P> + ?Sized>(
-        scn: &Scenario,
+        cfg: &SimConfig,
         plant: &'r P,
         ctrl: &C,
         recorders: &'r mut [&'a mut dyn Recorder],
         lay: &Layout,
     ) -> Self {
-        let sim = &scn.sim;
-        let dt = sim.dt;
-        let ctrl_every = scn
-            .controller
-            .rate
-            .map_or(1, |r| (1.0 / (r * dt)).round().max(1.0) as u64);
-        let cfg = MetricConfig {
-            dt,
-            window: scn.window.unwrap_or((0.0, f64::INFINITY)),
-            travel_limit: scn.travel_limit,
-        };
+        let ctrl_every = cfg.controller_every();
         Run {
             plant,
-            acc: Accumulator::new(cfg),
+            acc: Accumulator::new(cfg.metrics()),
             recorders,
             u: P::Input::default(),
-            continuous: scn.controller.rate.is_none() && ctrl.command_at(0.0).is_some(),
+            continuous: cfg.controller_rate().is_none() && ctrl.command_at(0.0).is_some(),
             ctrl_every,
-            log_every: sim.log_every(),
+            log_every: cfg.log_every(),
             to_ctrl: ctrl_every,
-            to_log: sim.log_every(),
-            dt,
+            to_log: cfg.log_every(),
+            dt: cfg.dt(),
             last_update: None,
             plant_buf: vec![0.0; lay.plant.len()],
             road_buf: Vec::with_capacity(lay.road.len()),
@@ -258,9 +248,38 @@ where
     }
 }
 
-/// Simulates `plant` under `ctrl` on `road` for the scenario's time span.
+/// Simulates `plant` under `ctrl` on `road` (a function of time, s) over the grid of `cfg`,
+/// handing every logged sample to the `recorders`; returns the run's metrics.
+///
+/// The plant starts at its static equilibrium on the road at t = 0. At each grid point the
+/// plant's outputs are measured, the controller is updated when its sample is due (its command
+/// held in between), the metrics accumulate and, at the log rate, the recorders get the states,
+/// outputs, road and command. RK4 (or Dormand–Prince with dense output) integrates between grid
+/// points; after each step [`Plant::check`] enforces finiteness and the model's invariants.
+///
+/// ```
+/// use susp_core::control::Skyhook;
+/// use susp_core::engine::{Hooks, SimConfig, simulate};
+/// use susp_core::plant::{QuarterCar, params};
+/// use susp_core::road::{Road, Sine};
+///
+/// let car = QuarterCar { p: params::ALLEYNE_HEDRICK.car };
+/// let mut road = Sine { amplitude: 0.0254, frequency: 1.0, start: 0.0 }; // m, Hz, s
+/// let cfg = SimConfig::new(10.0, 1e-3)?.with_window(5.0, 10.0)?;    // s
+/// let metrics = simulate(
+///     &cfg,
+///     &car,
+///     &mut Skyhook::new(3000.0),                                    // N s/m
+///     |t| road.sample(t),
+///     &mut [],                                                      // no recorder
+///     &mut Hooks::default(),
+/// )?;
+/// let rms = metrics.get("sprung_accel_rms").map(|m| m.as_f64());     // m/s²
+/// assert!(rms.is_some_and(|a| a > 0.0 && a < 1.0));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn simulate<const N: usize, P, C, R>(
-    scn: &Scenario,
+    cfg: &SimConfig,
     plant: &P,
     ctrl: &mut C,
     mut road: R,
@@ -273,16 +292,15 @@ where
     C: Controller<N, P> + ?Sized,
     R: FnMut(f64) -> P::Road,
 {
-    let sim = &scn.sim;
-    let n = sim.steps();
+    let n = cfg.steps();
     let lay = layout(plant, ctrl);
     for r in recorders.iter_mut() {
         r.begin(&lay)?;
     }
     let mut progress = Progress::new(hooks, n);
-    let run = Run::new(scn, plant, ctrl, recorders, &lay);
+    let run = Run::new(cfg, plant, ctrl, recorders, &lay);
     let x = plant.equilibrium(&road(0.0));
-    match sim.method {
+    match cfg.method() {
         Method::Rk4 => {
             let mut lanes = [Lane {
                 run,
@@ -292,7 +310,7 @@ where
             }];
             rk4_loop(&mut lanes, &mut road, &mut progress, n);
             let [lane] = lanes;
-            lane.finish(sim.duration)
+            lane.finish(cfg.duration())
         }
         Method::Dopri5 { rtol, atol } => {
             let mut run = run;
@@ -307,21 +325,20 @@ where
                 rtol,
                 atol,
             );
-            run.finish(ctrl, sim.duration, outcome)
+            run.finish(ctrl, cfg.duration(), outcome)
         }
     }
 }
 
 /// Simulates `L` plants that differ only in their parameters, each under its own controller,
-/// on one road, without recorders: the scenario's sim, controller, window and limits apply to
-/// all. With RK4 the lanes are integrated side by side, stage by stage, so their independent
+/// on one road, without recorders, all on the grid of `cfg`. With RK4 the lanes are integrated side by side, stage by stage, so their independent
 /// dependency chains (square roots, divisions) overlap in the CPU and the road and open-loop
 /// command are evaluated once per time for all of them. Each lane's arithmetic is exactly that
 /// of [`simulate`] on its own, so every result is the same bit for bit; a lane that fails stops
 /// alone. The controllers must be built from the same specification (an open-loop command is
 /// read from the first).
 pub fn simulate_lanes<const N: usize, P, C, R, const L: usize>(
-    scn: &Scenario,
+    cfg: &SimConfig,
     plants: &[P; L],
     ctrls: [&mut C; L],
     mut road: R,
@@ -333,8 +350,7 @@ where
     C: Controller<N, P> + ?Sized,
     R: FnMut(f64) -> P::Road,
 {
-    let sim = &scn.sim;
-    let n = sim.steps();
+    let n = cfg.steps();
     let mut progress = Progress::new(hooks, n);
     let road0 = road(0.0);
     let mut ctrls = ctrls.into_iter();
@@ -342,13 +358,13 @@ where
         let ctrl = ctrls.next().expect("one controller per plant");
         let lay = layout(&plants[i], &*ctrl);
         Lane {
-            run: Run::new(scn, &plants[i], &*ctrl, &mut [], &lay),
+            run: Run::new(cfg, &plants[i], &*ctrl, &mut [], &lay),
             ctrl,
             x: plants[i].equilibrium(&road0),
             stopped: None,
         }
     });
-    match sim.method {
+    match cfg.method() {
         Method::Rk4 => rk4_loop(&mut lanes, &mut road, &mut progress, n),
         // Adaptive steps differ per plant: one after another, on the same road (a function
         // of time).
@@ -369,7 +385,7 @@ where
             }
         }
     }
-    lanes.map(|lane| lane.finish(sim.duration))
+    lanes.map(|lane| lane.finish(cfg.duration()))
 }
 
 /// One run of the RK4 lane loop: its bookkeeping, controller, state and, once it has stopped,

@@ -4,9 +4,9 @@
 use super::record::Recorder;
 use super::{Error, Hooks, simulate};
 use crate::SimError;
-use crate::control::force_linearising::{ForceLinearising, InnerGains};
-use crate::control::lqg::Lqg;
-use crate::control::sliding::{DynamicSmc, StaticSmc};
+use crate::control::two_loop::force_linearising::{ForceLinearising, InnerGains};
+use crate::control::two_loop::lqg::Lqg;
+use crate::control::two_loop::smc::{DynamicSmc, StaticSmc};
 use crate::control::two_loop::{OuterDesign, TwoLoop};
 use crate::metrics::MetricSet;
 use crate::plant::{ForceActuatorQuarterCar, RoadSample};
@@ -36,11 +36,11 @@ pub(super) fn run(
     match outer {
         OuterDesign::Smc(g) => {
             let mut c = TwoLoop::new(StaticSmc::new(nominal.car, *g, inner.f_max), fl);
-            simulate(scn, &plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, &plant, &mut c, road, recorders, hooks)
         }
         OuterDesign::DynamicSmc(g) => {
             let mut c = TwoLoop::new(DynamicSmc::new(nominal.car, *g, inner.f_max), fl);
-            simulate(scn, &plant, &mut c, road, recorders, hooks)
+            simulate(&scn.config, &plant, &mut c, road, recorders, hooks)
         }
         OuterDesign::Lqg(d) => {
             let lqg = Lqg::new(&nominal.car, *d, period(scn), inner.f_max).map_err(|_| {
@@ -50,7 +50,7 @@ pub(super) fn run(
                 }
             })?;
             simulate(
-                scn,
+                &scn.config,
                 &plant,
                 &mut TwoLoop::new(lqg, fl),
                 road,

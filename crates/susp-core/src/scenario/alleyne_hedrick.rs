@@ -4,8 +4,8 @@
 use super::keys::{CTRL_ADAPTIVE, CTRL_FORCE_TRACKING};
 use super::reader::Table;
 use super::{ControllerKind, ScenarioError, Vehicle};
-use crate::control::adaptive_force_tracking::AdaptationParams;
-use crate::control::force_tracking::{ForceTrackingLaw, ValveLaw};
+use crate::control::hydraulic::adaptive_force_tracking::AdaptationParams;
+use crate::control::hydraulic::force_tracking::{ForceTrackingLaw, ValveLaw};
 
 /// Which force-tracking controller, with its adaptation.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,7 +4,7 @@
 use super::keys::{CTRL_LYAPUNOV, CTRL_PID, CTRL_REFERENCE, CTRL_SLIDING};
 use super::reader::Table;
 use super::{ControllerKind, ScenarioError, Vehicle};
-use crate::control::reference_model::{ReferenceDesign, SkyhookReference};
+use crate::control::hydraulic::reference_model::{ReferenceDesign, SkyhookReference};
 use crate::control::{LyapunovGains, PidGains, SlidingGains};
 
 /// The reference-model keys, checked by designing the LQR gain on the nominal model.

@@ -29,6 +29,7 @@ pub use perturbation::{Dist, ParamRange, Perturbation, Sample, Sampling};
 use reader::{Source, Table, nearest, quoted};
 
 use crate::control::Waveform;
+use crate::engine::{MAX_STEPS, SimConfig};
 use crate::integrate::Method;
 use crate::plant::params::{self, Preset};
 use crate::plant::{
@@ -49,17 +50,6 @@ pub struct Sim {
     pub method: Method,
     /// Log rate, Hz.
     pub log_rate: f64,
-}
-
-impl Sim {
-    /// Number of grid steps.
-    pub fn steps(&self) -> u64 {
-        (self.duration / self.dt).round() as u64
-    }
-    /// Grid steps between two log messages.
-    pub fn log_every(&self) -> u64 {
-        (1.0 / (self.log_rate * self.dt)).round().max(1.0) as u64
-    }
 }
 
 /// Plant model.
@@ -211,7 +201,7 @@ pub enum ControllerKind {
         /// Outer law.
         outer: crate::control::two_loop::OuterDesign,
         /// Inner force loop.
-        inner: crate::control::force_linearising::InnerGains,
+        inner: crate::control::two_loop::force_linearising::InnerGains,
     },
     /// Backstepping with the nonlinear (or, with κ = 0, linear) filter (seed 003).
     Backstepping(crate::control::BacksteppingGains<4>),
@@ -266,6 +256,9 @@ pub struct Scenario {
     pub source: String,
     /// `[sim]`.
     pub sim: Sim,
+    /// The run's grid, integrator, rates and metric settings, from `[sim]`, `[controller]
+    /// rate`, `[metrics]` and `[limits]`: what [`crate::engine::simulate`] needs.
+    pub config: SimConfig,
     /// `[vehicle]`.
     pub vehicle: Vehicle,
     /// `[road]`.
@@ -436,6 +429,15 @@ fn parse_root(
         ));
     }
     check_step(&sim_t, &sim, &vehicle)?;
+    let config = sim_config(&sim, controller.rate, window, travel_limit).map_err(|e| {
+        let (table, key) = match e.setting {
+            "controller_rate" => (&ctl_t, "rate"),
+            "window" => (&met_t, "window"),
+            "travel_limit" => (&lim_t, "travel"),
+            key => (&sim_t, key),
+        };
+        table.error(key, e.message, None)
+    })?;
 
     let mut resolved = top.out;
     // Suggestions for an unknown key come from the keys valid for the chosen model or kind
@@ -492,6 +494,7 @@ fn parse_root(
         file: src.file.map(str::to_owned),
         source: src.text.to_owned(),
         sim,
+        config,
         vehicle,
         road,
         controller,
@@ -517,8 +520,28 @@ fn context_of(path: &str, kind: &str) -> String {
     }
 }
 
-/// Most grid steps a run may take (≈ 10 min of RK4 on the hydraulic car).
-const MAX_STEPS: f64 = 1e10;
+/// The validated settings as a [`SimConfig`] (its own checks repeat the parser's, so a failure
+/// here is reported like any other invalid value).
+fn sim_config(
+    sim: &Sim,
+    controller_rate: Option<f64>,
+    window: Option<(f64, f64)>,
+    travel_limit: Option<f64>,
+) -> Result<SimConfig, crate::engine::ConfigError> {
+    let mut c = SimConfig::new(sim.duration, sim.dt)?
+        .with_method(sim.method)?
+        .with_log_rate(sim.log_rate)?;
+    if let Some(rate) = controller_rate {
+        c = c.with_controller_rate(rate)?;
+    }
+    if let Some((t0, t1)) = window {
+        c = c.with_window(t0, t1)?;
+    }
+    if let Some(limit) = travel_limit {
+        c = c.with_travel_limit(limit)?;
+    }
+    Ok(c)
+}
 
 fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
     if !t.present() {

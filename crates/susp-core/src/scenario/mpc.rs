@@ -1,13 +1,13 @@
 //! `[controller]` keys of the `lqr` and `mpc` laws (the sampled LQ problem of
 //! [`LqCar`](crate::control::LqCar)), directly on the linear quarter car or, on the actuator
-//! models, over an inner force loop ([`crate::control::lq_outer`]).
+//! models, over an inner force loop ([`crate::control::lq::outer`]).
 
 use super::keys::{CTRL_LQR, CTRL_MPC, lq_inner};
 use super::reader::Table;
 use super::{BodyParams, ControllerKind, Model, ScenarioError, Vehicle};
-use crate::control::force_linearising::InnerGains;
-use crate::control::force_tracking::ForceTrackingLaw;
-use crate::control::mpc::{CornerLq, Formulation};
+use crate::control::hydraulic::force_tracking::ForceTrackingLaw;
+use crate::control::lq::mpc::{CornerLq, Formulation};
+use crate::control::two_loop::force_linearising::InnerGains;
 use crate::control::{LqCar, LqWeights, MpcConfig};
 use crate::plant::{FullCar, HalfCar};
 

@@ -4,10 +4,10 @@
 use super::keys::two_loop as k;
 use super::reader::Table;
 use super::{ControllerKind, ScenarioError, Vehicle};
-use crate::control::force_linearising::InnerGains;
-use crate::control::lqg::{Lqg, LqgDesign};
-use crate::control::sliding::{DsmcGains, SmcGains};
 use crate::control::two_loop::OuterDesign;
+use crate::control::two_loop::force_linearising::InnerGains;
+use crate::control::two_loop::lqg::{Lqg, LqgDesign};
+use crate::control::two_loop::smc::{DsmcGains, SmcGains};
 
 /// The two-loop kinds.
 const KINDS: &[&str] = &["smc", "dynamic-smc", "dynamic-smc-fuzzy", "lqg"];

@@ -41,7 +41,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use super::two_loop::{DEMAND_SIGNALS, Measured, OuterLoop};
+use super::{DEMAND_SIGNALS, Measured, OuterLoop};
 use crate::SimError;
 use crate::linalg::{RiccatiError, dare, lqr};
 use crate::num::sqrt;

@@ -2,42 +2,25 @@
 //! the quarter car produces a desired force F_d and its rate F_d', and the inner
 //! [`ForceLinearising`] loop turns them into the valve command.
 //!
-//! The outer laws ([`super::sliding`], [`super::lqg`]) implement [`OuterLoop`]; [`TwoLoop`]
+//! The outer laws ([`crate::control::two_loop::smc`], [`crate::control::two_loop::lqg`]) implement [`OuterLoop`]; [`TwoLoop`]
 //! composes one with the inner loop into a [`Controller`] of
 //! [`ForceActuatorQuarterCar`].
 
-use super::force_linearising::ForceLinearising;
-use super::lqg::LqgDesign;
-use super::sliding::{DsmcGains, SmcGains};
-use super::{Context, Controller};
+pub mod design;
+pub mod force_linearising;
+pub mod fuzzy;
+pub mod lqg;
+pub mod smc;
+
+pub use design::OuterDesign;
+use force_linearising::ForceLinearising;
+
 use crate::SimError;
+use crate::control::{Context, Controller};
 use crate::metrics::MetricSet;
 use crate::plant::Outputs;
 use crate::plant::force_actuator::ForceActuatorQuarterCar;
 use crate::signal::SignalInfo;
-
-/// Which outer law, with its parameters (what a scenario's `[controller]` selects).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum OuterDesign {
-    /// Conventional sliding mode ([`super::sliding::StaticSmc`]).
-    Smc(SmcGains),
-    /// Dynamic sliding mode, fuzzy-tuned or not ([`super::sliding::DynamicSmc`]).
-    DynamicSmc(DsmcGains),
-    /// LQR on a Kalman estimate ([`super::lqg::Lqg`]).
-    Lqg(LqgDesign),
-}
-
-impl OuterDesign {
-    /// The scenario `kind` of this design.
-    pub fn name(&self) -> &'static str {
-        match self {
-            OuterDesign::Smc(_) => "smc",
-            OuterDesign::DynamicSmc(g) if g.fuzzy => "dynamic-smc-fuzzy",
-            OuterDesign::DynamicSmc(_) => "dynamic-smc",
-            OuterDesign::Lqg(_) => "lqg",
-        }
-    }
-}
 
 /// What the outer loops may read at one sample (the full state of the quarter car, as the
 /// paper assumes, plus the measured body acceleration and actuator force).

@@ -4,8 +4,8 @@
 
 use core::marker::PhantomData;
 
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::{Context, Controller};
 use crate::plant::RoadSample;
 use crate::plant::corner::MultiCorner;
 use crate::signal::InputVector;

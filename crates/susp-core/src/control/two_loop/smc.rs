@@ -1,6 +1,6 @@
 //! Sliding-mode outer loops of seed 002 (Zhang et al. 2007) on the nominal 2-DOF quarter car:
 //! a conventional (static) law whose output is the force, and the paper's dynamic law whose
-//! output is the force rate, optionally with the fuzzy gain tuner of [`super::fuzzy`].
+//! output is the force rate, optionally with the fuzzy gain tuner of [`crate::control::two_loop::fuzzy`].
 //!
 //! # Sliding surface (our choice: the extracted text does not give it)
 //!
@@ -33,13 +33,13 @@
 //!   handed to the inner loop (no differentiation anywhere). Tyre damping b_t is left out of the
 //!   nominal a_u (it needs the road velocity; the Alleyne–Hedrick set has b_t = 0).
 //! * **Fuzzy-tuned dynamic SMC** scales the switching gain online: K = K₀ · f(σ/φ, σ̇/K₀) with
-//!   [`GAIN_TUNER`](super::fuzzy::GAIN_TUNER) and σ̇ the backward difference of σ.
+//!   [`GAIN_TUNER`](crate::control::two_loop::fuzzy::GAIN_TUNER) and σ̇ the backward difference of σ.
 //!
 //! Every law clamps F_d to ±F_max of the inner loop (the dynamic law stops integrating outward).
 
-use super::fuzzy::GAIN_TUNER;
-use super::two_loop::{DEMAND_SIGNALS, Measured, OuterLoop};
+use super::{DEMAND_SIGNALS, Measured, OuterLoop};
 use crate::SimError;
+use crate::control::two_loop::fuzzy::GAIN_TUNER;
 use crate::plant::QuarterCarParams;
 use crate::signal::SignalInfo;
 

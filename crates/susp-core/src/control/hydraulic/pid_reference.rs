@@ -17,9 +17,11 @@
 //! saturated and the error would drive it further out (conditional integration), and clamped so
 //! that |K_i ∫e| ≤ u_max. The derivative is taken by backward Euler on K_d s/(T_f s + 1).
 
-use super::reference_model::{REFERENCE_SIGNALS, ReferenceDesign, SkyhookReference};
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::hydraulic::reference_model::{
+    REFERENCE_SIGNALS, ReferenceDesign, SkyhookReference,
+};
+use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
 use crate::plant::HydraulicQuarterCar;
 use crate::signal::SignalInfo;

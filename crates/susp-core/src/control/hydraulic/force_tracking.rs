@@ -31,9 +31,9 @@
 //!
 //! Another law can supply F_des and F_des' instead of the sky-hook
 //! ([`ForceTracking::measure_demand`], [`ForceTracking::command_demand`]): the `lqr` and `mpc`
-//! laws do so on the hydraulic plant ([`super::lq_outer`]).
+//! laws do so on the hydraulic plant ([`crate::control::lq::outer`]).
 
-use super::Context;
+use crate::control::Context;
 use crate::num::exp;
 use crate::plant::hydraulic::{Coefficients, orifice_root};
 use crate::plant::{HydraulicParams, HydraulicQuarterCar, QuarterCarParams};

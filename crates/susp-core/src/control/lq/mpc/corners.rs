@@ -48,7 +48,7 @@ use rand_distr::{Distribution, Normal};
 use super::qp::{Rows, Triplets, settings, solve};
 use super::{MpcConfig, QpRecord};
 use crate::SimError;
-use crate::control::lq_car::LqWeights;
+use crate::control::lq::car::LqWeights;
 use crate::control::{Context, Controller};
 use crate::linalg::{RiccatiError, dlqr};
 use crate::metrics::MetricSet;

@@ -12,11 +12,11 @@
 //! ```
 //!
 //! The derivatives of the desired values are analytic, from the nominal model
-//! ([`super::hydraulic_inverse`]): P_L,des' = (−K ξ' − C_sky z_s'')/A and
+//! ([`crate::control::hydraulic::inverse`]): P_L,des' = (−K ξ' − C_sky z_s'')/A and
 //! P_L,des'' = (−K ξ'' − C_sky z_s''')/A with ξ' = (z_u' − z_r', z_u'', v, z_s'') and
 //! ξ'' = (z_u'' − z_r'', z_u''', a_rel, z_s''') at the measured state; x_v,des' follows by the
 //! chain rule through the orifice law. Only z_r'' is a backward difference (see
-//! [`super::hydraulic_inverse`]).
+//! [`crate::control::hydraulic::inverse`]).
 //!
 //! The plant's wheel still feels the sky-hook force's reaction (the actuator sits between body and
 //! wheel), so the plant follows the reference model's body law, not its trajectory exactly; the
@@ -25,12 +25,12 @@
 
 use nalgebra::SVector;
 
-use super::hydraulic_inverse::{Kinematics, RoadAccel, spool_command, spool_for_rate};
-use super::reference_model::{
+use crate::SimError;
+use crate::control::hydraulic::inverse::{Kinematics, RoadAccel, spool_command, spool_for_rate};
+use crate::control::hydraulic::reference_model::{
     REFERENCE_SIGNALS, ReferenceDesign, SkyhookReference, reference_coordinates,
 };
-use super::{Context, Controller};
-use crate::SimError;
+use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
 use crate::plant::HydraulicQuarterCar;
 use crate::signal::SignalInfo;

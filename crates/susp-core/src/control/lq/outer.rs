@@ -2,10 +2,10 @@
 //! actuator's force loop (issue 8).
 //!
 //! The law is designed on the linear quarter car with an ideal force actuator (see
-//! [`LqCar`](super::LqCar)): its prediction model holds the force F_k over each of its periods
+//! [`LqCar`](crate::control::LqCar)): its prediction model holds the force F_k over each of its periods
 //! T. On the fast-valve plant ([`ForceActuatorQuarterCar`](crate::plant::ForceActuatorQuarterCar))
 //! the demand is tracked by the feedback-linearising loop through the two-loop seam
-//! ([`LqOuter`] is an [`OuterLoop`] of [`TwoLoop`](super::two_loop::TwoLoop)); on the 6-state
+//! ([`LqOuter`] is an [`OuterLoop`] of [`TwoLoop`](crate::control::two_loop::TwoLoop)); on the 6-state
 //! hydraulic plant by the seed-001 sliding force-tracking law ([`ForceTracked`]).
 //!
 //! # Timing and the demand's rate
@@ -27,10 +27,10 @@
 
 use nalgebra::SVector;
 
-use super::force_tracking::{self, ForceTracking, ForceTrackingParams};
-use super::two_loop::{Measured, OuterLoop};
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::hydraulic::force_tracking::{self, ForceTracking, ForceTrackingParams};
+use crate::control::two_loop::{Measured, OuterLoop};
+use crate::control::{Context, Controller};
 use crate::metrics::MetricSet;
 use crate::plant::HydraulicQuarterCar;
 use crate::signal::SignalInfo;
@@ -39,7 +39,7 @@ use crate::signal::SignalInfo;
 pub trait LqLaw {
     /// The law's own log fields.
     const SIGNALS: &'static [SignalInfo];
-    /// Log fields over the fast-valve loop: [`DEMAND_SIGNALS`](super::two_loop::DEMAND_SIGNALS),
+    /// Log fields over the fast-valve loop: [`DEMAND_SIGNALS`](crate::control::two_loop::DEMAND_SIGNALS),
     /// then [`LqLaw::SIGNALS`] (a constant so that the concatenation happens at compile time).
     const TWO_LOOP_SIGNALS: &'static [SignalInfo];
     /// Log fields over the sliding force-tracking loop: [`TRACKING_SIGNALS`], then

@@ -2,14 +2,16 @@
 //! separate estimates θ̂₊ for x_v ≥ 0 and θ̂₋ for x_v < 0.
 //!
 //! With V = s²/2 + Σ θ̃₊²/(2ρθ_0²) + Σ θ̃₋²/(2ρθ_0²), only the set of the region the spool is in
-//! enters s', so updating that set by the law of [`super::adaptive_force_tracking`] and
+//! enters s', so updating that set by the law of [`crate::control::hydraulic::adaptive_force_tracking`] and
 //! freezing the other keeps V' = −k s². The desired spool position uses θ̂₊ when that gives
-//! x_v,des ≥ 0 and θ̂₋ otherwise ([`super::force_tracking`]).
+//! x_v,des ≥ 0 and θ̂₋ otherwise ([`crate::control::hydraulic::force_tracking`]).
 
-use super::adaptive_force_tracking::{AdaptationParams, Estimate};
-use super::force_tracking::{ForceTracking, ForceTrackingParams, SIGNALS as LAW_SIGNALS, Sample};
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::hydraulic::adaptive_force_tracking::{AdaptationParams, Estimate};
+use crate::control::hydraulic::force_tracking::{
+    ForceTracking, ForceTrackingParams, SIGNALS as LAW_SIGNALS, Sample,
+};
+use crate::control::{Context, Controller};
 use crate::plant::HydraulicQuarterCar;
 use crate::signal::SignalInfo;
 

@@ -1,7 +1,7 @@
 //! Sliding force tracking with on-line estimates of the hydraulic parameters (seed 001,
 //! Alleyne & Hedrick, section V, "standard adaptation").
 //!
-//! With the spool at x_v,des (fast valve), the law of [`super::force_tracking`] leaves
+//! With the spool at x_v,des (fast valve), the law of [`crate::control::hydraulic::force_tracking`] leaves
 //! s' = θ̃ᵀ φ − k s, θ̃ = θ − θ̂. For
 //!
 //! ```text
@@ -25,9 +25,11 @@
 //! contains θ never increases V. Without projection the estimates are free (the report's β̂
 //! goes negative), and the run stops if γ̂ reaches zero.
 
-use super::force_tracking::{ForceTracking, ForceTrackingParams, SIGNALS as LAW_SIGNALS, Sample};
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::hydraulic::force_tracking::{
+    ForceTracking, ForceTrackingParams, SIGNALS as LAW_SIGNALS, Sample,
+};
+use crate::control::{Context, Controller};
 use crate::plant::HydraulicQuarterCar;
 use crate::plant::hydraulic::Coefficients;
 use crate::signal::SignalInfo;

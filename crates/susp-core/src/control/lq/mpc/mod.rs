@@ -33,11 +33,11 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::lq_car::{LqCar, LqWeights};
-use super::lq_outer::{LqLaw, TRACKING_SIGNALS, concat};
-use super::two_loop::DEMAND_SIGNALS;
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::lq::car::{LqCar, LqWeights};
+use crate::control::lq::outer::{LqLaw, TRACKING_SIGNALS, concat};
+use crate::control::two_loop::DEMAND_SIGNALS;
+use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
 use crate::metrics::{MetricSet, MetricValue};
 use crate::plant::{QuarterCar, QuarterCarParams};

@@ -1,10 +1,10 @@
 //! Sliding force tracking of the sky-hook force with fixed nominal hydraulic parameters
-//! (seed 001, Alleyne & Hedrick, section IV): the law of [`super::force_tracking`] with
+//! (seed 001, Alleyne & Hedrick, section IV): the law of [`crate::control::hydraulic::force_tracking`] with
 //! θ̂ = (α, β, γ) of the nominal model.
 
-use super::force_tracking::{ForceTracking, ForceTrackingParams, SIGNALS};
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::hydraulic::force_tracking::{ForceTracking, ForceTrackingParams, SIGNALS};
+use crate::control::{Context, Controller};
 use crate::plant::HydraulicQuarterCar;
 use crate::signal::SignalInfo;
 

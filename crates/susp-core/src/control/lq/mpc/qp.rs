@@ -47,7 +47,7 @@ use clarabel::solver::{
 };
 use nalgebra::{DMatrix, DVectorView, DVectorViewMut, SMatrix, SVector};
 
-use crate::control::lq_car::LqCar;
+use crate::control::lq::car::LqCar;
 
 /// How the QP is posed to the solver (same minimiser).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

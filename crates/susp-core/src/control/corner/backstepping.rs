@@ -29,8 +29,8 @@
 //! Sign of the forces: up on the body, down on the wheel (`plant/mod.rs`). The filter state is
 //! advanced between samples with the held ξ and ε (exact exponential step).
 
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::{Context, Controller};
 use crate::num::exp;
 use crate::plant::RoadSample;
 use crate::plant::corner::MultiCorner;

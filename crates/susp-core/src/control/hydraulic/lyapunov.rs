@@ -13,7 +13,7 @@
 //! lag τ (eq. 38–39). Here the command goes through the lag like the second sliding surface,
 //! s_v = x_v − x_v,des, s_v' = −k_v s_v, u = x_v + τ (x_v,des' − k_v s_v), with x_v,des' analytic
 //! from the nominal model (it needs P_L,des'' = (−λ m_s a' + k_s a_rel + b_s j_rel)/A with the
-//! jerks of [`super::hydraulic_inverse`]). With s_v = 0 the law makes a' = −λ a exactly on the
+//! jerks of [`crate::control::hydraulic::inverse`]). With s_v = 0 the law makes a' = −λ a exactly on the
 //! nominal model; k_v = 1/τ and x_v,des' = 0 would give back the paper's u = x_v,des.
 //!
 //! The law has no reference model and no travel term: it holds the body still in inertial space
@@ -21,9 +21,9 @@
 
 use nalgebra::SVector;
 
-use super::hydraulic_inverse::{Kinematics, RoadAccel, spool_command, spool_for_rate};
-use super::{Context, Controller};
 use crate::SimError;
+use crate::control::hydraulic::inverse::{Kinematics, RoadAccel, spool_command, spool_for_rate};
+use crate::control::{Context, Controller};
 use crate::plant::{HydraulicQuarterCar, RoadSample};
 use crate::signal::SignalInfo;
 

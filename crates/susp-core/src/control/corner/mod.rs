@@ -1,0 +1,4 @@
+//! Laws of the multi-corner models ([`crate::plant::MultiCorner`]): one force per corner.
+
+pub mod backstepping;
+pub mod skyhook;
