@@ -44,3 +44,20 @@ def cli(susp_bin: Path) -> Cli:
         return proc
 
     return call
+
+
+CliJson = Callable[[Path], "subprocess.CompletedProcess[str]"]
+
+
+@pytest.fixture(scope="session")
+def cli_json(cli: Cli) -> CliJson:
+    """`susp run --json --no-log PATH`, run once per scenario and shared by every test that
+    compares against it (the parity and the metrics-fixture tests)."""
+    done: dict[Path, subprocess.CompletedProcess[str]] = {}
+
+    def call(path: Path) -> subprocess.CompletedProcess[str]:
+        if path not in done:
+            done[path] = cli("run", "--json", "--no-log", path, check=False)
+        return done[path]
+
+    return call

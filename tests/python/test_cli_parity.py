@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import susp
-from conftest import Cli
+from conftest import Cli, CliJson
 from support import SCENARIOS, is_timing, run_or_error, scenario_id, tomllib
 
 
@@ -59,8 +59,8 @@ def test_every_scenario_is_covered() -> None:
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=scenario_id)
-def test_metrics_match_cli_bit_for_bit(path: Path, cli: Cli) -> None:
-    proc = cli("run", "--json", "--no-log", path, check=False)
+def test_metrics_match_cli_bit_for_bit(path: Path, cli_json: CliJson) -> None:
+    proc = cli_json(path)
     r = run_or_error(path)
     if isinstance(r, susp.SimulationError):
         # A run that stops: the CLI exits 1 naming the same error.
