@@ -8,11 +8,12 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use susp_core::engine::{self, Hooks, McapRecorder, Recorder};
+use susp_core::engine::{self, Hooks, KeepRunning, McapRecorder, Recorder};
 use susp_core::metrics::{MetricSet, MetricValue};
 use susp_core::scenario::Scenario;
 
 mod list;
+mod output;
 mod sweep;
 
 /// Vehicle active-suspension simulator: a scenario file in, metrics and an MCAP log out.
@@ -148,14 +149,16 @@ fn log_path(
     })
 }
 
-fn run_one(scn: &Scenario, log: Option<&Path>) -> Result<MetricSet, String> {
-    let mut mcap = match log {
-        Some(p) => Some(
-            McapRecorder::create(p, engine::log_metadata(scn))
-                .map_err(|e| format!("cannot create log: {e}"))?,
-        ),
-        None => None,
-    };
+/// What one run produced: its metrics (or why the simulation failed) and, apart, its log (see
+/// [`output::log_outcome`]): a log that cannot be written costs the log, not the metrics.
+struct Outcome {
+    metrics: Result<MetricSet, String>,
+    log: Result<Option<PathBuf>, String>,
+}
+
+fn run_one(scn: &Scenario, log: Option<&Path>) -> Outcome {
+    let mut mcap =
+        log.map(|p| KeepRunning::new(McapRecorder::create(p, engine::log_metadata(scn))));
     let mut recorders: Vec<&mut dyn Recorder> = Vec::new();
     if let Some(m) = mcap.as_mut() {
         recorders.push(m);
@@ -165,10 +168,14 @@ fn run_one(scn: &Scenario, log: Option<&Path>) -> Result<MetricSet, String> {
     let mut hooks = Hooks {
         progress: Some(&mut cb),
     };
-    engine::run(scn, &mut recorders, &mut hooks).map_err(|e| match log {
-        Some(p) => format!("{e} (partial log: {})", p.display()),
-        None => e.to_string(),
-    })
+    let metrics = engine::run(scn, &mut recorders, &mut hooks);
+    drop(recorders);
+    let log = output::log_outcome(mcap);
+    let metrics = metrics.map_err(|e| match &log {
+        Ok(Some(p)) => format!("{e} (partial log: {})", p.display()),
+        _ => e.to_string(),
+    });
+    Outcome { metrics, log }
 }
 
 fn metric_json(m: &MetricSet) -> serde_json::Value {
@@ -252,6 +259,14 @@ fn cmd_run(
         Ok(s) => s,
         Err(code) => return code,
     };
+    if let Err(e) = output::check_unique(
+        &scenarios,
+        |s| log_path(s, &output, &out_dir, no_log),
+        study.samples_csv.as_deref(),
+    ) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     if let Some(d) = &out_dir
         && let Err(e) = std::fs::create_dir_all(d)
     {
@@ -266,9 +281,11 @@ fn cmd_run(
     let mut failed = false;
     for scn in &scenarios {
         let log = log_path(scn, &output, &out_dir, no_log);
-        match run_one(scn, log.as_deref()) {
+        let out = run_one(scn, log.as_deref());
+        let file = scn.file.as_deref().unwrap_or("<scenario>");
+        match out.metrics {
             Ok(m) => {
-                if let Some(p) = &log
+                if let Ok(Some(p)) = &out.log
                     && !json
                 {
                     eprintln!("{}: log written to {}", scn.name, p.display());
@@ -276,10 +293,14 @@ fn cmd_run(
                 results.push((scn.name.as_str(), m));
             }
             Err(e) => {
-                let file = scn.file.as_deref().unwrap_or("<scenario>");
                 eprintln!("error: {file}: {e}");
                 failed = true;
             }
+        }
+        // The metrics above are still printed: the log's failure is an I/O error of its own.
+        if let Err(e) = out.log {
+            eprintln!("error: {file}: {e}");
+            failed = true;
         }
     }
     // A single scenario that failed prints no JSON (not an empty list): stderr says why.

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use susp_core::engine::AtomicFile;
 use susp_core::engine::sweep::{QUANTILES, SampleResult, SweepOptions, SweepReport, sweep};
 use susp_core::scenario::Scenario;
 
@@ -73,19 +74,27 @@ fn study(scn: &Scenario, log: Option<&Path>, json: bool, args: &StudyArgs) -> Ex
             return ExitCode::from(2);
         }
     };
-    // The nominal run is logged like any single run; it anchors the statistics.
-    let nominal_metrics = match crate::run_one(&nominal, log) {
+    // The nominal run is logged like any single run; it anchors the statistics. A nominal log
+    // that cannot be written is reported, and the study still runs and prints (exit 1).
+    let nominal_run = crate::run_one(&nominal, log);
+    let mut io_failed = false;
+    match &nominal_run.log {
+        Ok(Some(p)) if !json => {
+            eprintln!("{}: nominal log written to {}", scn.name, p.display());
+        }
+        Ok(_) => {}
+        Err(e) => {
+            eprintln!("error: {file}: nominal run: {e}");
+            io_failed = true;
+        }
+    }
+    let nominal_metrics = match nominal_run.metrics {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {file}: nominal run: {e}");
             return ExitCode::from(1);
         }
     };
-    if let Some(p) = log
-        && !json
-    {
-        eprintln!("{}: nominal log written to {}", scn.name, p.display());
-    }
     if let Some(d) = &args.log_samples
         && let Err(e) = std::fs::create_dir_all(d)
     {
@@ -128,12 +137,12 @@ fn study(scn: &Scenario, log: Option<&Path>, json: bool, args: &StudyArgs) -> Ex
             return ExitCode::from(1);
         }
     };
-    if let Some(path) = &args.samples_csv
-        && let Err(e) = write_csv(path, &report)
-    {
-        eprintln!("error: cannot write {}: {e}", path.display());
-        return ExitCode::from(1);
-    }
+    // Written before the statistics are printed, reported after them: a CSV that cannot be
+    // written does not hide the results.
+    let csv = args
+        .samples_csv
+        .as_deref()
+        .map_or(Ok(()), |path| write_csv(path, &report));
     if json {
         println!(
             "{}",
@@ -148,7 +157,21 @@ fn study(scn: &Scenario, log: Option<&Path>, json: bool, args: &StudyArgs) -> Ex
             report.completed, report.total
         );
     }
-    if report.cancelled || (report.completed > 0 && report.failures.len() == report.completed) {
+    if let Some(e) = &report.log_error {
+        eprintln!(
+            "error: {file}: {e}; the study stopped there: statistics cover samples 0..{} of {}",
+            report.completed, report.total
+        );
+        io_failed = true;
+    }
+    if let Err(e) = csv {
+        eprintln!("error: --samples-csv not written: {e}");
+        io_failed = true;
+    }
+    if io_failed
+        || report.cancelled
+        || (report.completed > 0 && report.failures.len() == report.completed)
+    {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
@@ -274,9 +297,10 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-/// One row per sample: index, road_seed, status, the parameters, the metrics, error.
+/// One row per sample: index, road_seed, status, the parameters, the metrics, error. The file
+/// appears at `path` only once complete (an [`AtomicFile`]); errors name the path.
 fn write_csv(path: &Path, report: &SweepReport) -> std::io::Result<()> {
-    let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let mut w = std::io::BufWriter::new(AtomicFile::create(path)?);
     let mut header = vec!["index".to_owned(), "road_seed".into(), "status".into()];
     header.extend(
         report
@@ -313,5 +337,5 @@ fn write_csv(path: &Path, report: &SweepReport) -> std::io::Result<()> {
         }
         writeln!(w, "{}", row.join(","))?;
     }
-    w.flush()
+    w.into_inner().map_err(|e| e.into_error())?.commit()
 }

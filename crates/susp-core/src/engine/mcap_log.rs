@@ -5,33 +5,44 @@
 //! simulation time in ns. A metadata record `susp` holds the susp version, the scenario source and
 //! the resolved scenario, so every log reproduces itself. Chunks are zstd-compressed and written
 //! as they fill, so memory does not grow with the run's duration.
+//!
+//! The log is an [`AtomicFile`]: it appears at its path only when [`McapRecorder::finish`]
+//! succeeds (the end of a run, finished or stopped by a simulation error); a recorder dropped
+//! before, or one whose writing fails, leaves the previous file at that path untouched.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::fs::File;
 use std::io::{BufWriter, Error, ErrorKind};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{WriteOptions, Writer};
 
+use super::atomic_file::{AtomicFile, path_error};
 use super::record::{Layout, Recorder};
 use crate::SimError;
 use crate::metrics::{MetricSet, MetricValue};
 use crate::signal::SignalInfo;
 
-fn io(e: mcap::McapError) -> Error {
-    Error::other(e)
+/// The I/O error inside an MCAP error (it already names the path: [`AtomicFile`] adds it), or
+/// the MCAP error itself: the OS error (`No space left on device`) must reach the user, not
+/// only the writer's "I/O error from writing, or reading a compression stream".
+fn mcap_err(path: &Path, e: mcap::McapError) -> Error {
+    match e {
+        mcap::McapError::Io(io) => path_error(path, "writing", io),
+        other => path_error(path, "writing MCAP", Error::other(other)),
+    }
 }
 
 /// Writes one run to an MCAP file.
 pub struct McapRecorder {
-    writer: Option<Writer<BufWriter<File>>>,
+    writer: Option<Writer<BufWriter<AtomicFile>>>,
     channels: [u16; 5],
     seq: u32,
     buf: String,
     layout: Option<Layout>,
-    path: String,
+    path: PathBuf,
+    written: bool,
 }
 
 const PLANT: usize = 0;
@@ -68,33 +79,46 @@ fn push_num(buf: &mut String, v: f64) {
 }
 
 impl McapRecorder {
-    /// Creates `path` and writes the header, schemas, channels and the `susp` metadata record.
+    /// Starts the log of `path` (a temporary file beside it) and writes the header, schemas,
+    /// channels and the `susp` metadata record. `path` itself changes only at
+    /// [`finish`](Self::finish).
     pub fn create(path: &Path, metadata: BTreeMap<String, String>) -> std::io::Result<Self> {
-        let file = File::create(path)
-            .map_err(|e| Error::new(e.kind(), format!("{}: {e}", path.display())))?;
+        let file = AtomicFile::create(path)?;
+        let err = |e| mcap_err(path, e);
         let mut writer = WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .profile("")
             .library(format!("susp {}", crate::VERSION))
             .create(BufWriter::new(file))
-            .map_err(io)?;
+            .map_err(err)?;
         writer
             .write_metadata(&Metadata {
                 name: "susp".into(),
                 metadata,
             })
-            .map_err(io)?;
+            .map_err(err)?;
         Ok(Self {
             writer: Some(writer),
             channels: [0; 5],
             seq: 0,
             buf: String::with_capacity(1024),
             layout: None,
-            path: path.display().to_string(),
+            path: path.to_owned(),
+            written: false,
         })
     }
 
-    fn writer(&mut self) -> std::io::Result<&mut Writer<BufWriter<File>>> {
+    /// The log's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Whether [`finish`](Self::finish) succeeded, i.e. the complete log is at its path.
+    pub fn is_written(&self) -> bool {
+        self.written
+    }
+
+    fn writer(&mut self) -> std::io::Result<&mut Writer<BufWriter<AtomicFile>>> {
         self.writer
             .as_mut()
             .ok_or_else(|| Error::new(ErrorKind::BrokenPipe, "MCAP log already finished"))
@@ -111,10 +135,9 @@ impl McapRecorder {
         let buf = std::mem::take(&mut self.buf);
         let r = self
             .writer()?
-            .write_to_known_channel(&header, buf.as_bytes())
-            .map_err(io);
+            .write_to_known_channel(&header, buf.as_bytes());
         self.buf = buf;
-        r
+        r.map_err(|e| mcap_err(&self.path, e))
     }
 
     fn fields(
@@ -152,14 +175,15 @@ impl McapRecorder {
         self.emit(LOG, t)
     }
 
-    /// Writes the summary and closes the file, reporting any error (the writer's `Drop` would
-    /// discard it).
+    /// Writes the summary, syncs the file and renames it into place, reporting any error (the
+    /// writer's `Drop` would discard it). On error no file is left: the temporary file is
+    /// removed and the path keeps what it held before.
     pub fn finish(&mut self) -> std::io::Result<()> {
         if let Some(mut w) = self.writer.take() {
-            w.finish()
-                .map_err(|e| Error::other(format!("{}: finishing MCAP log: {e}", self.path)))?;
-            let mut inner = w.into_inner();
-            std::io::Write::flush(&mut inner)?;
+            w.finish().map_err(|e| mcap_err(&self.path, e))?;
+            let file = w.into_inner().into_inner().map_err(|e| e.into_error())?;
+            file.commit()?;
+            self.written = true;
         }
         Ok(())
     }
@@ -200,14 +224,15 @@ impl Recorder for McapRecorder {
             ("/metrics", "susp.Metrics", metrics_schema),
             ("/log", "foxglove.Log", LOG_SCHEMA.to_owned()),
         ];
+        let path = self.path.clone();
         for (i, (topic, name, schema)) in specs.iter().enumerate() {
             let w = self.writer()?;
             let sid = w
                 .add_schema(name, "jsonschema", schema.as_bytes())
-                .map_err(io)?;
+                .map_err(|e| mcap_err(&path, e))?;
             self.channels[i] = w
                 .add_channel(sid, topic, "json", &BTreeMap::new())
-                .map_err(io)?;
+                .map_err(|e| mcap_err(&path, e))?;
         }
         self.layout = Some(layout.clone());
         Ok(())

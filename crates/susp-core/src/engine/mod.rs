@@ -6,7 +6,9 @@
 //! states with no allocation per step.
 
 mod api;
+pub mod atomic_file;
 mod catalog;
+mod keep_running;
 mod lanes;
 mod lq;
 mod mcap_log;
@@ -19,7 +21,9 @@ mod two_loop;
 use std::collections::BTreeMap;
 
 pub use api::{road_from_table, sample_road};
+pub use atomic_file::AtomicFile;
 pub use catalog::catalog;
+pub use keep_running::KeepRunning;
 pub use mcap_log::McapRecorder;
 pub use record::{Columns, Layout, Recorder};
 pub use simulate::{RoadValues, simulate};

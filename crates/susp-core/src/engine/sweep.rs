@@ -19,13 +19,14 @@
 
 use std::ops::Range;
 use std::path::PathBuf;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde_json::{Map, Value, json};
 
 use super::lanes::{LANES, run_lanes};
-use super::{Error, Hooks, McapRecorder, Recorder, log_metadata, run};
+use super::{Error, Hooks, KeepRunning, McapRecorder, Recorder, log_metadata, run};
 use crate::metrics::MetricSet;
 use crate::scenario::{Perturbation, Sample, Scenario};
 
@@ -108,6 +109,10 @@ pub struct SweepReport {
     pub failures: Vec<SampleResult>,
     /// Every sample, when asked for.
     pub samples: Option<Vec<SampleResult>>,
+    /// The first per-sample log (`log_dir`) that could not be written, with the OS error: an
+    /// I/O failure of the study, not a failure of that sample (whose metrics count). It stops
+    /// the study like a cancellation; the statistics cover the `completed` samples.
+    pub log_error: Option<String>,
 }
 
 /// Streaming quantiles: exact up to [`EXACT_QUANTILES`], then a deterministic compactor.
@@ -355,6 +360,7 @@ impl Summary {
             worst: self.worst,
             failures: self.failures,
             samples: self.samples,
+            log_error: None,
         }
     }
 }
@@ -362,18 +368,60 @@ impl Summary {
 /// The outcome of one sample before it is aligned to the study's metric order.
 pub type RawSample = (Sample, Result<MetricSet, String>);
 
-/// Runs one sample; `None` when `cancel` interrupted it.
+/// Where a study's per-sample logs go, and the first of them that could not be written.
+///
+/// Each log is a [`KeepRunning`] recorder, so a sample whose log fails still has its metrics:
+/// the failure is the study's I/O error (reported apart from the samples' simulation failures),
+/// and it stops the study like a cancellation, since the next logs would fail alike (a full
+/// disk, a read-only directory).
+struct SampleLogs {
+    dir: PathBuf,
+    failed: AtomicBool,
+    /// The failed sample with the lowest index, and its error.
+    first: Mutex<Option<(usize, String)>>,
+}
+
+impl SampleLogs {
+    fn new(dir: PathBuf) -> Self {
+        Self {
+            dir,
+            failed: AtomicBool::new(false),
+            first: Mutex::new(None),
+        }
+    }
+
+    fn failed(&self) -> bool {
+        self.failed.load(Ordering::Relaxed)
+    }
+
+    fn fail(&self, index: usize, e: &std::io::Error) {
+        // A poisoned lock only means another worker panicked while holding it; the value is
+        // still a valid Option.
+        let mut first = self.first.lock().unwrap_or_else(|p| p.into_inner());
+        if first.as_ref().is_none_or(|(i, _)| index < *i) {
+            *first = Some((index, format!("log of sample {index}: {e}")));
+        }
+        self.failed.store(true, Ordering::Relaxed);
+    }
+
+    fn error(self) -> Option<String> {
+        let first = self.first.into_inner().unwrap_or_else(|p| p.into_inner());
+        first.map(|(_, e)| e)
+    }
+}
+
+/// Runs one sample; `None` when `cancel` interrupted it or a sample log failed.
 fn run_raw(
     base: &Scenario,
     index: usize,
-    log_dir: Option<&PathBuf>,
+    logs: Option<&SampleLogs>,
     cancel: Option<&AtomicBool>,
 ) -> Option<RawSample> {
-    if stopped(cancel) {
+    if stopped(cancel) || logs.is_some_and(SampleLogs::failed) {
         return None;
     }
     match base.sample_scenario(index) {
-        Ok((sample, scn)) => run_sample(sample, &scn, log_dir, cancel),
+        Ok((sample, scn)) => run_sample(sample, &scn, logs, cancel),
         Err(e) => {
             let p = base.perturbation.as_ref()?;
             Some((p.sample(index, base.road_seed()), Err(e.to_string())))
@@ -389,24 +437,13 @@ fn stopped(cancel: Option<&AtomicBool>) -> bool {
 fn run_sample(
     sample: Sample,
     scn: &Scenario,
-    log_dir: Option<&PathBuf>,
+    logs: Option<&SampleLogs>,
     cancel: Option<&AtomicBool>,
 ) -> Option<RawSample> {
-    let mut mcap = match log_dir {
-        Some(d) => {
-            let path = d.join(format!("{}-{:06}.mcap", scn.name, sample.index));
-            match McapRecorder::create(&path, log_metadata(scn)) {
-                Ok(rec) => Some(rec),
-                Err(e) => {
-                    return Some((
-                        sample,
-                        Err(format!("cannot create {}: {e}", path.display())),
-                    ));
-                }
-            }
-        }
-        None => None,
-    };
+    let mut mcap = logs.map(|l| {
+        let path = l.dir.join(format!("{}-{:06}.mcap", scn.name, sample.index));
+        KeepRunning::new(McapRecorder::create(&path, log_metadata(scn)))
+    });
     let mut recorders: Vec<&mut dyn Recorder> = Vec::new();
     if let Some(m) = mcap.as_mut() {
         recorders.push(m);
@@ -416,6 +453,10 @@ fn run_sample(
         progress: Some(&mut keep_going),
     };
     let outcome = run(scn, &mut recorders, &mut hooks).map_err(|e| e.to_string());
+    drop(recorders);
+    if let (Some(l), Some(Err(e))) = (logs, mcap.map(KeepRunning::into_result)) {
+        l.fail(sample.index, &e);
+    }
     interrupted_or(sample, outcome, cancel)
 }
 
@@ -437,15 +478,15 @@ fn interrupted_or(
 fn run_group(
     base: &Scenario,
     range: Range<usize>,
-    log_dir: Option<&PathBuf>,
+    logs: Option<&SampleLogs>,
     cancel: Option<&AtomicBool>,
 ) -> Vec<Option<RawSample>> {
     let one_by_one = |range: Range<usize>| {
         range
-            .map(|i| run_raw(base, i, log_dir, cancel))
+            .map(|i| run_raw(base, i, logs, cancel))
             .collect::<Vec<_>>()
     };
-    if log_dir.is_some() || range.len() != LANES || stopped(cancel) {
+    if logs.is_some() || range.len() != LANES || stopped(cancel) {
         return one_by_one(range);
     }
     let mut built = Vec::with_capacity(LANES);
@@ -471,7 +512,7 @@ fn run_group(
         None => samples
             .into_iter()
             .zip(&scns)
-            .map(|(s, scn)| run_sample(s, scn, log_dir, cancel))
+            .map(|(s, scn)| run_sample(s, scn, logs, cancel))
             .collect(),
     }
 }
@@ -555,6 +596,8 @@ pub fn sweep(
     // lanes per thread in 32), short enough that Ctrl-C and memory stay prompt.
     let block = 32 * LANES * pool.current_num_threads().max(1);
     let done = AtomicUsize::new(0);
+    let logs = opts.log_dir.clone().map(SampleLogs::new);
+    let log_failed = || logs.as_ref().is_some_and(SampleLogs::failed);
     let mut cancelled = false;
     let mut start = 0;
     while start < total && !cancelled {
@@ -564,7 +607,7 @@ pub fn sweep(
                 .into_par_iter()
                 .flat_map_iter(|g| {
                     let len = g.len();
-                    let rs = run_group(base, g, opts.log_dir.as_ref(), opts.cancel);
+                    let rs = run_group(base, g, logs.as_ref(), opts.cancel);
                     let n = done.fetch_add(len, Ordering::Relaxed) + len;
                     if let Some(f) = opts.progress {
                         f(n);
@@ -583,10 +626,15 @@ pub fn sweep(
                 }
             }
         }
-        cancelled |= opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+        cancelled |= opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) || log_failed();
         start = end;
     }
-    Ok(summary.finish(cancelled))
+    // A study stopped by a failed sample log is not "cancelled": it failed, with an I/O error.
+    let log_error = logs.and_then(SampleLogs::error);
+    let interrupted = opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    let mut report = summary.finish(cancelled && (log_error.is_none() || interrupted));
+    report.log_error = log_error;
+    Ok(report)
 }
 
 fn num(x: f64) -> Value {
@@ -662,6 +710,7 @@ impl SweepReport {
             "completed": self.completed,
             "failed": self.failures.len(),
             "cancelled": self.cancelled,
+            "log_error": self.log_error,
             "worst_metric": p.worst_metric,
             "statistics": stats,
             "worst": self.worst.as_ref().map(|w| self.sample_json(w)),
