@@ -120,7 +120,10 @@ fn os_err(py: Python<'_>, e: &std::io::Error, what: &str, file: &Path) -> PyErr 
             .and_then(|m| m.getattr(name)?.extract::<i32>())
             .ok()
     };
-    if let Some(code) = e.raw_os_error().or_else(by_kind) {
+    // The log's errors name their path around the OS error (engine::atomic_file): its errno
+    // is found inside, so ENOSPC reaches Python as errno 28 rather than a bare OSError.
+    let errno = || engine::atomic_file::raw_os_error(e);
+    if let Some(code) = e.raw_os_error().or_else(errno).or_else(by_kind) {
         let strerror = py
             .import("os")
             .and_then(|os| os.getattr("strerror")?.call1((code,))?.extract::<String>())
@@ -149,11 +152,13 @@ fn sim_kind(e: &SimError) -> &'static str {
     }
 }
 
-fn run_err(py: Python<'_>, e: engine::Error, log: Option<&Path>) -> PyErr {
+/// `log` is the path asked for; `written` whether the log is there (it is renamed into place
+/// only when finished: a run that stops before its log began leaves none).
+fn run_err(py: Python<'_>, e: engine::Error, log: Option<&Path>, written: bool) -> PyErr {
     match e {
         engine::Error::Simulation(s) => {
             let mut msg = s.to_string();
-            if let Some(p) = log {
+            if let Some(p) = log.filter(|_| written) {
                 msg += &format!(" (partial log: {})", p.display());
             }
             let err = exc::SimulationError::new_err(msg);
@@ -444,7 +449,9 @@ fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>, log: Option<PathBuf>) -> PyR
     if let Some(e) = interrupt {
         return Err(e);
     }
-    let metrics = outcome.map_err(|e| run_err(py, e, log.as_deref()))?;
+    let written = mcap.as_ref().is_some_and(McapRecorder::is_written);
+    drop(mcap);
+    let metrics = outcome.map_err(|e| run_err(py, e, log.as_deref(), written))?;
 
     let m = PyDict::new(py);
     let mu = PyDict::new(py);

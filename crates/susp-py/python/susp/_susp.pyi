@@ -151,13 +151,17 @@ def run(scenario: _Scenario, *, log: str | os.PathLike[str] | None = None) -> Re
 
     ``scenario``: a path, TOML text or a dict (see ``_Scenario``). ``log``: an MCAP file to write,
     the same log ``susp run -o LOG`` writes (channels ``/plant``, ``/road``, ``/control``,
-    ``/metrics``, ``/log``).
+    ``/metrics``, ``/log``). It is written atomically: a temporary file beside it is renamed into
+    place when complete, so threads sharing one path leave one whole log, a symlink at the path is
+    replaced (its target is never written), and a log that fails leaves the previous file as it
+    was and no partial file.
 
     The interpreter lock is released while the engine runs, so other Python threads go on; Ctrl-C
     (SIGINT) stops the run within about 50 ms (wall clock) and raises ``KeyboardInterrupt``.
 
     Raises ``ScenarioError`` (invalid scenario), ``SimulationError`` (the run stopped early),
-    ``OSError`` (unreadable scenario file, log not writable), ``TypeError`` (bad argument type).
+    ``OSError`` (unreadable scenario file, log not writable; ``errno`` and ``filename`` set, e.g.
+    ``errno.ENOSPC`` for a full disk), ``TypeError`` (bad argument type).
     """
 
 def check(scenario: _Scenario) -> dict[str, Any]:
