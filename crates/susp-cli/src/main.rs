@@ -30,7 +30,8 @@ enum Command {
     ///
     /// The log of each scenario goes to `<name>.mcap` in the current directory (`name` is the
     /// scenario's `name` key), unless -o, --out-dir or --no-log says otherwise. Open it in
-    /// Foxglove and plot e.g. `/plant.sprung_accel`.
+    /// Foxglove and plot e.g. `/plant.sprung_accel`. Every output appears only when complete
+    /// (a temporary file renamed into place): a killed or failing run leaves the previous file.
     Run {
         /// Scenario files (TOML).
         #[arg(required = true)]

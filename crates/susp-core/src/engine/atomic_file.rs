@@ -18,7 +18,7 @@
 //! A destination that already exists and is a character or block device, a FIFO or a socket
 //! (`/dev/null`, `/dev/stdout`, a named pipe) is written in place: renaming over it would
 //! replace the device node, and atomicity means nothing for a stream. A directory at the
-//! destination is refused.
+//! destination is refused. A regular file that is replaced keeps its permissions.
 //!
 //! Errors name the destination and keep the operating system's error as their source (see
 //! [`PathError`] and [`raw_os_error`]), so the CLI prints e.g. `logs/a.mcap: writing: No space
@@ -118,6 +118,8 @@ impl AtomicFile {
     /// changes until [`commit`](Self::commit).
     pub fn create(dest: &Path) -> io::Result<Self> {
         let err = |what, e| path_error(dest, what, e);
+        // A regular file being replaced keeps its permissions (a log made private stays so).
+        let mut keep_permissions = None;
         match fs::symlink_metadata(dest) {
             Ok(m) if m.is_dir() => {
                 return Err(err(
@@ -138,6 +140,7 @@ impl AtomicFile {
                     tmp: None,
                 });
             }
+            Ok(m) if m.is_file() => keep_permissions = Some(m.permissions()),
             Ok(_) => {}
             Err(e) if e.kind() == ErrorKind::NotFound => {}
             Err(e) => return Err(err("creating", e)),
@@ -167,11 +170,16 @@ impl AtomicFile {
             let tmp = dir.join(format!(".{shown}.{}.{n}.susp-tmp", std::process::id()));
             match OpenOptions::new().write(true).create_new(true).open(&tmp) {
                 Ok(file) => {
-                    return Ok(Self {
+                    let out = Self {
                         file: Some(file),
                         dest: dest.to_owned(),
                         tmp: Some(tmp),
-                    });
+                    };
+                    if let (Some(p), Some(f)) = (keep_permissions, out.file.as_ref()) {
+                        // Dropping `out` on error removes the temporary file.
+                        f.set_permissions(p).map_err(|e| err("creating", e))?;
+                    }
+                    return Ok(out);
                 }
                 Err(e) if e.kind() == ErrorKind::AlreadyExists => continue,
                 Err(e) => return Err(err("creating", e)),
@@ -311,6 +319,22 @@ mod tests {
         f.commit().unwrap();
         assert_eq!(fs::read_to_string(&dest).unwrap(), "new");
         assert_eq!(names(&d), ["out.txt"]);
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_replaced_file_keeps_its_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let d = dir("mode");
+        let dest = d.join("private.mcap");
+        fs::write(&dest, "old").unwrap();
+        fs::set_permissions(&dest, fs::Permissions::from_mode(0o600)).unwrap();
+        let mut f = AtomicFile::create(&dest).unwrap();
+        f.write_all(b"new").unwrap();
+        f.commit().unwrap();
+        let mode = fs::metadata(&dest).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o600);
         fs::remove_dir_all(&d).unwrap();
     }
 
