@@ -40,6 +40,14 @@ kind = "passive"
 """
 
 
+def summary_count(path: Path) -> int:
+    """The message count a complete MCAP's summary gives (read from its end only: fast)."""
+    with path.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and summary.statistics is not None, "no summary"
+    return summary.statistics.message_count
+
+
 def message_count(path: Path) -> int:
     """Messages of a complete MCAP: the summary must be there and agree with the messages."""
     with path.open("rb") as f:
@@ -52,13 +60,14 @@ def message_count(path: Path) -> int:
 
 
 def test_eight_threads_sharing_one_log_path_leave_one_whole_log(tmp_path: Path) -> None:
-    # Different durations, so a mix of two logs cannot pass for one.
-    durations = [1.0 + 0.25 * i for i in range(8)]
+    # Different durations, so a mix of two logs cannot pass for one; long enough (several zstd
+    # chunks each) that the writes of the threads overlap.
+    durations = [5.0 + 0.5 * i for i in range(8)]
     expected = set()
     for i, d in enumerate(durations):
         alone = tmp_path / f"alone-{i}.mcap"
-        susp.run(scenario(f"t{i}", d), log=alone)
-        expected.add(message_count(alone))
+        susp.run(scenario(f"t{i}", d, 1000.0), log=alone)
+        expected.add(summary_count(alone))
         alone.unlink()
     assert len(expected) == 8
 
@@ -69,7 +78,7 @@ def test_eight_threads_sharing_one_log_path_leave_one_whole_log(tmp_path: Path) 
     def work(i: int) -> None:
         try:
             barrier.wait()
-            susp.run(scenario(f"t{i}", durations[i]), log=shared)
+            susp.run(scenario(f"t{i}", durations[i], 1000.0), log=shared)
         except BaseException as e:  # noqa: BLE001 - reported below
             errors.append(e)
 
