@@ -37,6 +37,11 @@ pub trait Recorder {
     fn warn(&mut self, _t: f64, _message: &str) -> std::io::Result<()> {
         Ok(())
     }
+    /// When the caller interrupted the run (its progress hook returned false, e.g. on Ctrl-C):
+    /// the metrics of the part that ran, up to time `t` (s), just before [`Recorder::end`] gets
+    /// the interruption. A CLI prints them marked as interrupted; a finished or failed run never
+    /// calls this.
+    fn interrupted(&mut self, _t: f64, _metrics: &MetricSet) {}
     /// Called once at the end, with the metrics or the error that stopped the run.
     fn end(&mut self, t: f64, outcome: Result<&MetricSet, &SimError>) -> std::io::Result<()>;
 }

@@ -193,6 +193,9 @@ where
             }
             Err(Error::Simulation(e)) => {
                 for r in self.recorders.iter_mut() {
+                    if let SimError::Interrupted { time } = e {
+                        r.interrupted(time, &metrics);
+                    }
                     r.end(e.time(), Err(&e))?;
                 }
                 Err(Error::Simulation(e))

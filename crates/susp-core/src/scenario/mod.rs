@@ -8,6 +8,7 @@
 
 mod alleyne_hedrick;
 mod error;
+pub mod estimate;
 mod hashemipour;
 pub mod keys;
 mod mpc;
@@ -26,6 +27,7 @@ pub use error::ScenarioError;
 pub use mpc::{ForceLoop, LqDesign};
 pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
 pub use perturbation::{Dist, ParamRange, Perturbation, Sample, Sampling};
+pub use reader::{MAX_SOURCE_BYTES, number_text};
 use reader::{Source, Table, nearest, quoted};
 
 use crate::control::Waveform;
@@ -253,6 +255,14 @@ impl ControllerSpec {
     }
 }
 
+/// Longest file name most file systems allow (ext4, XFS, Btrfs, APFS, NTFS: 255 bytes).
+pub const MAX_FILE_NAME_BYTES: usize = 255;
+
+/// Longest scenario `name`, bytes: its log `<name>.mcap` must be a valid file name, and so must a
+/// study's sample logs `<name>-<index>.mcap` (`--log-samples`; the index has at most 10 digits,
+/// a study having at most 2³² samples), so the name leaves room for the longer of the two.
+pub const MAX_NAME_BYTES: usize = MAX_FILE_NAME_BYTES - ".mcap".len() - "-".len() - 10;
+
 /// A validated scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -303,10 +313,11 @@ impl std::fmt::Display for LoadError {
 impl std::error::Error for LoadError {}
 
 impl Scenario {
-    /// Reads and validates a scenario file.
+    /// Reads and validates a scenario file: a regular file of at most
+    /// [`MAX_SOURCE_BYTES`](reader::MAX_SOURCE_BYTES) bytes of UTF-8 TOML.
     pub fn from_file(path: &Path) -> Result<Self, LoadError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| LoadError::Io(shown.clone(), e))?;
+        let text = reader::read_source(path, &shown)?;
         Self::parse(&text, Some(&shown)).map_err(|e| LoadError::Scenario(Box::new(e)))
     }
 
@@ -322,6 +333,14 @@ impl Scenario {
                 None,
             )
         })?;
+        if root.get_ref().is_empty() {
+            return Err(src.error(
+                &(0..0),
+                "",
+                "the scenario is empty: it needs at least `name` and `[sim] duration`".into(),
+                Some("see scenarios/README.md or `susp list` for the keys".into()),
+            ));
+        }
         parse_root(&src, root.get_ref(), root.span())
     }
 
@@ -406,6 +425,18 @@ fn parse_root(
             "name",
             format!("name \"{name}\" must be a non-empty file stem of letters, digits, '-', '_' and '.' (not starting with '.')"),
             Some("it names the log file <name>.mcap".into()),
+        ));
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return Err(top.error(
+            "name",
+            format!(
+                "name has {} characters; at most {MAX_NAME_BYTES} are allowed",
+                name.len()
+            ),
+            Some(format!(
+                "it names the log file <name>.mcap, and a file name has at most {MAX_FILE_NAME_BYTES} bytes"
+            )),
         ));
     }
     let description = top.text(&keys::TOP[1])?.unwrap_or_default();

@@ -2,13 +2,15 @@
 //! every resolved value (defaults and preset values included) and rejecting unknown keys with
 //! the nearest valid one as a suggestion.
 
+use std::io::Read;
 use std::ops::Range;
+use std::path::Path;
 
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use super::ScenarioError;
 use super::keys::{Default, Key, Kind};
+use super::{LoadError, ScenarioError};
 
 /// The text being parsed, for turning byte offsets into lines and columns.
 pub(crate) struct Source<'a> {
@@ -32,11 +34,8 @@ impl Source<'_> {
         message: String,
         help: Option<String>,
     ) -> ScenarioError {
-        let (line, column) = if self.text.is_empty() {
-            (0, 0)
-        } else {
-            self.line_col(span.start)
-        };
+        // An empty text has one empty line: its errors are at 1:1, like any other text's.
+        let (line, column) = self.line_col(span.start);
         ScenarioError {
             file: self.file.map(str::to_owned),
             line,
@@ -46,6 +45,103 @@ impl Source<'_> {
             help,
         }
     }
+}
+
+/// A number for a message: Rust's shortest round-trip decimal, in exponent form (`1e300`,
+/// `2.5e-9`) when the plain form would be long — `{}` of 1e300 is 301 digits.
+pub fn number_text(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-5..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// Largest scenario file read, bytes (16 MiB): the biggest shipped scenario is a few kB, and
+/// the source is kept in memory and in every log, so a larger file is refused before it is read.
+pub const MAX_SOURCE_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Reads a scenario file as UTF-8 text, refusing what cannot be a scenario without blocking or
+/// exhausting memory: anything but a regular file (a FIFO would block, `/dev/zero` never ends, a
+/// directory is no text), a file above [`MAX_SOURCE_BYTES`] (at most that many bytes plus one are
+/// read, so a file that grows while read is refused too), and bytes that are not UTF-8 (reported
+/// with the byte offset and the line and column where the valid text stops).
+pub(crate) fn read_source(path: &Path, shown: &str) -> Result<String, LoadError> {
+    let io = |e: std::io::Error| LoadError::Io(shown.to_owned(), e);
+    let at_start = |message: String| {
+        LoadError::Scenario(Box::new(ScenarioError {
+            file: Some(shown.to_owned()),
+            line: 1,
+            column: 1,
+            key: String::new(),
+            message,
+            help: None,
+        }))
+    };
+    let too_large = |len: u64| {
+        at_start(format!(
+            "the file has {len} bytes{}; a scenario file may have at most {MAX_SOURCE_BYTES} \
+             bytes (16 MiB)",
+            if len > MAX_SOURCE_BYTES * 2 {
+                " or more"
+            } else {
+                ""
+            }
+        ))
+    };
+    // A directory keeps its own error kind (EISDIR for Python's IsADirectoryError).
+    let not_regular = |m: &std::fs::Metadata| {
+        let (kind, what) = if m.is_dir() {
+            (std::io::ErrorKind::IsADirectory, "a directory")
+        } else {
+            (std::io::ErrorKind::InvalidInput, "a FIFO, socket or device")
+        };
+        io(std::io::Error::new(
+            kind,
+            format!("{what}, not a regular file: a scenario must be a regular TOML file"),
+        ))
+    };
+    // The metadata first: opening a FIFO for reading blocks until a writer appears.
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(not_regular(&meta));
+    }
+    if meta.len() > MAX_SOURCE_BYTES {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    // The path may have been replaced between the two looks: check what was opened.
+    let meta = file.metadata().map_err(io)?;
+    if !meta.is_file() {
+        return Err(not_regular(&meta));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(MAX_SOURCE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_SOURCE_BYTES {
+        return Err(too_large(bytes.len() as u64));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let valid = std::str::from_utf8(&e.as_bytes()[..offset]).unwrap_or_default();
+        let src = Source {
+            text: valid,
+            file: Some(shown),
+        };
+        let mut err = src.error(
+            &(offset..offset),
+            "",
+            format!(
+                "invalid UTF-8 at byte offset {offset} (byte 0x{:02x}): a scenario file is UTF-8 \
+                 text",
+                e.as_bytes().get(offset).copied().unwrap_or(0)
+            ),
+            None,
+        );
+        err.help = Some("save the file as UTF-8".into());
+        LoadError::Scenario(Box::new(err))
+    })
 }
 
 /// The valid name closest to `name`, if it is plausibly a typo of it.
@@ -72,7 +168,11 @@ pub(crate) fn describe(key: &Key) -> String {
     match key.kind {
         Kind::Real { min, max, min_open } => {
             let lo = if min_open { "(" } else { "[" };
-            format!("a number in {lo}{min}, {max}]{unit}")
+            format!(
+                "a number in {lo}{}, {}]{unit}",
+                number_text(min),
+                number_text(max)
+            )
         }
         Kind::Int { min, max } => format!("an integer in [{min}, {max}]"),
         Kind::Choice(opts) => format!("one of {}", quoted(opts)),
@@ -259,7 +359,8 @@ impl<'a, 'i> Table<'a, 'i> {
                         &v.span(),
                         &self.full_key(key.name),
                         format!(
-                            "{x}{unit} is out of range: {} must be {}",
+                            "{}{unit} is out of range: {} must be {}",
+                            number_text(x),
                             key.doc,
                             describe(key)
                         ),

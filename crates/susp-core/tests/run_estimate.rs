@@ -1,0 +1,54 @@
+//! The run-size estimate (issue 14 item 8) against real runs: the steps are the grid's, the log
+//! samples those written, and the estimated MCAP size is an over-estimate of the real one by
+//! less than a factor of 2 on shipped scenarios of three plant families — close enough for a
+//! guard that refuses runs of gigabytes.
+
+use std::path::Path;
+
+use susp_core::engine::{self, Columns, Hooks, McapRecorder, Recorder};
+use susp_core::scenario::Scenario;
+
+fn shipped(rel: &str) -> Scenario {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(rel);
+    Scenario::from_file(&p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn estimate_matches_steps_samples_and_log_size() {
+    let dir = std::env::temp_dir().join(format!("susp-estimate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for rel in [
+        "alleyne-hedrick/skyhook-sine-1hz.toml",
+        "hashemipour-2014/sliding-bump.toml",
+        "examples/full-car-iso-c-actuators.toml",
+    ] {
+        let mut scn = shipped(rel);
+        // Two seconds are enough to calibrate and keep the test fast (the metric window may
+        // then be empty: only the log matters here).
+        scn.sim.duration = scn.sim.duration.min(2.0);
+        let est = scn.estimate(true);
+        assert_eq!(est.steps, scn.sim.steps(), "{rel}");
+        let path = dir.join("log.mcap");
+        let mut mcap = McapRecorder::create(&path, engine::log_metadata(&scn)).unwrap();
+        let mut cols = Columns::default();
+        {
+            let mut recs: Vec<&mut dyn Recorder> = vec![&mut mcap, &mut cols];
+            engine::run(&scn, &mut recs, &mut Hooks::default()).unwrap();
+        }
+        let samples = cols.column("t").unwrap().len() as u64;
+        assert_eq!(est.log_samples, samples, "{rel}");
+        // One field per column besides t, plus the time of each of the three messages.
+        assert_eq!(est.log_fields, cols.names.len() as u64 - 1 + 3, "{rel}");
+        let real = std::fs::metadata(&path).unwrap().len();
+        assert!(
+            est.log_bytes >= real && est.log_bytes < 2 * real,
+            "{rel}: estimated {} bytes, written {real}",
+            est.log_bytes
+        );
+        // Without a log there is nothing to estimate but the steps.
+        assert_eq!(scn.estimate(false).log_bytes, 0);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
