@@ -1,6 +1,16 @@
 //! `susp`: run, check and list active-suspension scenarios.
 //!
-//! Exit codes: 0 success, 2 bad usage or an invalid scenario, 1 a simulation or log failure.
+//! Exit codes:
+//! - 0: success (also when stdout's reader closes the pipe early: `susp list | head`);
+//! - 2: bad usage or an invalid scenario, found before anything runs — an unknown flag, a
+//!   scenario error, `--jobs` above its maximum, a run or log above `--max-steps` or
+//!   `--max-log-size`;
+//! - 1: a failure while working — a simulation error, an output path (`-o`, `--out-dir`,
+//!   `--log-samples`, `--samples-csv`) that cannot be created or written, a write error on
+//!   stdout (`> /dev/full`); an output path is an I/O failure, not bad usage: the same
+//!   command works where the directory can be created;
+//! - 130 / 143: interrupted by SIGINT / SIGTERM (128 + the signal): the run stopped at its next
+//!   step, its log was finished and the metrics so far were printed (see `signals.rs`).
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -12,7 +22,13 @@ use susp_core::engine::{self, Hooks, McapRecorder, Recorder};
 use susp_core::metrics::{MetricSet, MetricValue};
 use susp_core::scenario::Scenario;
 
+// First: its checked `println!`/`print!`/`eprintln!` shadow std's in every module below.
+#[macro_use]
+mod stdio;
+mod guard;
 mod list;
+mod numfmt;
+mod signals;
 mod sweep;
 
 /// Vehicle active-suspension simulator: a scenario file in, metrics and an MCAP log out.
@@ -46,8 +62,8 @@ enum Command {
         /// Write no log.
         #[arg(long)]
         no_log: bool,
-        /// Parameter study ([perturbation]): worker threads (default: one per core). Results
-        /// are identical for any number.
+        /// Parameter study ([perturbation]): worker threads (default: one per core; at most 4
+        /// per available core). Results are identical for any number.
         #[arg(long, value_name = "N", default_value_t = 0)]
         jobs: usize,
         /// Parameter study: write every sample's parameters and metrics to this CSV file.
@@ -57,6 +73,15 @@ enum Command {
         /// nominal run's log is written as usual).
         #[arg(long, value_name = "DIR")]
         log_samples: Option<PathBuf>,
+        /// Refuse to start when the logs of this call would exceed SIZE (estimated from
+        /// duration, dt, log_rate and the logged fields; bytes, or with K/M/G/T: 500M, 20G).
+        /// Default 1G.
+        #[arg(long, value_name = "SIZE", value_parser = guard::parse_size)]
+        max_log_size: Option<u64>,
+        /// Refuse to start a run of more than N steps (duration / dt; default 1e9), or a
+        /// parameter study of more than N sample-steps (samples × steps; default 1e11).
+        #[arg(long, value_name = "N", value_parser = guard::parse_count)]
+        max_steps: Option<u64>,
     },
     /// Validate scenarios without running them.
     Check {
@@ -148,7 +173,15 @@ fn log_path(
     })
 }
 
-fn run_one(scn: &Scenario, log: Option<&Path>) -> Result<MetricSet, String> {
+/// A run's metrics, and the time it was interrupted at (SIGINT/SIGTERM) if it was.
+pub(crate) struct RunOutcome {
+    metrics: MetricSet,
+    interrupted_at: Option<f64>,
+}
+
+/// Runs one scenario; the first SIGINT/SIGTERM stops it at the next progress poll with the
+/// metrics so far.
+fn run_one(scn: &Scenario, log: Option<&Path>) -> Result<RunOutcome, String> {
     let mut mcap = match log {
         Some(p) => Some(
             McapRecorder::create(p, engine::log_metadata(scn))
@@ -156,19 +189,34 @@ fn run_one(scn: &Scenario, log: Option<&Path>) -> Result<MetricSet, String> {
         ),
         None => None,
     };
-    let mut recorders: Vec<&mut dyn Recorder> = Vec::new();
+    let mut partial = signals::Partial::default();
+    let mut recorders: Vec<&mut dyn Recorder> = vec![&mut partial];
     if let Some(m) = mcap.as_mut() {
         recorders.push(m);
     }
     let mut progress = Progress::new(&scn.name);
-    let mut cb = |f: f64| progress.update(f);
+    let mut cb = |f: f64| progress.update(f) && !signals::stopped();
     let mut hooks = Hooks {
         progress: Some(&mut cb),
     };
-    engine::run(scn, &mut recorders, &mut hooks).map_err(|e| match log {
-        Some(p) => format!("{e} (partial log: {})", p.display()),
-        None => e.to_string(),
-    })
+    let outcome = engine::run(scn, &mut recorders, &mut hooks);
+    drop(recorders);
+    match (outcome, partial.take()) {
+        (Ok(metrics), _) => Ok(RunOutcome {
+            metrics,
+            interrupted_at: None,
+        }),
+        (Err(engine::Error::Simulation(susp_core::SimError::Interrupted { .. })), Some((t, m))) => {
+            Ok(RunOutcome {
+                metrics: m,
+                interrupted_at: Some(t),
+            })
+        }
+        (Err(e), _) => Err(match log {
+            Some(p) => format!("{e} (partial log: {})", p.display()),
+            None => e.to_string(),
+        }),
+    }
 }
 
 fn metric_json(m: &MetricSet) -> serde_json::Value {
@@ -186,7 +234,7 @@ fn metric_json(m: &MetricSet) -> serde_json::Value {
 
 fn fmt_value(v: &MetricValue) -> String {
     match v {
-        MetricValue::Real(r) => format!("{r:.6}"),
+        MetricValue::Real(r) => numfmt::cell(*r),
         MetricValue::Bool(b) => b.to_string(),
         MetricValue::Count(c) => c.to_string(),
     }
@@ -243,20 +291,37 @@ fn cmd_run(
     json: bool,
     no_log: bool,
     study: sweep::StudyArgs,
+    limits: guard::Limits,
 ) -> ExitCode {
     if output.is_some() && files.len() > 1 {
         eprintln!("error: -o/--output names one log; use --out-dir for several scenarios");
+        return ExitCode::from(2);
+    }
+    if let Err(e) = guard::check_jobs(study.jobs) {
+        eprintln!("error: {e}");
         return ExitCode::from(2);
     }
     let scenarios = match load_all(files) {
         Ok(s) => s,
         Err(code) => return code,
     };
+    let plan = guard::Plan {
+        scenarios: &scenarios,
+        log: !no_log,
+        log_samples: study.log_samples.is_some(),
+    };
+    if let Err(e) = guard::check_size(&plan, &limits) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    signals::install();
+    // An output directory that cannot be created is an I/O failure (exit 1), like an `-o` file
+    // that cannot be created: see the exit codes at the top.
     if let Some(d) = &out_dir
         && let Err(e) = std::fs::create_dir_all(d)
     {
         eprintln!("error: cannot create {}: {e}", d.display());
-        return ExitCode::from(2);
+        return ExitCode::from(1);
     }
     let log = |s: &Scenario| log_path(s, &output, &out_dir, no_log);
     if let Some(code) = sweep::dispatch(&scenarios, log, json, &study) {
@@ -264,16 +329,27 @@ fn cmd_run(
     }
     let mut results = Vec::new();
     let mut failed = false;
+    let mut interrupted = None;
     for scn in &scenarios {
+        if signals::stopped() {
+            break;
+        }
         let log = log_path(scn, &output, &out_dir, no_log);
         match run_one(scn, log.as_deref()) {
-            Ok(m) => {
+            Ok(RunOutcome {
+                metrics: m,
+                interrupted_at,
+            }) => {
                 if let Some(p) = &log
                     && !json
                 {
                     eprintln!("{}: log written to {}", scn.name, p.display());
                 }
                 results.push((scn.name.as_str(), m));
+                if let Some(t) = interrupted_at {
+                    interrupted = Some((scn, t));
+                    break;
+                }
             }
             Err(e) => {
                 let file = scn.file.as_deref().unwrap_or("<scenario>");
@@ -284,10 +360,13 @@ fn cmd_run(
     }
     // A single scenario that failed prints no JSON (not an empty list): stderr says why.
     if json && !(files.len() == 1 && results.is_empty()) {
-        let items: Vec<serde_json::Value> = results
+        let mut items: Vec<serde_json::Value> = results
             .iter()
             .map(|(n, m)| serde_json::json!({"name": n, "metrics": metric_json(m)}))
             .collect();
+        if let (Some((_, t)), Some(last)) = (interrupted, items.last_mut()) {
+            last["interrupted"] = serde_json::json!({"signal": signals::name(), "time": t});
+        }
         let doc = if files.len() == 1 && items.len() == 1 {
             items[0].clone()
         } else {
@@ -300,9 +379,17 @@ fn cmd_run(
     } else if !results.is_empty() {
         let names: Vec<&str> = results.iter().map(|(n, _)| *n).collect();
         let sets: Vec<&MetricSet> = results.iter().map(|(_, m)| m).collect();
+        if let Some((scn, t)) = interrupted {
+            println!("{}", signals::interrupted_line(scn, t));
+        }
         print!("{}", table(&names, &sets));
     }
-    if failed {
+    if let Some((scn, t)) = interrupted {
+        eprintln!("{}", signals::interrupted_line(scn, t));
+    }
+    if signals::stopped() {
+        signals::exit_code()
+    } else if failed {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
@@ -310,6 +397,11 @@ fn cmd_run(
 }
 
 fn main() -> ExitCode {
+    let code = dispatch();
+    stdio::finish(code)
+}
+
+fn dispatch() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -328,13 +420,19 @@ fn main() -> ExitCode {
             jobs,
             samples_csv,
             log_samples,
+            max_log_size,
+            max_steps,
         } => {
             let study = sweep::StudyArgs {
                 jobs,
                 samples_csv,
                 log_samples,
             };
-            cmd_run(&files, output, out_dir, json, no_log, study)
+            let limits = guard::Limits {
+                max_log_bytes: max_log_size,
+                max_steps,
+            };
+            cmd_run(&files, output, out_dir, json, no_log, study, limits)
         }
         Command::Check { files } => match load_all(&files) {
             Ok(s) => {

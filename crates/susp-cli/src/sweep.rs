@@ -4,7 +4,6 @@
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use susp_core::engine::sweep::{QUANTILES, SampleResult, SweepOptions, SweepReport, sweep};
 use susp_core::scenario::Scenario;
@@ -17,25 +16,6 @@ pub struct StudyArgs {
     pub samples_csv: Option<PathBuf>,
     /// Directory for one MCAP per sample.
     pub log_samples: Option<PathBuf>,
-}
-
-/// Set by SIGINT: the study stops after the samples in flight and reports what it has.
-static STOP: AtomicBool = AtomicBool::new(false);
-
-extern "C" fn on_sigint(_: libc::c_int) {
-    STOP.store(true, Ordering::Relaxed);
-    // A second Ctrl-C kills the process the default way. signal() is async-signal-safe.
-    unsafe {
-        libc::signal(libc::SIGINT, libc::SIG_DFL);
-    }
-}
-
-fn catch_ctrl_c() {
-    let handler: extern "C" fn(libc::c_int) = on_sigint;
-    // SAFETY: the handler only stores to an atomic and calls signal(), both async-signal-safe.
-    unsafe {
-        libc::signal(libc::SIGINT, handler as libc::sighandler_t);
-    }
 }
 
 /// Runs the study of the one scenario with `[perturbation]`; `None` when no scenario has one.
@@ -75,7 +55,15 @@ fn study(scn: &Scenario, log: Option<&Path>, json: bool, args: &StudyArgs) -> Ex
     };
     // The nominal run is logged like any single run; it anchors the statistics.
     let nominal_metrics = match crate::run_one(&nominal, log) {
-        Ok(m) => m,
+        Ok(crate::RunOutcome {
+            interrupted_at: Some(t),
+            ..
+        }) => {
+            eprintln!("{}", crate::signals::interrupted_line(&nominal, t));
+            eprintln!("interrupted: the study's nominal run did not finish; no samples ran");
+            return crate::signals::exit_code();
+        }
+        Ok(o) => o.metrics,
         Err(e) => {
             eprintln!("error: {file}: nominal run: {e}");
             return ExitCode::from(1);
@@ -89,8 +77,9 @@ fn study(scn: &Scenario, log: Option<&Path>, json: bool, args: &StudyArgs) -> Ex
     if let Some(d) = &args.log_samples
         && let Err(e) = std::fs::create_dir_all(d)
     {
+        // An output directory that cannot be created is an I/O failure, as in `main.rs`.
         eprintln!("error: cannot create {}: {e}", d.display());
-        return ExitCode::from(2);
+        return ExitCode::from(1);
     }
     let total = scn.perturbation.as_ref().map_or(0, |p| p.len());
     let bar = std::io::stderr().is_terminal().then(|| {
@@ -109,12 +98,12 @@ fn study(scn: &Scenario, log: Option<&Path>, json: bool, args: &StudyArgs) -> Ex
             b.set_position(n as u64);
         }
     };
-    catch_ctrl_c();
+    // SIGINT/SIGTERM (installed by `cmd_run`) stop the study after the samples in flight.
     let opts = SweepOptions {
         jobs: args.jobs,
         keep_samples: json || args.samples_csv.is_some(),
         log_dir: args.log_samples.clone(),
-        cancel: Some(&STOP),
+        cancel: Some(&crate::signals::STOP),
         progress: Some(&progress),
     };
     let report = sweep(scn, &nominal_metrics, &opts);
@@ -148,7 +137,10 @@ fn study(scn: &Scenario, log: Option<&Path>, json: bool, args: &StudyArgs) -> Ex
             report.completed, report.total
         );
     }
-    if report.cancelled || (report.completed > 0 && report.failures.len() == report.completed) {
+    if report.cancelled {
+        // 130 (SIGINT) or 143 (SIGTERM), like an interrupted single run.
+        crate::signals::exit_code()
+    } else if report.completed > 0 && report.failures.len() == report.completed {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
@@ -156,11 +148,7 @@ fn study(scn: &Scenario, log: Option<&Path>, json: bool, args: &StudyArgs) -> Ex
 }
 
 fn fmt(x: f64) -> String {
-    if x.is_nan() {
-        "-".into()
-    } else {
-        format!("{x:.6}")
-    }
+    crate::numfmt::cell(x)
 }
 
 fn params_text(report: &SweepReport, r: &SampleResult) -> String {
@@ -169,7 +157,14 @@ fn params_text(report: &SweepReport, r: &SampleResult) -> String {
         .params
         .iter()
         .zip(&r.values)
-        .map(|(p, v)| format!("{} = {v} {}", p.key.name, p.key.unit))
+        .map(|(p, v)| {
+            format!(
+                "{} = {} {}",
+                p.key.name,
+                crate::numfmt::text(*v),
+                p.key.unit
+            )
+        })
         .collect();
     if let Some(s) = r.road_seed {
         parts.push(format!("road seed {s}"));
@@ -191,7 +186,11 @@ fn text(report: &SweepReport) -> String {
     for r in &p.params {
         out += &format!(
             "  {} in [{}, {}] {} (nominal {})\n",
-            r.key.name, r.lo, r.hi, r.key.unit, r.nominal
+            r.key.name,
+            crate::numfmt::text(r.lo),
+            crate::numfmt::text(r.hi),
+            r.key.unit,
+            crate::numfmt::text(r.nominal)
         );
     }
     let mut header = vec!["nominal", "mean", "std", "min", "max"];
