@@ -77,7 +77,13 @@ fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>, ExitCode> {
     let mut failed = false;
     for f in files {
         match Scenario::from_file(f) {
-            Ok(s) => out.push(s),
+            Ok(s) => {
+                // Accuracy warnings (`[sim] accuracy`): the run goes ahead; they are in its log too.
+                for w in &s.warnings {
+                    eprintln!("warning: {}: {w}", f.display());
+                }
+                out.push(s)
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 failed = true;

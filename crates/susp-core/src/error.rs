@@ -6,12 +6,14 @@
 /// diverging run is reported instead of writing NaNs into a log.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
-    /// A state became NaN or infinite.
-    #[error("simulation diverged at t = {time:.6} s: state `{state}` = {value}")]
+    /// A state, road sample, command, logged signal or metric became NaN or infinite: the
+    /// run stops instead of writing it into a log, a table or JSON (where it would show as
+    /// `null`).
+    #[error("simulation stopped at t = {time:.6} s: `{state}` = {value} is not finite")]
     NonFinite {
-        /// Simulation time, s.
+        /// Simulation time, s (the end time for a metric).
         time: f64,
-        /// Name of the offending state.
+        /// Name of the offending state or signal (`road.height`, `command`, a metric's name).
         state: &'static str,
         /// Its value.
         value: f64,

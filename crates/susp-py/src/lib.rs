@@ -25,6 +25,7 @@ use susp_core::scenario::{self, LoadError, Scenario};
 
 mod linalg;
 mod sweep;
+mod warn;
 
 /// The Python exception classes (`susp.SuspError` and its subclasses).
 mod exc {
@@ -340,13 +341,15 @@ fn input(obj: &Bound<'_, PyAny>) -> PyResult<Input> {
 }
 
 fn load(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
-    match input(obj)? {
+    let scn = match input(obj)? {
         Input::Path(p) => guard(|| Scenario::from_file(&p))?.map_err(|e| load_err(py, e)),
         Input::Text(t) => guard(|| Scenario::parse(&t, None))?.map_err(|e| scenario_err(py, &e)),
         Input::Table(t) => {
             guard(|| Scenario::from_table(&t, None))?.map_err(|e| scenario_err(py, &e))
         }
-    }
+    }?;
+    warn::scenario(py, &scn)?;
+    Ok(scn)
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -169,6 +169,18 @@ where
             out.push(s.velocity);
         }
     }
+    #[inline(always)]
+    fn non_finite(&self) -> Option<(&'static str, f64)> {
+        const NAMES: [(&str, &str); 4] = [
+            ("road.height_1", "road.velocity_1"),
+            ("road.height_2", "road.velocity_2"),
+            ("road.height_3", "road.velocity_3"),
+            ("road.height_4", "road.velocity_4"),
+        ];
+        self.iter()
+            .zip(NAMES)
+            .find_map(|(s, (h, v))| super::simulate::road_sample_non_finite(s, h, v))
+    }
 }
 
 /// Where a vehicle's wheels run: what the per-wheel road of a scenario needs.

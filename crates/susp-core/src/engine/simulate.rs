@@ -20,6 +20,9 @@ pub trait RoadValues: Copy + Default {
     fn fields() -> Vec<SignalInfo>;
     /// Values in field order.
     fn write(&self, out: &mut Vec<f64>);
+    /// The first NaN or infinite value, named as its `/road` field (`road.height`, …): a
+    /// road past what its generator supports must stop the run, not feed NaN into the plant.
+    fn non_finite(&self) -> Option<(&'static str, f64)>;
 }
 
 impl RoadValues for RoadSample {
@@ -29,6 +32,56 @@ impl RoadValues for RoadSample {
     fn write(&self, out: &mut Vec<f64>) {
         out.push(self.height);
         out.push(self.velocity);
+    }
+    #[inline(always)]
+    fn non_finite(&self) -> Option<(&'static str, f64)> {
+        road_sample_non_finite(self, "road.height", "road.velocity")
+    }
+}
+
+/// The first non-finite value of one wheel's road sample, named `height` or `velocity`.
+#[inline(always)]
+pub(super) fn road_sample_non_finite(
+    r: &RoadSample,
+    height: &'static str,
+    velocity: &'static str,
+) -> Option<(&'static str, f64)> {
+    // One test for the common case: the sum of two finite numbers is finite unless it
+    // overflows, and then the separate tests below still find nothing and it is passed on.
+    if (r.height + r.velocity).is_finite() {
+        None
+    } else if !r.height.is_finite() {
+        Some((height, r.height))
+    } else if !r.velocity.is_finite() {
+        Some((velocity, r.velocity))
+    } else {
+        None
+    }
+}
+
+/// The road sample `r` at time `t`, or the error naming its first non-finite field.
+#[inline(always)]
+fn checked_road<Rd: RoadValues>(t: f64, r: Rd) -> Result<Rd, SimError> {
+    match r.non_finite() {
+        None => Ok(r),
+        Some((state, value)) => Err(SimError::NonFinite {
+            time: t,
+            state,
+            value,
+        }),
+    }
+}
+
+/// The command `u` at time `t`, or the error for its first non-finite component.
+#[inline(always)]
+fn checked_command<U: InputVector>(t: f64, u: U) -> Result<U, SimError> {
+    match u.as_slice().iter().find(|v| !v.is_finite()) {
+        None => Ok(u),
+        Some(bad) => Err(SimError::NonFinite {
+            time: t,
+            state: "command",
+            value: *bad,
+        }),
     }
 }
 
@@ -52,6 +105,9 @@ struct Run<'r, 'a, const N: usize, P: Plant<N>> {
     road_buf: Vec<f64>,
     ctrl_buf: Vec<f64>,
     internals: Vec<f64>,
+    /// Names of the `/plant` and `/control` fields, for the error when one is not finite.
+    plant_names: Vec<&'static str>,
+    ctrl_names: Vec<&'static str>,
 }
 
 impl<'r, 'a, const N: usize, P: Plant<N>> Run<'r, 'a, N, P>
@@ -92,6 +148,8 @@ where
             road_buf: Vec::with_capacity(lay.road.len()),
             ctrl_buf: Vec::with_capacity(lay.control.len()),
             internals: vec![0.0; ctrl.signals().len()],
+            plant_names: lay.plant.iter().map(|s| s.name).collect(),
+            ctrl_names: lay.control.iter().map(|s| s.name).collect(),
         }
     }
 
@@ -118,14 +176,7 @@ where
                 y: &y,
                 road,
             })?;
-            if let Some(bad) = self.u.as_slice().iter().find(|v| !v.is_finite()) {
-                return Err(SimError::NonFinite {
-                    time: t,
-                    state: "command",
-                    value: *bad,
-                }
-                .into());
-            }
+            checked_command(t, self.u)?;
             let mut logged = Ok(());
             let recorders = &mut *self.recorders;
             ctrl.drain_warnings(&mut |msg| {
@@ -169,6 +220,22 @@ where
         self.ctrl_buf.extend_from_slice(self.u.as_slice());
         ctrl.signal_values(&mut self.internals);
         self.ctrl_buf.extend_from_slice(&self.internals);
+        // States, road and command are checked where they are computed; derived outputs and a
+        // controller's internals are checked here, at the log rate, before any recorder sees
+        // them (a log never holds NaN or inf).
+        for (values, names) in [
+            (&self.plant_buf, &self.plant_names),
+            (&self.ctrl_buf, &self.ctrl_names),
+        ] {
+            if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(SimError::NonFinite {
+                    time: t,
+                    state: names.get(i).copied().unwrap_or("signal"),
+                    value: *v,
+                }
+                .into());
+            }
+        }
         for r in self.recorders.iter_mut() {
             r.record(t, &self.plant_buf, &self.road_buf, &self.ctrl_buf)?;
         }
@@ -184,6 +251,16 @@ where
     ) -> Result<MetricSet, Error> {
         let mut metrics = self.acc.finish();
         ctrl.extra_metrics(&mut metrics);
+        // A finished run whose metric is NaN or infinite (an overflowing sum) fails like a
+        // diverging state: the metric is named, and no table or JSON shows `null`.
+        let outcome = match (outcome, metrics.first_non_finite()) {
+            (Ok(()), Some((state, value))) => Err(Error::Simulation(SimError::NonFinite {
+                time: duration,
+                state,
+                value,
+            })),
+            (o, _) => o,
+        };
         match outcome {
             Ok(()) => {
                 for r in self.recorders.iter_mut() {
@@ -278,6 +355,10 @@ where
     let lay = layout(plant, ctrl);
     for r in recorders.iter_mut() {
         r.begin(&lay)?;
+        // The scenario's own warnings (a step too coarse for accuracy) open the `/log`.
+        for w in &scn.warnings {
+            r.warn(0.0, w)?;
+        }
     }
     let mut progress = Progress::new(hooks, n);
     let run = Run::new(scn, plant, ctrl, recorders, &lay);
@@ -413,12 +494,25 @@ fn rk4_loop<const N: usize, P, C, R, const L: usize>(
     let command = |lanes: &[Lane<'_, '_, N, P, C>; L], s: f64| -> P::Input {
         lanes[0].ctrl.command_at(s).unwrap_or_default()
     };
+    // A non-finite road sample or open-loop command stops every lane still running: they
+    // share it.
+    let stop_all = |lanes: &mut [Lane<'_, '_, N, P, C>; L], e: SimError| {
+        for lane in lanes.iter_mut().filter(|l| l.stopped.is_none()) {
+            lane.stopped = Some(e.clone().into());
+        }
+    };
     // Road and command at the grid point: the previous step's end values.
-    let mut r = road(0.0);
-    let mut c = if continuous {
-        command(lanes, 0.0)
-    } else {
-        P::Input::default()
+    let first = checked_road(0.0, road(0.0)).and_then(|r| {
+        let c = if continuous {
+            checked_command(0.0, command(lanes, 0.0))?
+        } else {
+            P::Input::default()
+        };
+        Ok((r, c))
+    });
+    let (mut r, mut c) = match first {
+        Ok(rc) => rc,
+        Err(e) => return stop_all(lanes, e),
     };
     let zero = SVector::<f64, N>::zeros();
     for k in 0..=n {
@@ -437,10 +531,7 @@ fn rk4_loop<const N: usize, P, C, R, const L: usize>(
             return;
         }
         if let Err(e) = progress.poll(k, t) {
-            for lane in lanes.iter_mut().filter(|l| l.stopped.is_none()) {
-                lane.stopped = Some(e.clone().into());
-            }
-            return;
+            return stop_all(lanes, e);
         }
         if k == n {
             break;
@@ -450,12 +541,21 @@ fn rk4_loop<const N: usize, P, C, R, const L: usize>(
         let t_next = (k + 1) as f64 * dt;
         let h = t_next - t;
         let half = 0.5 * h;
-        let r_mid = road(t + half);
-        let r_end = road(t + h);
-        let (c_mid, c_end) = if continuous {
-            (command(lanes, t + half), command(lanes, t + h))
-        } else {
-            (c, c)
+        let inputs = checked_road(t + half, road(t + half)).and_then(|r_mid| {
+            let r_end = checked_road(t + h, road(t + h))?;
+            let (c_mid, c_end) = if continuous {
+                (
+                    checked_command(t + half, command(lanes, t + half))?,
+                    checked_command(t + h, command(lanes, t + h))?,
+                )
+            } else {
+                (c, c)
+            };
+            Ok((r_mid, r_end, c_mid, c_end))
+        });
+        let (r_mid, r_end, c_mid, c_end) = match inputs {
+            Ok(v) => v,
+            Err(e) => return stop_all(lanes, e),
         };
         // Stage by stage across the lanes, so that the lanes' chains overlap.
         let held = |lane: &Lane<'_, '_, N, P, C>, cont: P::Input| {
@@ -553,13 +653,32 @@ where
     let plant = run.plant;
     let eps = 1e-9 * dt;
     let mut road_cache = TimeCache::new();
-    let mut road = |t: f64| road_cache.get(t, &mut *raw_road);
+    // The first non-finite road sample (time, field, value): the derivative closures cannot
+    // return an error, so it is noted here and reported after the step.
+    let bad_road = core::cell::Cell::new(None::<(f64, &'static str, f64)>);
+    let mut road = |t: f64| {
+        let r: P::Road = road_cache.get(t, &mut *raw_road);
+        if let Some((state, value)) = r.non_finite()
+            && bad_road.get().is_none()
+        {
+            bad_road.set(Some((t, state, value)));
+        }
+        r
+    };
+    let road_error = || {
+        bad_road
+            .get()
+            .map(|(time, state, value)| SimError::NonFinite { time, state, value })
+    };
     let mut dp = Dopri5::<N>::new(rtol, atol);
     let mut k = 0u64;
     let mut t = 0.0;
     let r0 = road(0.0);
+    if let Some(e) = road_error() {
+        return Err(e.into());
+    }
     if run.continuous {
-        run.u = ctrl.command_at(0.0).unwrap_or_default();
+        run.u = checked_command(0.0, ctrl.command_at(0.0).unwrap_or_default())?;
     }
     run.sample(ctrl, 0, 0.0, x, &r0)?;
     progress.poll(0, 0.0)?;
@@ -572,7 +691,7 @@ where
         let t_seg = seg_end as f64 * dt;
         let mut changed = false;
         while k < seg_end {
-            let (mut t_new, x_new) = if run.continuous {
+            let stepped = if run.continuous {
                 let c: &C = ctrl;
                 dp.step(
                     &mut |s, xs| {
@@ -581,7 +700,7 @@ where
                     t,
                     x,
                     t_seg - t,
-                )?
+                )
             } else {
                 let u = run.u;
                 dp.step(
@@ -589,8 +708,13 @@ where
                     t,
                     x,
                     t_seg - t,
-                )?
+                )
             };
+            // A NaN road makes the step fail or diverge: name the road, not what followed.
+            if let Some(e) = road_error() {
+                return Err(e.into());
+            }
+            let (mut t_new, x_new) = stepped?;
             if (t_seg - t_new).abs() <= eps {
                 t_new = t_seg;
             }
@@ -604,8 +728,11 @@ where
                     dp.dense(tk)
                 };
                 let rk = road(tk);
+                if let Some(e) = road_error() {
+                    return Err(e.into());
+                }
                 if run.continuous {
-                    run.u = ctrl.command_at(tk).unwrap_or_default();
+                    run.u = checked_command(tk, ctrl.command_at(tk).unwrap_or_default())?;
                 }
                 changed |= run.sample(ctrl, k, tk, &xk, &rk)?;
                 progress.poll(k, tk)?;

@@ -216,6 +216,15 @@ impl MetricSet {
     pub fn as_slice(&self) -> &[Metric] {
         &self.items[..self.len]
     }
+    /// The first metric whose value is NaN or infinite (an overflowing sum of squares, a
+    /// controller's extra metric), with that value: the engine reports it as a
+    /// [`SimError::NonFinite`](crate::SimError::NonFinite) instead of printing `null`.
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        self.as_slice().iter().find_map(|m| match m.value {
+            MetricValue::Real(v) if !v.is_finite() => Some((m.name, v)),
+            _ => None,
+        })
+    }
     /// The metric called `name`.
     pub fn get(&self, name: &str) -> Option<MetricValue> {
         self.as_slice()

@@ -303,9 +303,32 @@ impl FilteredNoiseRoad {
     }
 }
 
+/// Most grid values a [`FilteredNoiseRoad`] generates: reaching grid point k draws k noise
+/// samples (≈ 10 ns each, so this bound is ≈ 10 s of work), and a scenario whose
+/// `duration · speed / dx` exceeds it is rejected. Past it (or for a NaN time) the road returns
+/// a NaN sample, which the engine reports as a non-finite road, rather than an index that
+/// saturates and wraps.
+pub const MAX_NOISE_SAMPLES: f64 = 1e9;
+
+impl FilteredNoiseRoad {
+    /// Latest time (s) the profile is generated for: [`MAX_NOISE_SAMPLES`] grid steps.
+    pub fn max_time(&self) -> f64 {
+        (MAX_NOISE_SAMPLES - 1.0) * self.dt_grid
+    }
+}
+
 impl Road for FilteredNoiseRoad {
+    /// Before t = 0 the profile holds its t = 0 value; a NaN time or one past
+    /// [`FilteredNoiseRoad::max_time`] gives NaN height and velocity.
     fn sample(&mut self, t: f64) -> RoadSample {
-        let s = (t.max(0.0)) / self.dt_grid;
+        let s = t.max(0.0) / self.dt_grid;
+        // `!(s < MAX)` is also true for NaN (f64::max(NaN, 0) is 0, so test t itself too).
+        if t.is_nan() || !(s < MAX_NOISE_SAMPLES - 1.0) {
+            return RoadSample {
+                height: f64::NAN,
+                velocity: f64::NAN,
+            };
+        }
         let k = s as usize;
         let frac = s - k as f64;
         let (z0, z1) = self.segment(k);

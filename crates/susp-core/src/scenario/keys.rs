@@ -194,7 +194,16 @@ pub const SIM: &[Key] = &[
         Default::Real(100.0),
         "rate of /plant, /road and /control messages (1/dt must be a multiple)",
     ),
+    choice(
+        "accuracy",
+        ACCURACY,
+        Default::Str("warn"),
+        "an RK4 step with fewer than 10 steps per period of the plant's fastest mode or of the road's highest frequency: a warning, or with \"strict\" an error",
+    ),
 ];
+
+/// `[sim] accuracy` options.
+pub const ACCURACY: &[&str] = &["warn", "strict"];
 
 /// Plant models.
 pub const MODELS: &[(&str, &str)] = &[

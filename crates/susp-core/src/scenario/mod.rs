@@ -12,6 +12,7 @@ mod hashemipour;
 pub mod keys;
 mod mpc;
 pub(crate) mod multi_corner;
+pub mod numerics;
 mod perturbation;
 mod reader;
 mod two_loop;
@@ -49,6 +50,9 @@ pub struct Sim {
     pub method: Method,
     /// Log rate, Hz.
     pub log_rate: f64,
+    /// `accuracy = "strict"`: a step too coarse for the plant or the road is an error, not a
+    /// warning ([`numerics`]).
+    pub strict: bool,
 }
 
 impl Sim {
@@ -280,6 +284,10 @@ pub struct Scenario {
     pub perturbation: Option<Perturbation>,
     /// The scenario with every default and preset value filled in.
     pub resolved: toml::Table,
+    /// Warnings about the scenario (an RK4 step too coarse for accuracy, [`numerics`]): the
+    /// CLI prints them on stderr, Python raises them as `UserWarning`s, and every run writes
+    /// them into its log's `/log` at t = 0.
+    pub warnings: Vec<String>,
 }
 
 /// Error reading a scenario file: I/O or content.
@@ -417,6 +425,7 @@ fn parse_root(
     let mut road_t = sub(src, root, "road", span.clone())?;
     let road = parse_road(&mut road_t)?;
     multi_corner::check_road(&road_t, &road, vehicle.model)?;
+    numerics::check_road(&road_t, &road, &sim)?;
     let mut ctl_t = sub(src, root, "controller", span.clone())?;
     let controller = parse_controller(&mut ctl_t, &vehicle, &sim)?;
     let mut lim_t = sub(src, root, "limits", span.clone())?;
@@ -435,7 +444,8 @@ fn parse_root(
             None,
         ));
     }
-    check_step(&sim_t, &sim, &vehicle)?;
+    let rho = check_step(&sim_t, &sim, &vehicle)?;
+    let warnings = numerics::accuracy(&sim_t, &sim, vehicle.model.name(), rho, &road)?;
 
     let mut resolved = top.out;
     // Suggestions for an unknown key come from the keys valid for the chosen model or kind
@@ -499,6 +509,7 @@ fn parse_root(
         window,
         perturbation,
         resolved,
+        warnings,
     })
 }
 
@@ -536,6 +547,7 @@ fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
     let rtol = t.real_req(&k[3])?;
     let atol = t.real_req(&k[4])?;
     let log_rate = t.real_req(&k[5])?;
+    let strict = t.choice(&k[6])? == Some("strict");
     if dt > duration {
         return Err(t.error(
             "dt",
@@ -569,6 +581,7 @@ fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
         dt,
         method,
         log_rate,
+        strict,
     })
 }
 
@@ -1007,9 +1020,11 @@ where
 /// a margin so that the step also resolves the mode.
 const RK4_STABILITY: f64 = 2.5;
 
-fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<(), ScenarioError> {
+/// Checks an RK4 step against the stability limit of the plant's fastest mode, and returns
+/// that mode's |λ| (rad/s; 0 for dopri5, whose steps are its own) for the accuracy check.
+fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<f64, ScenarioError> {
     if sim.method != Method::Rk4 {
-        return Ok(());
+        return Ok(0.0);
     }
     let rho = match vehicle.model {
         Model::QuarterCar => fastest_mode(&QuarterCar { p: vehicle.car }),
@@ -1046,5 +1061,5 @@ fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<(), Sce
             Some("reduce dt, or use method = \"dopri5\"".into()),
         ));
     }
-    Ok(())
+    Ok(rho)
 }
