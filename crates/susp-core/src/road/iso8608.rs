@@ -322,8 +322,8 @@ impl Road for FilteredNoiseRoad {
     /// [`FilteredNoiseRoad::max_time`] gives NaN height and velocity.
     fn sample(&mut self, t: f64) -> RoadSample {
         let s = t.max(0.0) / self.dt_grid;
-        // `!(s < MAX)` is also true for NaN (f64::max(NaN, 0) is 0, so test t itself too).
-        if t.is_nan() || !(s < MAX_NOISE_SAMPLES - 1.0) {
+        // f64::max(NaN, 0) is 0: test t itself for NaN (an infinite t gives an infinite s).
+        if t.is_nan() || s >= MAX_NOISE_SAMPLES - 1.0 {
             return RoadSample {
                 height: f64::NAN,
                 velocity: f64::NAN,

@@ -530,7 +530,7 @@ pub const ROAD_ISO: &[Key] = &[
         "m",
         10.0,
         Default::Real(0.02),
-        "filtered-noise spatial grid",
+        "filtered-noise spatial grid (at most 1e9 grid values over the run, 1000 per step)",
     ),
     choice(
         "tracks",

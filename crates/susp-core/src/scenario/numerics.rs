@@ -57,7 +57,7 @@ pub(super) fn check_road(
         IsoMethod::FilteredNoise => PI * spec.gd_n0 * N0 * N0 / (2.0 * spec.n1),
     };
     let rms = variance.sqrt();
-    if !(rms <= MAX_ROAD_RMS) {
+    if rms.is_nan() || rms > MAX_ROAD_RMS {
         let key = ["gd_n0", "n_min", "waviness", "n_max"]
             .into_iter()
             .find(|k| t.has(k))
@@ -79,7 +79,7 @@ pub(super) fn check_road(
     let samples = sim.duration * speed / dx;
     // Two grid values of headroom: the run samples the road at its end time too, and the
     // segment there needs the next grid value.
-    if !(samples + 2.0 <= MAX_NOISE_SAMPLES) {
+    if samples.is_nan() || samples + 2.0 > MAX_NOISE_SAMPLES {
         return Err(t.error(
             "dx",
             format!(
@@ -93,7 +93,7 @@ pub(super) fn check_road(
         ));
     }
     let per_step = speed * sim.dt / dx;
-    if !(per_step <= MAX_NOISE_PER_STEP) {
+    if per_step.is_nan() || per_step > MAX_NOISE_PER_STEP {
         return Err(t.error(
             "dx",
             format!(
@@ -107,7 +107,7 @@ pub(super) fn check_road(
         ));
     }
     let ar_step = TAU * spec.n1 * dx;
-    if !(ar_step >= MIN_NOISE_STEP) {
+    if ar_step.is_nan() || ar_step < MIN_NOISE_STEP {
         return Err(t.error(
             "dx",
             format!(
