@@ -158,13 +158,16 @@ def run(scenario: _Scenario, *, log: str | os.PathLike[str] | None = None) -> Re
 
     Raises ``ScenarioError`` (invalid scenario), ``SimulationError`` (the run stopped early),
     ``OSError`` (unreadable scenario file, log not writable), ``TypeError`` (bad argument type).
+    Warns with ``UserWarning`` (``warnings``) when the RK4 step is too coarse for accuracy: fewer
+    than 10 steps per period of the plant's fastest mode or the road's highest frequency (an
+    error with ``[sim] accuracy = "strict"``).
     """
 
 def check(scenario: _Scenario) -> dict[str, Any]:
     """Validates a scenario without running it, like ``susp check``.
 
     Returns the resolved scenario (as ``Result.scenario``). Raises ``ScenarioError``, ``OSError``
-    or ``TypeError`` as :func:`run` does.
+    or ``TypeError``, and warns with ``UserWarning``, as :func:`run` does.
     """
 
 def list() -> dict[str, Any]:
