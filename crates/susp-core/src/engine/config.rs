@@ -41,7 +41,7 @@ fn refuse(setting: &'static str, message: String) -> ConfigError {
 /// assert_eq!(cfg.controller_every(), 5);
 /// # Ok::<(), susp_core::engine::ConfigError>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
     duration: f64,
     dt: f64,
@@ -51,6 +51,7 @@ pub struct SimConfig {
     log_rate: f64,
     window: (f64, f64),
     travel_limit: Option<f64>,
+    warnings: Vec<String>,
 }
 
 impl SimConfig {
@@ -94,6 +95,7 @@ impl SimConfig {
             log_rate: 1.0 / dt,
             window: (0.0, f64::INFINITY),
             travel_limit: None,
+            warnings: Vec::new(),
         })
     }
 
@@ -154,6 +156,13 @@ impl SimConfig {
         Ok(self)
     }
 
+    /// A warning every recorder gets at t = 0, before the first sample (e.g. a step too coarse
+    /// for accuracy): a log says what its run was warned about.
+    pub fn with_warning(mut self, message: impl Into<String>) -> Self {
+        self.warnings.push(message.into());
+        self
+    }
+
     fn check_multiple(&self, setting: &'static str, rate: f64) -> Result<(), ConfigError> {
         let ratio = 1.0 / (rate * self.dt);
         if !(rate.is_finite() && rate > 0.0)
@@ -203,6 +212,10 @@ impl SimConfig {
     /// Grid steps between two logged samples.
     pub fn log_every(&self) -> u64 {
         (1.0 / (self.log_rate * self.dt)).round().max(1.0) as u64
+    }
+    /// The warnings written at t = 0.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
     /// What the metric accumulator measures.
     pub fn metrics(&self) -> MetricConfig {

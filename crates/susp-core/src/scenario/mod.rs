@@ -13,6 +13,7 @@ mod hashemipour;
 pub mod keys;
 mod mpc;
 pub(crate) mod multi_corner;
+pub mod numerics;
 mod perturbation;
 mod reader;
 mod two_loop;
@@ -52,6 +53,9 @@ pub struct Sim {
     pub method: Method,
     /// Log rate, Hz.
     pub log_rate: f64,
+    /// `accuracy = "strict"`: a step too coarse for the plant or the road is an error, not a
+    /// warning ([`numerics`]).
+    pub strict: bool,
 }
 
 /// Plant model.
@@ -441,6 +445,7 @@ fn parse_root(
     let mut road_t = sub(src, root, "road", span.clone())?;
     let road = parse_road(&mut road_t)?;
     multi_corner::check_road(&road_t, &road, vehicle.model)?;
+    numerics::check_road(&road_t, &road, &sim)?;
     let mut ctl_t = sub(src, root, "controller", span.clone())?;
     let controller = parse_controller(&mut ctl_t, &vehicle, &sim)?;
     let mut lim_t = sub(src, root, "limits", span.clone())?;
@@ -459,16 +464,18 @@ fn parse_root(
             None,
         ));
     }
-    check_step(&sim_t, &sim, &vehicle)?;
-    let config = sim_config(&sim, controller.rate, window, travel_limit).map_err(|e| {
-        let (table, key) = match e.setting {
-            "controller_rate" => (&ctl_t, "rate"),
-            "window" => (&met_t, "window"),
-            "travel_limit" => (&lim_t, "travel"),
-            key => (&sim_t, key),
-        };
-        table.error(key, e.message, None)
-    })?;
+    let rho = check_step(&sim_t, &sim, &vehicle)?;
+    let warnings = numerics::accuracy(&sim_t, &sim, vehicle.model.name(), rho, &road)?;
+    let config =
+        sim_config(&sim, controller.rate, window, travel_limit, &warnings).map_err(|e| {
+            let (table, key) = match e.setting {
+                "controller_rate" => (&ctl_t, "rate"),
+                "window" => (&met_t, "window"),
+                "travel_limit" => (&lim_t, "travel"),
+                key => (&sim_t, key),
+            };
+            table.error(key, e.message, None)
+        })?;
 
     let mut resolved = top.out;
     // Suggestions for an unknown key come from the keys valid for the chosen model or kind
@@ -558,6 +565,7 @@ fn sim_config(
     controller_rate: Option<f64>,
     window: Option<(f64, f64)>,
     travel_limit: Option<f64>,
+    warnings: &[String],
 ) -> Result<SimConfig, crate::engine::ConfigError> {
     let mut c = SimConfig::new(sim.duration, sim.dt)?
         .with_method(sim.method)?
@@ -570,6 +578,9 @@ fn sim_config(
     }
     if let Some(limit) = travel_limit {
         c = c.with_travel_limit(limit)?;
+    }
+    for w in warnings {
+        c = c.with_warning(w.as_str());
     }
     Ok(c)
 }
@@ -590,6 +601,7 @@ fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
     let rtol = t.real_req(&k[3])?;
     let atol = t.real_req(&k[4])?;
     let log_rate = t.real_req(&k[5])?;
+    let strict = t.choice(&k[6])? == Some("strict");
     if dt > duration {
         return Err(t.error(
             "dt",
@@ -623,6 +635,7 @@ fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
         dt,
         method,
         log_rate,
+        strict,
     })
 }
 
@@ -1061,9 +1074,11 @@ where
 /// a margin so that the step also resolves the mode.
 const RK4_STABILITY: f64 = 2.5;
 
-fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<(), ScenarioError> {
+/// Checks an RK4 step against the stability limit of the plant's fastest mode, and returns
+/// that mode's |λ| (rad/s; 0 for dopri5, whose steps are its own) for the accuracy check.
+fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<f64, ScenarioError> {
     if sim.method != Method::Rk4 {
-        return Ok(());
+        return Ok(0.0);
     }
     let rho = match vehicle.model {
         Model::QuarterCar => fastest_mode(&QuarterCar { p: vehicle.car }),
@@ -1100,5 +1115,5 @@ fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<(), Sce
             Some("reduce dt, or use method = \"dopri5\"".into()),
         ));
     }
-    Ok(())
+    Ok(rho)
 }
