@@ -17,14 +17,18 @@ use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::IntoPyObjectExt;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use pyo3::types::{PyDict, PyList, PyString};
 use susp_core::SimError;
 use susp_core::engine::{self, Columns, Hooks, McapRecorder, Recorder};
 use susp_core::metrics::MetricValue;
 use susp_core::scenario::{self, LoadError, Scenario};
 
+mod convert;
 mod linalg;
+mod os_error;
 mod sweep;
+
+use convert::dict_to_table;
 
 /// The Python exception classes (`susp.SuspError` and its subclasses).
 mod exc {
@@ -52,6 +56,26 @@ mod exc {
 
 /// How often a run re-attaches to the interpreter to look for Ctrl-C, wall clock.
 const SIGNAL_CHECK_EVERY: Duration = Duration::from_millis(50);
+
+/// A progress hook for work done without the interpreter lock: every [`SIGNAL_CHECK_EVERY`] it
+/// re-attaches to look for Ctrl-C; on a signal it keeps the Python error (KeyboardInterrupt) in
+/// `interrupt` and returns false, which stops the engine.
+fn signal_check(interrupt: &mut Option<PyErr>) -> impl FnMut(f64) -> bool + '_ {
+    let mut last = Instant::now();
+    move |_fraction: f64| {
+        if last.elapsed() < SIGNAL_CHECK_EVERY {
+            return true;
+        }
+        last = Instant::now();
+        match Python::attach(|py| py.check_signals()) {
+            Ok(()) => true,
+            Err(e) => {
+                *interrupt = Some(e);
+                false
+            }
+        }
+    }
+}
 
 /// Runs `f`, turning a panic into `susp.SuspError`.
 fn guard<T>(f: impl FnOnce() -> T) -> PyResult<T> {
@@ -102,32 +126,37 @@ fn dict_err(py: Python<'_>, key: &str, message: String) -> PyErr {
 }
 
 /// An `OSError` subclass chosen by errno (FileNotFoundError, PermissionError, ...), with
-/// `.filename` set, when the error has one; a plain `OSError` otherwise.
+/// `.errno`, `.strerror` and `.filename` set (the errno found inside wrapped errors too, see
+/// [`os_error::errno`]); a plain `OSError` with the message and `.filename` when there is no
+/// errno at all.
 fn os_err(py: Python<'_>, e: &std::io::Error, what: &str, file: &Path) -> PyErr {
-    let file = file.display().to_string();
-    // Errors re-wrapped with a message (the MCAP writer's) keep their kind but lose the errno.
-    let by_kind = || {
-        use std::io::ErrorKind as K;
-        let name = match e.kind() {
-            K::NotFound => "ENOENT",
-            K::PermissionDenied => "EACCES",
-            K::AlreadyExists => "EEXIST",
-            K::IsADirectory => "EISDIR",
-            K::NotADirectory => "ENOTDIR",
-            _ => return None,
-        };
-        py.import("errno")
-            .and_then(|m| m.getattr(name)?.extract::<i32>())
-            .ok()
-    };
-    if let Some(code) = e.raw_os_error().or_else(by_kind) {
+    os_err_at(py, e, what, Some(file))
+}
+
+/// [`os_err`] for an error that may concern no file.
+fn os_err_at(py: Python<'_>, e: &std::io::Error, what: &str, file: Option<&Path>) -> PyErr {
+    let file = file.map(|f| f.display().to_string());
+    if let Some(code) = os_error::errno(py, e) {
         let strerror = py
             .import("os")
             .and_then(|os| os.getattr("strerror")?.call1((code,))?.extract::<String>())
             .unwrap_or_else(|_| e.to_string());
-        PyOSError::new_err((code, format!("{what}: {strerror}"), file))
+        let msg = format!("{what}: {strerror}");
+        match file {
+            Some(f) => PyOSError::new_err((code, msg, f)),
+            None => PyOSError::new_err((code, msg)),
+        }
     } else {
-        PyOSError::new_err(format!("{file}: {what}: {e}"))
+        let err = PyOSError::new_err(match &file {
+            Some(f) => format!("{f}: {what}: {e}"),
+            None => format!("{what}: {e}"),
+        });
+        if let Some(f) = file
+            && let Err(other) = err.value(py).setattr("filename", f)
+        {
+            return other;
+        }
+        err
     }
 }
 
@@ -171,85 +200,13 @@ fn run_err(py: Python<'_>, e: engine::Error, log: Option<&Path>) -> PyErr {
         }
         engine::Error::Io(io) => match log {
             Some(p) => os_err(py, &io, "writing log", p),
-            None => PyOSError::new_err(io.to_string()),
+            None => os_err_at(py, &io, "I/O error", None),
         },
     }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Conversions
-
-/// A Python value of a scenario dict as TOML; `key` is its dotted path for errors.
-fn py_to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
-    let py = v.py();
-    if let Ok(b) = v.cast::<PyBool>() {
-        return Ok(toml::Value::Boolean(b.is_true()));
-    }
-    if v.is_instance_of::<PyInt>() {
-        return v
-            .extract::<i64>()
-            .map(toml::Value::Integer)
-            .map_err(|_| dict_err(py, key, format!("`{key}`: integer out of the 64-bit range")));
-    }
-    if let Ok(f) = v.cast::<PyFloat>() {
-        return Ok(toml::Value::Float(f.value()));
-    }
-    if let Ok(s) = v.cast::<PyString>() {
-        return Ok(toml::Value::String(s.to_str()?.to_owned()));
-    }
-    if let Ok(d) = v.cast::<PyDict>() {
-        return dict_to_table(d, key).map(toml::Value::Table);
-    }
-    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
-        let mut out = Vec::new();
-        for (i, item) in v.try_iter()?.enumerate() {
-            out.push(py_to_toml(&item?, &format!("{key}[{i}]"))?);
-        }
-        return Ok(toml::Value::Array(out));
-    }
-    // numpy scalars and other numbers: integers by __index__, reals by __float__.
-    if v.hasattr("__index__")?
-        && let Ok(i) = v.extract::<i64>()
-    {
-        return Ok(toml::Value::Integer(i));
-    }
-    if v.hasattr("__float__")?
-        && let Ok(f) = v.extract::<f64>()
-    {
-        return Ok(toml::Value::Float(f));
-    }
-    let ty = v.get_type().name()?.to_string();
-    Err(dict_err(
-        py,
-        key,
-        format!(
-            "`{key}`: a value of type {ty} cannot be written in a scenario (use a number, string, bool, list or dict)"
-        ),
-    ))
-}
-
-fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
-    let mut t = toml::Table::new();
-    for (k, v) in d.iter() {
-        let Ok(k) = k.cast::<PyString>() else {
-            let shown = k.repr()?.to_string();
-            return Err(dict_err(
-                d.py(),
-                prefix,
-                format!("scenario keys must be strings, not {shown}"),
-            ));
-        };
-        let k = k.to_str()?.to_owned();
-        let path = if prefix.is_empty() {
-            k.clone()
-        } else {
-            format!("{prefix}.{k}")
-        };
-        let value = py_to_toml(&v, &path)?;
-        t.insert(k, value);
-    }
-    Ok(t)
-}
 
 fn toml_to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
     Ok(match v {
@@ -321,13 +278,7 @@ fn input(obj: &Bound<'_, PyAny>) -> PyResult<Input> {
         return dict_to_table(d, "").map(Input::Table);
     }
     if let Ok(s) = obj.cast::<PyString>() {
-        let s = s.to_str()?;
-        let looks_like_path = !s.contains('\n') && (s.ends_with(".toml") || Path::new(s).exists());
-        return Ok(if looks_like_path {
-            Input::Path(PathBuf::from(s))
-        } else {
-            Input::Text(s.to_owned())
-        });
+        return str_input(obj.py(), s.to_str()?);
     }
     let os = obj.py().import("os")?;
     if obj.is_instance(&os.getattr("PathLike")?)? {
@@ -337,6 +288,33 @@ fn input(obj: &Bound<'_, PyAny>) -> PyResult<Input> {
     Err(pyo3::exceptions::PyTypeError::new_err(format!(
         "scenario must be a path (str or os.PathLike), TOML text or a dict, not {ty}"
     )))
+}
+
+/// A `str` scenario: a path or TOML text.
+///
+/// Text with a line break is TOML. A line naming an existing file, or ending in `.toml`, is a
+/// path. Any other single line cannot be a scenario (TOML puts one key per line, and a scenario
+/// needs several), so when it also looks like a path (no `=`: TOML text would assign something)
+/// or holds nothing as TOML (empty, a comment), it is a mistyped path and raises
+/// `FileNotFoundError` ("no such file") instead of a confusing TOML syntax error. A single line
+/// with `=` is parsed as TOML, for its located error.
+fn str_input(py: Python<'_>, s: &str) -> PyResult<Input> {
+    if s.contains(['\n', '\r']) {
+        return Ok(Input::Text(s.to_owned()));
+    }
+    if s.ends_with(".toml") || Path::new(s).exists() {
+        return Ok(Input::Path(PathBuf::from(s)));
+    }
+    let empty_toml = || s.parse::<toml::Table>().is_ok_and(|t| t.is_empty());
+    if !s.contains('=') || empty_toml() {
+        let enoent = py.import("errno")?.getattr("ENOENT")?.extract::<i32>()?;
+        return Err(PyOSError::new_err((
+            enoent,
+            "no such file (a one-line str names a scenario file; TOML text of a scenario has several lines)",
+            s.to_owned(),
+        )));
+    }
+    Ok(Input::Text(s.to_owned()))
 }
 
 fn load(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
@@ -394,14 +372,16 @@ impl RunResult {
 
 /// Runs a scenario and returns its metrics and signals.
 ///
-/// `scenario` is a path (str or os.PathLike; a str naming an existing file, or ending in
-/// ".toml", is a path), TOML text, or a dict with the schema of a scenario file. `log` is an
-/// MCAP file to write (the log `susp run` writes). The interpreter lock is released while the
-/// engine runs; Ctrl-C stops the run within about 50 ms and raises KeyboardInterrupt.
+/// `scenario` is a path (str or os.PathLike; a one-line str naming an existing file, or ending
+/// in ".toml", is a path), TOML text (a str with line breaks), or a dict with the schema of a
+/// scenario file; another one-line str without "=" raises FileNotFoundError ("no such file").
+/// `log` is an MCAP file to write (the log `susp run` writes). The interpreter lock is released
+/// while the engine runs; Ctrl-C stops the run within about 50 ms and raises KeyboardInterrupt.
 ///
-/// Raises ScenarioError (invalid scenario), SimulationError (the run stopped early), OSError
-/// (the scenario file cannot be read or the log cannot be written; a subclass such as
-/// FileNotFoundError where the OS error says which), TypeError (scenario of another type).
+/// Raises ScenarioError (invalid scenario; also a dict or list that contains itself or nests
+/// more than 64 levels deep), SimulationError (the run stopped early), OSError (the scenario
+/// file cannot be read or the log cannot be written, with .errno and .filename; a subclass such
+/// as FileNotFoundError where the OS error says which), TypeError (scenario of another type).
 #[pyfunction]
 #[pyo3(signature = (scenario, *, log = None))]
 fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>, log: Option<PathBuf>) -> PyResult<RunResult> {
@@ -417,20 +397,7 @@ fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>, log: Option<PathBuf>) -> PyR
     let mut interrupt: Option<PyErr> = None;
     let outcome = py.detach(|| {
         guard(|| {
-            let mut last = Instant::now();
-            let mut check = |_fraction: f64| {
-                if last.elapsed() < SIGNAL_CHECK_EVERY {
-                    return true;
-                }
-                last = Instant::now();
-                match Python::attach(|py| py.check_signals()) {
-                    Ok(()) => true,
-                    Err(e) => {
-                        interrupt = Some(e);
-                        false
-                    }
-                }
-            };
+            let mut check = signal_check(&mut interrupt);
             let mut hooks = Hooks {
                 progress: Some(&mut check),
             };
@@ -536,7 +503,10 @@ type RoadArrays<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 /// Road height z_r (m) and vertical velocity z_r' (m/s) at the times `t` (s, 1-D array-like),
 /// for `spec`, a dict with the keys of a scenario's [road] table (e.g. {"kind": "sine",
 /// "amplitude": 0.01, "frequency": 1.0}). Raises ScenarioError for an invalid spec (keys read
-/// `road.<key>`).
+/// `road.<key>`), ValueError for a time that is not finite or outside [0, 1e6] s (0 to the
+/// longest `sim.duration`) or that a filtered-noise road needs more than 1e10 grid values for,
+/// SimulationError if a sample is not finite. The interpreter lock is released while sampling;
+/// Ctrl-C stops it within about 50 ms and raises KeyboardInterrupt.
 #[pyfunction]
 fn road<'py>(
     py: Python<'py>,
@@ -547,7 +517,23 @@ fn road<'py>(
     let spec =
         guard(|| engine::road_from_table(&table, None))?.map_err(|e| scenario_err(py, &e))?;
     let times: Vec<f64> = t.as_array().iter().copied().collect();
-    let (h, v) = py.detach(|| guard(|| engine::sample_road(&spec, &times)))?;
+    let mut interrupt: Option<PyErr> = None;
+    let sampled = py.detach(|| {
+        guard(|| {
+            let mut check = signal_check(&mut interrupt);
+            let mut hooks = Hooks {
+                progress: Some(&mut check),
+            };
+            engine::sample_road(&spec, &times, &mut hooks)
+        })
+    })?;
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    let (h, v) = sampled.map_err(|e| match e {
+        engine::RoadError::Simulation(s) => run_err(py, engine::Error::Simulation(s), None),
+        other => pyo3::exceptions::PyValueError::new_err(other.to_string()),
+    })?;
     Ok((PyArray1::from_vec(py, h), PyArray1::from_vec(py, v)))
 }
 

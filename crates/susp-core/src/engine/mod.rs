@@ -18,7 +18,7 @@ mod two_loop;
 
 use std::collections::BTreeMap;
 
-pub use api::{road_from_table, sample_road};
+pub use api::{MAX_ROAD_GRID_VALUES, RoadError, road_from_table, sample_road};
 pub use catalog::catalog;
 pub use mcap_log::McapRecorder;
 pub use record::{Columns, Layout, Recorder};

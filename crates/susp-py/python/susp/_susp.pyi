@@ -44,11 +44,18 @@ __version__: str
 _Scenario = str | os.PathLike[str] | dict[str, Any]
 """What ``run`` and ``check`` accept.
 
-* a path: an ``os.PathLike``, or a ``str`` without a newline that names an existing file or ends
-  in ``.toml``;
-* any other ``str``: TOML text of a scenario;
+* a path: an ``os.PathLike``, or a ``str`` without a line break that names an existing file or
+  ends in ``.toml``;
+* a ``str`` with a line break: TOML text of a scenario;
+* any other one-line ``str`` without ``=``, or one that holds nothing as TOML (empty, a
+  comment), is taken for a mistyped path (one line of TOML cannot hold a scenario) and raises
+  ``FileNotFoundError`` ("no such file", ``.errno`` ENOENT, ``.filename`` the str); a one-line
+  ``str`` with ``=`` is parsed as TOML and gets its located ``ScenarioError``;
 * a ``dict``: the scenario's tables as nested dicts, with the same keys and values as the TOML
-  files (numbers, strings, bools, lists, dicts; numpy scalars are accepted).
+  files (numbers, strings, bools, lists, dicts; numpy scalars are accepted). A dict or list that
+  contains itself, dicts and lists nested more than 64 levels deep, or more than 1 000 000
+  values in all (counting every use of a shared list) raise ``ScenarioError`` naming the key
+  path (e.g. ``description.x``).
 """
 
 _FloatArray = npt.NDArray[np.float64]
@@ -58,7 +65,8 @@ class SuspError(Exception):
 
     I/O problems are not SuspErrors: a scenario file that cannot be read, or a log that cannot be
     created or written, raises ``OSError`` (its errno subclass where the OS says which, e.g.
-    ``FileNotFoundError``, ``PermissionError``, ``IsADirectoryError``; ``.filename`` is the path).
+    ``FileNotFoundError``, ``PermissionError``, ``IsADirectoryError``; ``.errno`` is the OS error
+    code, e.g. ``errno.ENOSPC`` on a full disk, and ``.filename`` the path).
     A scenario argument of an unsupported type raises ``TypeError``. An internal error (a Rust
     panic, a bug) raises ``SuspError`` itself.
     """
@@ -157,7 +165,9 @@ def run(scenario: _Scenario, *, log: str | os.PathLike[str] | None = None) -> Re
     (SIGINT) stops the run within about 50 ms (wall clock) and raises ``KeyboardInterrupt``.
 
     Raises ``ScenarioError`` (invalid scenario), ``SimulationError`` (the run stopped early),
-    ``OSError`` (unreadable scenario file, log not writable), ``TypeError`` (bad argument type).
+    ``OSError`` (unreadable scenario file, log not writable, with ``.errno`` and ``.filename``;
+    ``FileNotFoundError`` for a one-line str that names no file), ``TypeError`` (bad argument
+    type).
     """
 
 def check(scenario: _Scenario) -> dict[str, Any]:
@@ -198,7 +208,16 @@ def road(spec: dict[str, Any], t: npt.ArrayLike) -> tuple[_FloatArray, _FloatArr
     ``{"kind": "sine", "amplitude": 0.01, "frequency": 1.0}`` (amplitude m, frequency Hz).
     ``t``: 1-D array-like of times, s (any order). Returns ``(height, velocity)``: the road height
     z_r (m) and vertical velocity z_r' (m/s) under the wheel at each time, as float64 arrays.
-    Raises ``ScenarioError`` for an invalid spec (keys read ``road.<key>``).
+    Raises ``ScenarioError`` for an invalid spec (keys read ``road.<key>``); ``ValueError`` for a
+    time that is not finite or outside [0, 1e6] s (0 to the longest ``sim.duration``: far beyond,
+    float time cannot resolve the road's phase), and for a filtered-noise road that would need
+    more than 1e10 grid values (t · speed / dx) for the latest time; ``SimulationError``
+    (``.kind`` ``"non-finite"``, ``.state`` ``"road_height"`` or ``"road_velocity"``) if a sample
+    is not finite, so every returned value is finite.
+
+    The interpreter lock is released while sampling; Ctrl-C (SIGINT) stops it within about 50 ms
+    and raises ``KeyboardInterrupt``, also while a filtered-noise road is generated up to a late
+    time.
     """
 
 # ---------------------------------------------------------------------------------------------
