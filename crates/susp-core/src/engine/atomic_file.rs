@@ -21,7 +21,7 @@
 //! destination is refused. A regular file that is replaced keeps its permissions.
 //!
 //! Errors name the destination and keep the operating system's error as their source (see
-//! [`PathError`] and [`raw_os_error`]), so the CLI prints e.g. `logs/a.mcap: writing: No space
+//! [`PathError`], whose `source()` is the OS error), so the CLI prints e.g. `logs/a.mcap: writing: No space
 //! left on device (os error 28)` and Python raises `OSError` with `errno` and `filename`.
 
 use std::fmt;
@@ -67,26 +67,6 @@ pub fn path_error(path: &Path, what: &'static str, e: io::Error) -> io::Error {
             source: e,
         },
     )
-}
-
-/// The OS error code (errno) of `e` or of the error it wraps (a [`PathError`]'s source), so a
-/// caller such as Python can raise `OSError(errno, …)` although the message was enriched.
-pub fn raw_os_error(e: &io::Error) -> Option<i32> {
-    let mut e = e;
-    // Wrappers nest at most a few levels; the bound only guards against a cycle of nothing.
-    for _ in 0..8 {
-        if let Some(code) = e.raw_os_error() {
-            return Some(code);
-        }
-        match e
-            .get_ref()
-            .and_then(|inner| inner.downcast_ref::<PathError>())
-        {
-            Some(p) => e = &p.source,
-            None => return None,
-        }
-    }
-    None
 }
 
 /// The destination path of `e` when it is a [`PathError`].
@@ -347,10 +327,12 @@ mod tests {
         let missing = d.join("no/such/dir/out.txt");
         let e = AtomicFile::create(&missing).unwrap_err();
         assert_eq!(e.kind(), ErrorKind::NotFound);
-        assert!(
-            raw_os_error(&e).is_some(),
-            "errno survives the wrapping: {e:?}"
-        );
+        let os = e
+            .get_ref()
+            .and_then(|inner| std::error::Error::source(inner))
+            .and_then(|s| s.downcast_ref::<io::Error>())
+            .and_then(io::Error::raw_os_error);
+        assert!(os.is_some(), "errno survives the wrapping: {e:?}");
         assert!(
             e.to_string().starts_with(&missing.display().to_string()),
             "{e}"

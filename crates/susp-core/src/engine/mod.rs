@@ -21,7 +21,7 @@ mod two_loop;
 
 use std::collections::BTreeMap;
 
-pub use api::{road_from_table, sample_road};
+pub use api::{MAX_ROAD_GRID_VALUES, RoadError, road_from_table, sample_road};
 pub use atomic_file::AtomicFile;
 pub use catalog::catalog;
 pub use config::{ConfigError, MAX_STEPS, SimConfig};
