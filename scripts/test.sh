@@ -35,6 +35,8 @@ VENV="${SUSP_VENV:-.venv}"
 "$VENV/bin/python" -m pip install --quiet "maturin>=1.9.4"
 # The CLI and the wheel are built from the same tree, so their numbers can be compared bit for bit.
 cargo build --release -p susp-cli
+# The example of a law written outside the crate, run by pytest (test_typing_and_examples.py).
+cargo build --release -p susp-core --example custom_controller
 "$VENV/bin/python" -m pip install --quiet "./crates/susp-py[test]"
 
 step "pytest"

@@ -192,11 +192,14 @@ fn a_killed_rerun_leaves_the_previous_log_intact() {
     let good = std::fs::read(d.join("log.mcap")).unwrap();
     assert!(mcap_messages(&good).is_ok());
 
-    let mut child = cmd(&d, &["run", "-o", "log.mcap", "long.toml"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = cmd(
+        &d,
+        &["run", "--max-log-size", "1T", "-o", "log.mcap", "long.toml"],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .unwrap();
     // Kill it once it has started writing: a temporary file appeared, or (the defect) the
     // log itself changed.
     let start = Instant::now();
