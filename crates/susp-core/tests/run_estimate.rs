@@ -8,11 +8,19 @@ use std::path::Path;
 use susp_core::engine::{self, Columns, Hooks, McapRecorder, Recorder};
 use susp_core::scenario::Scenario;
 
-fn shipped(rel: &str) -> Scenario {
+/// A shipped scenario cut to at most two seconds (enough to calibrate, and fast), without its
+/// metric window (which may lie past the cut; only the log matters here).
+fn shipped_short(rel: &str) -> Scenario {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
         .join(rel);
-    Scenario::from_file(&p).unwrap_or_else(|e| panic!("{e}"))
+    let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{rel}: {e}"));
+    let mut table: toml::Table = text.parse().unwrap_or_else(|e| panic!("{rel}: {e}"));
+    table.remove("metrics");
+    let sim = table["sim"].as_table_mut().expect("[sim]");
+    let duration = sim["duration"].as_float().expect("duration").min(2.0);
+    sim.insert("duration".into(), toml::Value::Float(duration));
+    Scenario::from_table(&table, Some(rel)).unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]
@@ -24,10 +32,7 @@ fn estimate_matches_steps_samples_and_log_size() {
         "hashemipour-2014/sliding-bump.toml",
         "examples/full-car-iso-c-actuators.toml",
     ] {
-        let mut scn = shipped(rel);
-        // Two seconds are enough to calibrate and keep the test fast (the metric window may
-        // then be empty: only the log matters here).
-        scn.sim.duration = scn.sim.duration.min(2.0);
+        let scn = shipped_short(rel);
         let est = scn.estimate(true);
         assert_eq!(
             est.steps,
