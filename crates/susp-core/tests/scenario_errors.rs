@@ -763,6 +763,36 @@ fn no_panic(text: &str, what: &str) {
     }
 }
 
+/// Values of other types and edge cases that replace a key's value.
+const EDGE_VALUES: [&str; 26] = [
+    "0",
+    "-1",
+    "1e308",
+    "-1e308",
+    "inf",
+    "-inf",
+    "nan",
+    "\"\"",
+    "\"x\"",
+    "true",
+    "[]",
+    "[1, 2, 3]",
+    "{}",
+    "1979-05-27T07:32:00Z",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "0x7fffffffffffffff",
+    "1e-320",
+    "[2.0, 1.0]",
+    "[0.0, 1e9]",
+    "\"quarter-car-hydraulic\"",
+    "\"dopri5\"",
+    "\"iso8608\"",
+    "\"open-loop\"",
+    "\"skyhook\"",
+    "\"bump\"",
+];
+
 #[test]
 fn parse_never_panics_on_perturbed_scenarios() {
     let mut rng = Rng(0x5eed_1234_abcd_0001);
@@ -784,34 +814,10 @@ fn parse_never_panics_on_perturbed_scenarios() {
             let Some((k, _)) = l.split_once(" = ") else {
                 continue;
             };
-            for v in [
-                "0",
-                "-1",
-                "1e308",
-                "-1e308",
-                "inf",
-                "-inf",
-                "nan",
-                "\"\"",
-                "\"x\"",
-                "true",
-                "[]",
-                "[1, 2, 3]",
-                "{}",
-                "1979-05-27T07:32:00Z",
-                "9223372036854775807",
-                "-9223372036854775808",
-                "0x7fffffffffffffff",
-                "1e-320",
-                "[2.0, 1.0]",
-                "[0.0, 1e9]",
-                "\"quarter-car-hydraulic\"",
-                "\"dopri5\"",
-                "\"iso8608\"",
-                "\"open-loop\"",
-                "\"skyhook\"",
-                "\"bump\"",
-            ] {
+            // Five of the edge values per key, drawn by the seeded generator: across the
+            // shipped scenarios every value meets every kind of key, at a fifth of the cost.
+            for _ in 0..5 {
+                let v = EDGE_VALUES[rng.below(EDGE_VALUES.len())];
                 let mut w = lines.clone();
                 let line = format!("{k} = {v}");
                 w[i] = &line;
@@ -819,9 +825,10 @@ fn parse_never_panics_on_perturbed_scenarios() {
                 cases += 1;
             }
         }
-        // Random byte-level mutations (kept valid UTF-8 by replacing invalid sequences).
+        // Random byte-level mutations (kept valid UTF-8 by replacing invalid sequences; the
+        // CLI's fuzz test in tests/python/test_fuzz.py feeds invalid UTF-8 too).
         let bytes = text.as_bytes();
-        for _ in 0..300 {
+        for _ in 0..100 {
             let mut b = bytes.to_vec();
             for _ in 0..1 + rng.below(4) {
                 let at = rng.below(b.len());

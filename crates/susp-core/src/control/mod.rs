@@ -56,6 +56,39 @@ pub struct Context<'a, const N: usize, P: Plant<N>> {
 }
 
 /// A control law for plant `P`.
+///
+/// Only [`Controller::update`] is required: it sees the state, the outputs and the road at each
+/// sample and returns the command the engine then holds. A law for the linear quarter car (its
+/// input is the actuator force, N), here a damper between body and wheel, c (z_s' − z_u'):
+///
+/// ```
+/// use susp_core::SimError;
+/// use susp_core::control::{Context, Controller};
+/// use susp_core::engine::{Hooks, SimConfig, simulate};
+/// use susp_core::plant::{QuarterCar, params};
+/// use susp_core::road::{Road, Sine};
+///
+/// struct Damper(f64); // N s/m
+///
+/// impl Controller<4, QuarterCar> for Damper {
+///     fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
+///         Ok(-self.0 * cx.y.corners[0].susp_velocity) // N, up on the body
+///     }
+/// }
+///
+/// let car = QuarterCar { p: params::ALLEYNE_HEDRICK.car };
+/// let mut road = Sine { amplitude: 0.01, frequency: 1.5, start: 0.0 };
+/// let cfg = SimConfig::new(4.0, 1e-3)?;
+/// let run = |c: f64| {
+///     let mut road = road;
+///     simulate(&cfg, &car, &mut Damper(c), |t| road.sample(t), &mut [], &mut Hooks::default())
+///         .map(|m| m.get("actuator_force_peak").map_or(f64::NAN, |v| v.as_f64()))
+/// };
+/// assert_eq!(run(0.0)?, 0.0);
+/// assert!(run(500.0)? > 0.0);
+/// # let _ = road.sample(0.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub trait Controller<const N: usize, P: Plant<N>> {
     /// The command to hold until the next sample.
     fn update(&mut self, cx: &Context<'_, N, P>) -> Result<P::Input, SimError>;

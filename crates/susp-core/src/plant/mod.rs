@@ -84,7 +84,57 @@ impl Outputs {
 /// A vehicle model with `N` states.
 ///
 /// Implementations are plain data (parameters) and pure functions, so one plant can be shared by
-/// many runs and compiled without `std`.
+/// many runs and compiled without `std`. A body of mass m (kg) on a spring k (N/m) and damper b
+/// (N s/m) standing on the road, with a force F (N) on the body — x = (z_s, z_s'):
+///
+/// ```
+/// use nalgebra::SVector;
+/// use susp_core::control::Passive;
+/// use susp_core::engine::{Hooks, SimConfig, simulate};
+/// use susp_core::plant::{CornerOutputs, Outputs, Plant, RoadSample};
+/// use susp_core::road::{Bump, Road};
+/// use susp_core::signal::SignalInfo;
+///
+/// struct Body { m: f64, k: f64, b: f64 }
+///
+/// const STATES: [SignalInfo; 2] = [
+///     SignalInfo::new("z_s", "m", "body height"),
+///     SignalInfo::new("z_s_dot", "m/s", "body velocity"),
+/// ];
+/// const INPUTS: [SignalInfo; 1] = [SignalInfo::new("force", "N", "force on the body")];
+///
+/// impl Plant<2> for Body {
+///     type Input = f64;
+///     type Road = RoadSample;
+///     fn states(&self) -> &'static [SignalInfo; 2] { &STATES }
+///     fn inputs(&self) -> &'static [SignalInfo] { &INPUTS }
+///     fn derivative(&self, x: &SVector<f64, 2>, f: &f64, r: &RoadSample) -> SVector<f64, 2> {
+///         let spring = self.k * (r.height - x[0]) + self.b * (r.velocity - x[1]);
+///         SVector::<f64, 2>::new(x[1], (spring + f) / self.m)
+///     }
+///     fn outputs(&self, x: &SVector<f64, 2>, f: &f64, r: &RoadSample) -> Outputs {
+///         let mut corners = [CornerOutputs::default(); 4];
+///         corners[0].susp_travel = x[0] - r.height;
+///         corners[0].susp_velocity = x[1] - r.velocity;
+///         corners[0].actuator_force = *f;
+///         let accel = self.derivative(x, f, r)[1];
+///         Outputs { sprung_accel: accel, sprung_velocity: x[1], n_corners: 1, corners, ..Outputs::default() }
+///     }
+///     fn input_feedthrough(&self) -> bool { true }
+///     fn equilibrium(&self, r: &RoadSample) -> SVector<f64, 2> {
+///         SVector::<f64, 2>::new(r.height, 0.0)
+///     }
+/// }
+///
+/// // A 1 Hz, lightly damped body over a 2 cm bump: its travel stays within twice the bump.
+/// let body = Body { m: 250.0, k: 250.0 * (2.0 * std::f64::consts::PI).powi(2), b: 100.0 };
+/// let mut road = Bump { height: 0.02, duration: 0.2, start: 0.1 };
+/// let cfg = SimConfig::new(2.0, 1e-3)?;
+/// let m = simulate(&cfg, &body, &mut Passive, |t| road.sample(t), &mut [], &mut Hooks::default())?;
+/// let peak = m.get("susp_travel_peak").map_or(0.0, |v| v.as_f64());
+/// assert!(peak > 0.0 && peak < 0.04, "{peak}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub trait Plant<const N: usize> {
     /// What the controller commands (a force in N, a valve command in m, one per corner, …).
     type Input: InputVector;
