@@ -52,7 +52,8 @@ def default_bin() -> Path:
 def record(exit_code: int, stdout: str, stderr: str) -> dict[str, Any]:
     """What the fixture keeps of one CLI run."""
     if exit_code != 0:
-        return {"exit": exit_code, "error": stderr.strip()}
+        # Paths relative to the checkout, so the fixture holds in any clone.
+        return {"exit": exit_code, "error": stderr.strip().replace(f"{ROOT}/", "")}
     doc = json.loads(stdout)
     if "statistics" in doc:
         stats = {k: v for k, v in doc["statistics"].items() if not is_timing(k)}

@@ -12,6 +12,6 @@ SUSP = ROOT / "target" / "release" / "susp"
 
 @pytest.mark.skipif(not SUSP.exists(), reason="needs the release CLI (cargo build --release -p susp-cli)")
 def test_reproduction_doc_is_current():
-    script = ROOT / "scripts" / "reproduce_hashemipour_2014.py"
+    script = ROOT / "scripts" / "reports" / "reproduce_hashemipour_2014.py"
     r = subprocess.run([sys.executable, str(script), "--check", "--susp", str(SUSP)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr

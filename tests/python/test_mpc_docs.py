@@ -1,5 +1,5 @@
 """docs/mpc.md cannot drift from the shipped MPC scenarios: its comparison table is what
-scripts/mpc_table.py computes from scenarios/mpc/ (solve-time columns excluded), and the
+scripts/reports/mpc_table.py computes from scenarios/mpc/ (solve-time columns excluded), and the
 figure script runs on them. Needs the release CLI (`$SUSP_BIN`, see conftest)."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from pathlib import Path
 
 from support import ROOT
 
-TABLE = ROOT / "scripts" / "mpc_table.py"
+TABLE = ROOT / "scripts" / "reports" / "mpc_table.py"
 DOC = ROOT / "docs" / "mpc.md"
 
 
@@ -44,7 +44,7 @@ def test_stale_table_is_detected(susp_bin: Path, tmp_path: Path) -> None:
 def test_figure_script_runs(susp_bin: Path, tmp_path: Path) -> None:
     out = tmp_path / "mpc-bump.png"
     r = subprocess.run(
-        [sys.executable, str(ROOT / "scripts" / "plot_mpc.py"), "--susp", str(susp_bin),
+        [sys.executable, str(ROOT / "scripts" / "reports" / "plot_mpc.py"), "--susp", str(susp_bin),
          "--out", str(out)],
         capture_output=True,
         text=True,

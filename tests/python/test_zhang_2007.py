@@ -19,7 +19,7 @@ pytestmark = pytest.mark.skipif(not os.path.exists(BIN), reason="release CLI not
 
 
 def test_zhang_2007_doc_is_up_to_date():
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "reproduce_zhang_2007.py"), "--check"],
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "reports" / "reproduce_zhang_2007.py"), "--check"],
                        capture_output=True, text=True, env={**os.environ, "SUSP_BIN": BIN})
     assert r.returncode == 0, r.stderr
 

@@ -4,7 +4,7 @@
 //! Regenerate with `SUSP_REGENERATE=1 cargo test -p susp-core --test reproduce_alleyne_hedrick`.
 //! The qualitative claims that hold (closed-form passive amplitude, sky-hook ≈ ¼ of passive, the
 //! force-error ranking) are asserted directly as well. The plot is made separately by
-//! `scripts/plot_alleyne_hedrick_estimates.py`.
+//! `scripts/reports/plot_alleyne_hedrick_estimates.py`.
 
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -290,7 +290,7 @@ at 30 s and are no closer to the truth. Its force error is larger because the de
 content that the k = 30 1/s surface does not follow.\n").unwrap();
     writeln!(w, "## 4. Estimates converging to two sets\n").unwrap();
     writeln!(w, "![estimates](alleyne-hedrick-estimates.png)\n").unwrap();
-    writeln!(w, "Made by `scripts/plot_alleyne_hedrick_estimates.py` (release CLI, MCAP `/control`, `pip install mcap matplotlib`) \
+    writeln!(w, "Made by `scripts/reports/plot_alleyne_hedrick_estimates.py` (release CLI, MCAP `/control`, `pip install mcap matplotlib`) \
 from `regional-asym-valve-sine-2hz.toml` and `adaptive-asym-valve-sine-2hz.toml`; regenerate it when those scenarios change.").unwrap();
     (d, claims)
 }

@@ -8,7 +8,7 @@ scenarios/mpc/bump-{passive,skyhook,lqr,mpc,mpc-preview}.toml and reads the `/pl
 MCAP logs (package `mcap`; messages are JSON). The travel limit is the scenarios' own
 `[limits] travel`. Needs `pip install mcap matplotlib`.
 
-Usage: scripts/plot_mpc.py [--susp PATH] [--out PNG]
+Usage: scripts/reports/plot_mpc.py [--susp PATH] [--out PNG]
 """
 
 import argparse
@@ -25,7 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from mcap.reader import make_reader  # noqa: E402
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios" / "mpc"
 CTRLS = [
     ("passive", "passive", "0.6", "-"),

@@ -7,7 +7,7 @@ scenarios of scenarios/alleyne-hedrick/, reads the `/control` topic of the MCAP 
 `mcap`) and plots each estimate over the controller's nominal value (its initial estimate), with
 the plant's true values as dashed lines. Needs `pip install mcap matplotlib`.
 
-Usage: scripts/plot_alleyne_hedrick_estimates.py [--susp PATH] [--out PNG]
+Usage: scripts/reports/plot_alleyne_hedrick_estimates.py [--susp PATH] [--out PNG]
 """
 
 import argparse
@@ -23,7 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from mcap.reader import make_reader  # noqa: E402
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios" / "alleyne-hedrick"
 # Nominal (initial-estimate) values: the `alleyne-hedrick` preset (crates/susp-core/src/plant/params.rs).
 NOMINAL = {"alpha": 4.515e13, "beta": 1.0, "gamma": 1.545e9}

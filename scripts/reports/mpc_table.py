@@ -18,7 +18,7 @@ import pathlib
 import subprocess
 import sys
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "mpc.md"
 CTRLS = ["passive", "skyhook", "lqr", "mpc", "mpc-preview"]
 ACTUATED = [f"bump-{c}-{p}" for p in ["force-actuator", "hydraulic"] for c in ["lqr", "mpc", "mpc-preview"]]
@@ -89,7 +89,7 @@ def main():
         old, post = rest.split(end)
         new = table(names, cols)
         if check and strip(old) != strip(new):
-            print(f"{doc_path} is stale ({begin}): run scripts/mpc_table.py", file=sys.stderr)
+            print(f"{doc_path} is stale ({begin}): run scripts/reports/mpc_table.py", file=sys.stderr)
             sys.exit(1)
         doc = pre + begin + "\n" + new + "\n" + end + post
     if not check:
