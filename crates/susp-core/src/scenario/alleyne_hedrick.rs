@@ -1,7 +1,7 @@
 //! `[controller]` keys of the seed-001 laws (Alleyne & Hedrick): `skyhook-force-tracking`,
 //! `adaptive-force-tracking` and `adaptive-regional`.
 
-use super::keys::{CTRL_ADAPTIVE, CTRL_FORCE_TRACKING};
+use super::keys::{CTRL_ADAPTIVE, CTRL_FORCE_TRACKING, key};
 use super::reader::Table;
 use super::{ControllerKind, ScenarioError, Vehicle};
 use crate::control::hydraulic::adaptive_force_tracking::AdaptationParams;
@@ -19,7 +19,7 @@ pub enum ForceTrackingSpec {
 }
 
 fn law(t: &mut Table<'_, '_>) -> Result<ForceTrackingLaw, ScenarioError> {
-    let c_sky = t.real_req(&CTRL_FORCE_TRACKING[0])?;
+    let c_sky = t.real_req(key!(CTRL_FORCE_TRACKING, "c_sky"))?;
     tracking_law(t, c_sky)
 }
 
@@ -28,11 +28,10 @@ pub(super) fn tracking_law(
     t: &mut Table<'_, '_>,
     c_sky: f64,
 ) -> Result<ForceTrackingLaw, ScenarioError> {
-    let k = CTRL_FORCE_TRACKING;
-    let gain = t.real_req(&k[1])?;
-    let second = t.choice(&k[2])? == Some("second-surface");
-    let valve_gain = t.real_req(&k[3])?;
-    let filter = t.real_req(&k[4])?;
+    let gain = t.real_req(key!(CTRL_FORCE_TRACKING, "sliding_gain"))?;
+    let second = t.choice(key!(CTRL_FORCE_TRACKING, "valve"))? == Some("second-surface");
+    let valve_gain = t.real_req(key!(CTRL_FORCE_TRACKING, "valve_gain"))?;
+    let filter = t.real_req(key!(CTRL_FORCE_TRACKING, "valve_filter"))?;
     Ok(ForceTrackingLaw {
         c_sky,
         k: gain,
@@ -48,9 +47,12 @@ pub(super) fn tracking_law(
 }
 
 fn adaptation(t: &mut Table<'_, '_>, nominal: &Vehicle) -> Result<AdaptationParams, ScenarioError> {
-    let k = &CTRL_ADAPTIVE[CTRL_FORCE_TRACKING.len()..];
-    let gains = [t.real_req(&k[0])?, t.real_req(&k[1])?, t.real_req(&k[2])?];
-    let bounds = t.pair(&k[3])?;
+    let gains = [
+        t.real_req(key!(CTRL_ADAPTIVE, "gain_alpha"))?,
+        t.real_req(key!(CTRL_ADAPTIVE, "gain_beta"))?,
+        t.real_req(key!(CTRL_ADAPTIVE, "gain_gamma"))?,
+    ];
+    let bounds = t.pair(key!(CTRL_ADAPTIVE, "bounds"))?;
     if let Some((lo, _)) = bounds
         && lo <= 0.0
     {

@@ -1,7 +1,7 @@
 //! `[controller]` keys of the seed-000 laws (Hashemipour et al. 2014): `pid-reference`,
 //! `lyapunov` and `sliding-two-surface`.
 
-use super::keys::{CTRL_LYAPUNOV, CTRL_PID, CTRL_REFERENCE, CTRL_SLIDING};
+use super::keys::{CTRL_LYAPUNOV, CTRL_PID, CTRL_REFERENCE, CTRL_SLIDING, key};
 use super::reader::Table;
 use super::{ControllerKind, ScenarioError, Vehicle};
 use crate::control::hydraulic::reference_model::{ReferenceDesign, SkyhookReference};
@@ -9,16 +9,15 @@ use crate::control::{LyapunovGains, PidGains, SlidingGains};
 
 /// The reference-model keys, checked by designing the LQR gain on the nominal model.
 fn reference(t: &mut Table<'_, '_>, nominal: &Vehicle) -> Result<ReferenceDesign, ScenarioError> {
-    let k = CTRL_REFERENCE;
     let design = ReferenceDesign {
-        c_sky: t.real_req(&k[0])?,
+        c_sky: t.real_req(key!(CTRL_REFERENCE, "c_sky"))?,
         q: [
-            t.real_req(&k[1])?,
-            t.real_req(&k[2])?,
-            t.real_req(&k[3])?,
-            t.real_req(&k[4])?,
+            t.real_req(key!(CTRL_REFERENCE, "q_tyre"))?,
+            t.real_req(key!(CTRL_REFERENCE, "q_wheel_velocity"))?,
+            t.real_req(key!(CTRL_REFERENCE, "q_travel"))?,
+            t.real_req(key!(CTRL_REFERENCE, "q_body_velocity"))?,
         ],
-        r: t.real_req(&k[5])?,
+        r: t.real_req(key!(CTRL_REFERENCE, "r"))?,
     };
     SkyhookReference::new(&nominal.car, &design).map_err(|e| {
         t.error(
@@ -37,29 +36,23 @@ pub(super) fn parse(
     nominal: &Vehicle,
 ) -> Result<Option<ControllerKind>, ScenarioError> {
     Ok(Some(match kind {
-        "pid-reference" => {
-            let k = &CTRL_PID[CTRL_REFERENCE.len()..];
-            ControllerKind::PidReference(PidGains {
-                reference: reference(t, nominal)?,
-                kp: t.real_req(&k[0])?,
-                ki: t.real_req(&k[1])?,
-                kd: t.real_req(&k[2])?,
-                t_filter: t.real_req(&k[3])?,
-                u_max: t.real_req(&k[4])?,
-            })
-        }
-        "lyapunov" => ControllerKind::Lyapunov(LyapunovGains {
-            lambda: t.real_req(&CTRL_LYAPUNOV[0])?,
-            k_spool: t.real_req(&CTRL_LYAPUNOV[1])?,
+        "pid-reference" => ControllerKind::PidReference(PidGains {
+            reference: reference(t, nominal)?,
+            kp: t.real_req(key!(CTRL_PID, "kp"))?,
+            ki: t.real_req(key!(CTRL_PID, "ki"))?,
+            kd: t.real_req(key!(CTRL_PID, "kd"))?,
+            t_filter: t.real_req(key!(CTRL_PID, "t_filter"))?,
+            u_max: t.real_req(key!(CTRL_PID, "u_max"))?,
         }),
-        "sliding-two-surface" => {
-            let k = &CTRL_SLIDING[CTRL_REFERENCE.len()..];
-            ControllerKind::SlidingTwoSurface(SlidingGains {
-                reference: reference(t, nominal)?,
-                k1: t.real_req(&k[0])?,
-                k2: t.real_req(&k[1])?,
-            })
-        }
+        "lyapunov" => ControllerKind::Lyapunov(LyapunovGains {
+            lambda: t.real_req(key!(CTRL_LYAPUNOV, "lambda"))?,
+            k_spool: t.real_req(key!(CTRL_LYAPUNOV, "k_spool"))?,
+        }),
+        "sliding-two-surface" => ControllerKind::SlidingTwoSurface(SlidingGains {
+            reference: reference(t, nominal)?,
+            k1: t.real_req(key!(CTRL_SLIDING, "k1"))?,
+            k2: t.real_req(key!(CTRL_SLIDING, "k2"))?,
+        }),
         _ => return Ok(None),
     }))
 }

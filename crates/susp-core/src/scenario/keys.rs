@@ -1,10 +1,83 @@
 //! The scenario schema as data: every key of every table, with its unit, range, default and
 //! meaning. The parser reads through these descriptions and `susp list` prints them, so the
 //! documentation cannot drift from what is accepted.
+//!
+//! A parser reads a key by name, never by its position in a table, so reordering or inserting
+//! keys cannot make it read the wrong one: `t.real_req(key!(keys::SIM, "dt"))`. The `key!` macro
+//! evaluates [`named`] in an inline `const` block, so a misspelt name is a build error rather
+//! than a panic on some user's scenario:
+//!
+//! ```
+//! use susp_core::scenario::keys::{SIM, named};
+//! assert_eq!(const { named(SIM, "dt") }.unit, "s");
+//! ```
+//!
+//! ```compile_fail,E0080
+//! use susp_core::scenario::keys::{SIM, named};
+//! let _ = const { named(SIM, "dtt") }; // no such key: the constant fails to evaluate
+//! ```
+//!
+//! Tables that share keys are built from the shared keys with [`join`], and the kind list of
+//! the `kind` key is derived from [`CONTROLLERS`], so no name is kept in two lists by hand.
 
 pub mod lq_inner;
 pub mod two_loop;
 pub use two_loop::{CTRL_DSMC, CTRL_LQG, CTRL_SMC};
+
+/// The key called `name` in `table`, checked at compile time: `key!(keys::SIM, "dt")`.
+macro_rules! key {
+    ($table:expr, $name:literal) => {
+        const { $crate::scenario::keys::named($table, $name) }
+    };
+}
+pub(crate) use key;
+
+/// The key of `table` called `name`. Panics if there is none, so call it in a const context
+/// (the `key!` macro, a `const` item): there the panic is a compile error naming the key.
+pub const fn named(table: &'static [Key], name: &str) -> &'static Key {
+    let mut i = 0;
+    while i < table.len() {
+        if same(table[i].name.as_bytes(), name.as_bytes()) {
+            return &table[i];
+        }
+        i += 1;
+    }
+    panic!("{}", name)
+}
+
+/// Byte-wise string equality (`==` on `str` is not `const`).
+const fn same(a: &[u8], b: &[u8]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// `a` followed by `b`: tables that share keys are built from the shared arrays
+/// (N = a.len() + b.len(), checked at compile time).
+pub const fn join<const N: usize>(a: &[Key], b: &[Key]) -> [Key; N] {
+    assert!(a.len() + b.len() == N, "join: N must be the total length");
+    let mut out = [Key {
+        name: "",
+        unit: "",
+        kind: Kind::Text,
+        default: Default::Optional,
+        doc: "",
+    }; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if i < a.len() { a[i] } else { b[i - a.len()] };
+        i += 1;
+    }
+    out
+}
 
 /// Type and allowed values of a key.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -310,8 +383,22 @@ pub const CAR_PARAMS: &[Key] = &[
     real("bt", "N s/m", 0.0, 1e7, Default::Preset, "tyre damping b_t"),
 ];
 
-/// Hydraulic actuator parameters (quarter-car-hydraulic).
-pub const HYD_PARAMS: &[Key] = &[
+/// Hydraulic actuator parameters (quarter-car-hydraulic): the fast-valve ones, then `tau`.
+pub const HYD_PARAMS: &[Key] = &join::<6>(
+    &FAST_VALVE,
+    &[pos(
+        "tau",
+        "s",
+        10.0,
+        Default::Preset,
+        "spool time constant τ",
+    )],
+);
+
+/// Actuator parameters of quarter-car-force-actuator (the spool is fast: no `tau`), with
+/// a = alpha, b = beta, c = gamma.
+pub const FORCE_ACTUATOR_PARAMS: &[Key] = &FAST_VALVE;
+const FAST_VALVE: [Key; 5] = [
     pos("area", "m^2", 1.0, Default::Preset, "piston area A"),
     pos("ps", "Pa", 1e9, Default::Preset, "supply pressure P_s"),
     pos("alpha", "N/m^5", 1e20, Default::Preset, "α = 4 β_e / V_t"),
@@ -330,17 +417,6 @@ pub const HYD_PARAMS: &[Key] = &[
         Default::Preset,
         "orifice coefficient γ = α C_d w √(1/ρ)",
     ),
-    pos("tau", "s", 10.0, Default::Preset, "spool time constant τ"),
-];
-
-/// Actuator parameters of quarter-car-force-actuator (the spool is fast: no `tau`), with
-/// a = alpha, b = beta, c = gamma.
-pub const FORCE_ACTUATOR_PARAMS: &[Key] = &[
-    HYD_PARAMS[0],
-    HYD_PARAMS[1],
-    HYD_PARAMS[2],
-    HYD_PARAMS[3],
-    HYD_PARAMS[4],
 ];
 
 /// Non-ideal actuator keys of the simulated quarter-car-hydraulic (`[vehicle]` only: the
@@ -675,24 +751,15 @@ pub const CONTROLLERS: &[ControllerInfo] = &[
 ];
 
 /// Controller kinds (the names of [`CONTROLLERS`], as the `kind` key's choices).
-pub const CONTROLLER_KINDS: &[&str] = &[
-    "passive",
-    "skyhook",
-    "open-loop",
-    "pid-reference",
-    "lyapunov",
-    "sliding-two-surface",
-    "skyhook-force-tracking",
-    "adaptive-force-tracking",
-    "adaptive-regional",
-    "lqr",
-    "mpc",
-    "backstepping",
-    "smc",
-    "dynamic-smc",
-    "dynamic-smc-fuzzy",
-    "lqg",
-];
+pub const CONTROLLER_KINDS: &[&str] = &{
+    let mut out = [""; CONTROLLERS.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = CONTROLLERS[i].name;
+        i += 1;
+    }
+    out
+};
 
 /// `[controller]` keys of the nominal model of model-based controllers (the parameter keys of
 /// [`CAR_PARAMS`] and [`HYD_PARAMS`] follow them, defaulting to this preset's values, not to the
@@ -816,13 +883,8 @@ const REFERENCE_KEYS: [Key; 6] = [
 ];
 /// `kind = "pid-reference"`: the reference keys, then the PID gains on the valve command u (m)
 /// for the error a_ref − z_s'' (m/s²).
-pub const CTRL_PID: &[Key] = &[
-    REFERENCE_KEYS[0],
-    REFERENCE_KEYS[1],
-    REFERENCE_KEYS[2],
-    REFERENCE_KEYS[3],
-    REFERENCE_KEYS[4],
-    REFERENCE_KEYS[5],
+pub const CTRL_PID: &[Key] = &join::<11>(&REFERENCE_KEYS, &PID_OWN);
+const PID_OWN: [Key; 5] = [
     real(
         "kp",
         "s^2",
@@ -880,13 +942,8 @@ pub const CTRL_LYAPUNOV: &[Key] = &[
     ),
 ];
 /// `kind = "sliding-two-surface"`: the reference keys, then the surface rates.
-pub const CTRL_SLIDING: &[Key] = &[
-    REFERENCE_KEYS[0],
-    REFERENCE_KEYS[1],
-    REFERENCE_KEYS[2],
-    REFERENCE_KEYS[3],
-    REFERENCE_KEYS[4],
-    REFERENCE_KEYS[5],
+pub const CTRL_SLIDING: &[Key] = &join::<8>(&REFERENCE_KEYS, &SLIDING_OWN);
+const SLIDING_OWN: [Key; 2] = [
     pos(
         "k1",
         "1/s",
@@ -955,10 +1012,9 @@ const LQ_MODELS: &[&str] = &[
 /// The keys of the LQ problem, shared by `lqr` and `mpc`.
 const LQ: [Key; 5] = [W_ACCEL, W_TRAVEL, W_TYRE, W_FORCE, FORCE_MAX];
 /// `kind = "lqr"`: the LQ keys, then the inner-loop keys of [`lq_inner::ALL`].
-pub const CTRL_LQR: &[Key] = &lq_inner::join::<14>(&LQ, &lq_inner::ALL);
+pub const CTRL_LQR: &[Key] = &join::<14>(&LQ, &lq_inner::ALL);
 /// `kind = "mpc"`: the LQ keys, the MPC's own, then the inner-loop keys.
-pub const CTRL_MPC: &[Key] =
-    &lq_inner::join::<21>(&lq_inner::join::<12>(&LQ, &MPC_OWN), &lq_inner::ALL);
+pub const CTRL_MPC: &[Key] = &join::<21>(&join::<12>(&LQ, &MPC_OWN), &lq_inner::ALL);
 /// QP formulations of `kind = "mpc"`.
 pub const MPC_FORMULATIONS: &[&str] = &["sparse", "condensed"];
 /// The MPC's own keys.
@@ -1038,7 +1094,8 @@ pub const METRICS: &[Key] = &[Key {
 pub const VALVE_LAWS: &[&str] = &["fast", "second-surface"];
 /// `kind = "skyhook-force-tracking"` (seed 001). The nominal α, β, γ are the law's model (the
 /// adaptive kinds' initial estimates); A, P_s, τ and the car parameters are taken as known.
-pub const CTRL_FORCE_TRACKING: &[Key] = &[
+pub const CTRL_FORCE_TRACKING: &[Key] = &FORCE_TRACKING;
+const FORCE_TRACKING: [Key; 5] = [
     real(
         "c_sky",
         "N s/m",
@@ -1077,12 +1134,8 @@ pub const CTRL_FORCE_TRACKING: &[Key] = &[
 ];
 /// `kind = "adaptive-force-tracking"` and `"adaptive-regional"`: the force-tracking keys and the
 /// adaptation gains (θ̂_i' = ρ_i θ_0,i² s φ_i, θ_0 the nominal value).
-pub const CTRL_ADAPTIVE: &[Key] = &[
-    CTRL_FORCE_TRACKING[0],
-    CTRL_FORCE_TRACKING[1],
-    CTRL_FORCE_TRACKING[2],
-    CTRL_FORCE_TRACKING[3],
-    CTRL_FORCE_TRACKING[4],
+pub const CTRL_ADAPTIVE: &[Key] = &join::<9>(&FORCE_TRACKING, &ADAPTATION);
+const ADAPTATION: [Key; 4] = [
     real(
         "gain_alpha",
         "1/Pa^2",
@@ -1410,13 +1463,4 @@ const ALL: &[&[Key]] = &[
 /// Whether `name` is a key of any table or kind.
 pub fn is_known(name: &str) -> bool {
     ALL.iter().any(|g| g.iter().any(|k| k.name == name))
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn controller_kinds_match_the_registry() {
-        let names: Vec<&str> = super::CONTROLLERS.iter().map(|c| c.name).collect();
-        assert_eq!(names, super::CONTROLLER_KINDS);
-    }
 }

@@ -25,6 +25,7 @@ use toml::de::DeTable;
 
 pub use alleyne_hedrick::ForceTrackingSpec;
 pub use error::ScenarioError;
+use keys::key;
 pub use mpc::{ForceLoop, LqDesign};
 pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
 pub use perturbation::{Dist, ParamRange, Perturbation, Sample, Sampling};
@@ -414,7 +415,7 @@ fn parse_root(
     // Unknown top-level names were rejected above, so only `name` and `description` are read
     // here; the tables follow.
     let mut top = Table::new(src, "", span.start..span.start, Some(root));
-    let name = top.text(&keys::TOP[0])?.unwrap_or_default();
+    let name = top.text(key!(keys::TOP, "name"))?.unwrap_or_default();
     // The name becomes the log's file name: keep it a plain, visible file stem.
     let plain = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.');
     if name.is_empty() || name.starts_with('.') || !name.chars().all(plain) {
@@ -436,7 +437,9 @@ fn parse_root(
             )),
         ));
     }
-    let description = top.text(&keys::TOP[1])?.unwrap_or_default();
+    let description = top
+        .text(key!(keys::TOP, "description"))?
+        .unwrap_or_default();
 
     let mut sim_t = sub(src, root, "sim", span.clone())?;
     let sim = parse_sim(&mut sim_t)?;
@@ -449,9 +452,9 @@ fn parse_root(
     let mut ctl_t = sub(src, root, "controller", span.clone())?;
     let controller = parse_controller(&mut ctl_t, &vehicle, &sim)?;
     let mut lim_t = sub(src, root, "limits", span.clone())?;
-    let travel_limit = lim_t.real(&keys::LIMITS[0], None)?;
+    let travel_limit = lim_t.real(key!(keys::LIMITS, "travel"), None)?;
     let mut met_t = sub(src, root, "metrics", span.clone())?;
-    let window = met_t.pair(&keys::METRICS[0])?;
+    let window = met_t.pair(key!(keys::METRICS, "window"))?;
     if let Some((t0, t1)) = window
         && (t0 < 0.0 || t1 > sim.duration + 1e-12)
     {
@@ -594,14 +597,13 @@ fn parse_sim(t: &mut Table<'_, '_>) -> Result<Sim, ScenarioError> {
             None,
         ));
     }
-    let k = keys::SIM;
-    let duration = t.real_req(&k[0])?;
-    let dt = t.real_req(&k[1])?;
-    let method = t.choice(&k[2])?.unwrap_or("rk4");
-    let rtol = t.real_req(&k[3])?;
-    let atol = t.real_req(&k[4])?;
-    let log_rate = t.real_req(&k[5])?;
-    let strict = t.choice(&k[6])? == Some("strict");
+    let duration = t.real_req(key!(keys::SIM, "duration"))?;
+    let dt = t.real_req(key!(keys::SIM, "dt"))?;
+    let method = t.choice(key!(keys::SIM, "method"))?.unwrap_or("rk4");
+    let rtol = t.real_req(key!(keys::SIM, "rtol"))?;
+    let atol = t.real_req(key!(keys::SIM, "atol"))?;
+    let log_rate = t.real_req(key!(keys::SIM, "log_rate"))?;
+    let strict = t.choice(key!(keys::SIM, "accuracy"))? == Some("strict");
     if dt > duration {
         return Err(t.error(
             "dt",
@@ -668,7 +670,7 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
             None,
         ));
     }
-    let model = match t.choice(&keys::VEHICLE[0])? {
+    let model = match t.choice(key!(keys::VEHICLE, "model"))? {
         Some("quarter-car-hydraulic") => Model::Hydraulic,
         Some("quarter-car-force-actuator") => Model::ForceActuator,
         Some("full-car") => Model::FullCar,
@@ -676,7 +678,7 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
         _ => Model::QuarterCar,
     };
     let preset_name = t
-        .choice(&keys::VEHICLE[1])?
+        .choice(key!(keys::VEHICLE, "preset"))?
         .unwrap_or(multi_corner::default_preset(model));
     multi_corner::check_preset(t, model, preset_name)?;
     t.out
@@ -697,14 +699,21 @@ fn read_plant_actuator(
     t: &mut Table<'_, '_>,
     h: &mut HydraulicParams,
 ) -> Result<(), ScenarioError> {
-    let k = keys::HYD_PLANT;
-    h.friction.coulomb = t.real_req(&k[0])?;
-    h.friction.viscous = t.real_req(&k[1])?;
-    h.friction.velocity = t.real_req(&k[2])?;
+    h.friction.coulomb = t.real_req(key!(keys::HYD_PLANT, "friction_coulomb"))?;
+    h.friction.viscous = t.real_req(key!(keys::HYD_PLANT, "friction_viscous"))?;
+    h.friction.velocity = t.real_req(key!(keys::HYD_PLANT, "friction_velocity"))?;
     for (key, slot, symmetric) in [
-        (&k[3], &mut h.alpha_neg, h.alpha),
-        (&k[4], &mut h.beta_neg, h.beta),
-        (&k[5], &mut h.gamma_neg, h.gamma),
+        (
+            key!(keys::HYD_PLANT, "alpha_neg"),
+            &mut h.alpha_neg,
+            h.alpha,
+        ),
+        (key!(keys::HYD_PLANT, "beta_neg"), &mut h.beta_neg, h.beta),
+        (
+            key!(keys::HYD_PLANT, "gamma_neg"),
+            &mut h.gamma_neg,
+            h.gamma,
+        ),
     ] {
         *slot = t.real(key, None)?.unwrap_or(symmetric);
         t.out.insert(key.name.into(), toml::Value::Float(*slot));
@@ -796,23 +805,19 @@ fn parse_road(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
             None,
         ));
     }
-    let kind = t.choice(&keys::ROAD[0])?.unwrap_or("flat");
+    let kind = t.choice(key!(keys::ROAD, "kind"))?.unwrap_or("flat");
     Ok(match kind {
-        "sine" => {
-            let k = keys::ROAD_SINE;
-            RoadSpec::Sine(Sine {
-                amplitude: t.real_req(&k[0])?,
-                frequency: t.real_req(&k[1])?,
-                start: t.real_req(&k[2])?,
-            })
-        }
+        "sine" => RoadSpec::Sine(Sine {
+            amplitude: t.real_req(key!(keys::ROAD_SINE, "amplitude"))?,
+            frequency: t.real_req(key!(keys::ROAD_SINE, "frequency"))?,
+            start: t.real_req(key!(keys::ROAD_SINE, "start"))?,
+        }),
         "bump" => {
-            let k = keys::ROAD_BUMP;
-            let height = t.real_req(&k[0])?;
-            let duration = t.real(&k[1], None)?;
-            let length = t.real(&k[2], None)?;
-            let speed = t.real(&k[3], None)?;
-            let start = t.real_req(&k[4])?;
+            let height = t.real_req(key!(keys::ROAD_BUMP, "height"))?;
+            let duration = t.real(key!(keys::ROAD_BUMP, "duration"), None)?;
+            let length = t.real(key!(keys::ROAD_BUMP, "length"), None)?;
+            let speed = t.real(key!(keys::ROAD_BUMP, "speed"), None)?;
+            let start = t.real_req(key!(keys::ROAD_BUMP, "start"))?;
             let duration = match (duration, length, speed) {
                 (Some(d), None, None) => d,
                 (None, Some(l), Some(v)) => l / v,
@@ -851,14 +856,16 @@ fn parse_road(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
 }
 
 fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
-    let k = keys::ROAD_ISO;
-    let class = t.choice(&k[0])?;
-    let level = match t.choice(&k[1])?.unwrap_or("mean") {
+    let class = t.choice(key!(keys::ROAD_ISO, "class"))?;
+    let level = match t
+        .choice(key!(keys::ROAD_ISO, "class_level"))?
+        .unwrap_or("mean")
+    {
         "lower" => ClassLevel::Lower,
         "upper" => ClassLevel::Upper,
         _ => ClassLevel::Mean,
     };
-    let explicit = t.real(&k[2], None)?;
+    let explicit = t.real(key!(keys::ROAD_ISO, "gd_n0"), None)?;
     let gd_n0 = match (class, explicit) {
         (Some(c), None) => {
             let v = RoadClass::from_letter(c)
@@ -896,10 +903,10 @@ fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
             ));
         }
     };
-    let speed = t.real_req(&k[3])?;
-    let waviness = t.real_req(&k[4])?;
-    let n1 = t.real_req(&k[5])?;
-    let n2 = t.real_req(&k[6])?;
+    let speed = t.real_req(key!(keys::ROAD_ISO, "speed"))?;
+    let waviness = t.real_req(key!(keys::ROAD_ISO, "waviness"))?;
+    let n1 = t.real_req(key!(keys::ROAD_ISO, "n_min"))?;
+    let n2 = t.real_req(key!(keys::ROAD_ISO, "n_max"))?;
     if n1 >= n2 {
         return Err(t.error(
             "n_max",
@@ -907,13 +914,19 @@ fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
             None,
         ));
     }
-    let method = match t.choice(&k[7])?.unwrap_or("harmonic") {
+    let method = match t
+        .choice(key!(keys::ROAD_ISO, "method"))?
+        .unwrap_or("harmonic")
+    {
         "filtered-noise" => IsoMethod::FilteredNoise,
         _ => IsoMethod::Harmonic,
     };
-    let seed = t.int(&k[8])?.unwrap_or(0) as u64;
-    let dx = t.real_req(&k[9])?;
-    let tracks = match t.choice(&k[10])?.unwrap_or("identical") {
+    let seed = t.int(key!(keys::ROAD_ISO, "seed"))?.unwrap_or(0) as u64;
+    let dx = t.real_req(key!(keys::ROAD_ISO, "dx"))?;
+    let tracks = match t
+        .choice(key!(keys::ROAD_ISO, "tracks"))?
+        .unwrap_or("identical")
+    {
         "independent" => Tracks::Independent,
         "isotropic" => Tracks::Isotropic,
         _ => Tracks::Identical,
@@ -952,8 +965,10 @@ fn parse_controller(
     vehicle: &Vehicle,
     sim: &Sim,
 ) -> Result<ControllerSpec, ScenarioError> {
-    let kind = t.choice(&keys::CONTROLLER[0])?.unwrap_or("passive");
-    let rate = t.real(&keys::CONTROLLER[1], None)?;
+    let kind = t
+        .choice(key!(keys::CONTROLLER, "kind"))?
+        .unwrap_or("passive");
+    let rate = t.real(key!(keys::CONTROLLER, "rate"), None)?;
     let info = keys::CONTROLLERS
         .iter()
         .find(|c| c.name == kind)
@@ -970,7 +985,9 @@ fn parse_controller(
         ));
     }
     let nominal = if info.nominal {
-        let preset = t.choice(&keys::NOMINAL[0])?.unwrap_or(vehicle.preset);
+        let preset = t
+            .choice(key!(keys::NOMINAL, "preset"))?
+            .unwrap_or(vehicle.preset);
         t.out
             .insert("preset".into(), toml::Value::String(preset.into()));
         read_params(t, vehicle.model, preset)?
@@ -1011,21 +1028,23 @@ fn parse_controller(
     let kind = match kind {
         "backstepping" => ControllerKind::Backstepping(multi_corner::parse_backstepping(t)?),
         "skyhook" => ControllerKind::Skyhook {
-            c_sky: t.real_req(&keys::CTRL_SKYHOOK[0])?,
+            c_sky: t.real_req(key!(keys::CTRL_SKYHOOK, "c_sky"))?,
         },
         "open-loop" => {
-            let k = keys::CTRL_OPEN_LOOP;
-            let waveform = match t.choice(&k[0])?.unwrap_or("constant") {
+            let waveform = match t
+                .choice(key!(keys::CTRL_OPEN_LOOP, "waveform"))?
+                .unwrap_or("constant")
+            {
                 "sine" => Waveform::Sine,
                 "step" => Waveform::Step,
                 _ => Waveform::Constant,
             };
             ControllerKind::OpenLoop {
                 waveform,
-                amplitude: t.real_req(&k[1])?,
-                offset: t.real_req(&k[2])?,
-                frequency: t.real_req(&k[3])?,
-                start: t.real_req(&k[4])?,
+                amplitude: t.real_req(key!(keys::CTRL_OPEN_LOOP, "amplitude"))?,
+                offset: t.real_req(key!(keys::CTRL_OPEN_LOOP, "offset"))?,
+                frequency: t.real_req(key!(keys::CTRL_OPEN_LOOP, "frequency"))?,
+                start: t.real_req(key!(keys::CTRL_OPEN_LOOP, "start"))?,
             }
         }
         _ => ControllerKind::Passive,

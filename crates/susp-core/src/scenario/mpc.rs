@@ -2,7 +2,7 @@
 //! [`LqCar`](crate::control::LqCar)), directly on the linear quarter car or, on the actuator
 //! models, over an inner force loop ([`crate::control::lq::outer`]).
 
-use super::keys::{CTRL_LQR, CTRL_MPC, lq_inner};
+use super::keys::{CTRL_LQR, CTRL_MPC, Key, key, lq_inner};
 use super::reader::Table;
 use super::{BodyParams, ControllerKind, Model, ScenarioError, Vehicle};
 use crate::control::hydraulic::force_tracking::ForceTrackingLaw;
@@ -50,12 +50,11 @@ fn weights(
     nominal: &Vehicle,
     rate: f64,
 ) -> Result<LqWeights, ScenarioError> {
-    let k = CTRL_LQR;
     let w = LqWeights {
-        accel: t.real_req(&k[0])?,
-        travel: t.real_req(&k[1])?,
-        tyre: t.real_req(&k[2])?,
-        force: t.real_req(&k[3])?,
+        accel: t.real_req(key!(CTRL_LQR, "w_accel"))?,
+        travel: t.real_req(key!(CTRL_LQR, "w_travel"))?,
+        tyre: t.real_req(key!(CTRL_LQR, "w_tyre"))?,
+        force: t.real_req(key!(CTRL_LQR, "w_force"))?,
     };
     let period = 1.0 / rate;
     let design = match nominal.body {
@@ -106,13 +105,12 @@ fn force_loop(
     let inner = match nominal.model {
         Model::ForceActuator => {
             reject(t, &lq_inner::SLIDING, model, SLI)?;
-            let k = &lq_inner::LINEARISING;
             let h = &nominal.hyd;
             ForceLoop::Linearising(InnerGains {
-                lambda_t: t.real_req(&k[0])?,
-                lambda_c: t.real_req(&k[1])?,
-                k_c: t.real_req(&k[2])?,
-                f_max: t.real_req(&k[3])? * h.ps * h.area,
+                lambda_t: t.real_req(key!(&lq_inner::LINEARISING, "lambda_t"))?,
+                lambda_c: t.real_req(key!(&lq_inner::LINEARISING, "lambda_c"))?,
+                k_c: t.real_req(key!(&lq_inner::LINEARISING, "k_c"))?,
+                f_max: t.real_req(key!(&lq_inner::LINEARISING, "f_max_ratio"))? * h.ps * h.area,
             })
         }
         Model::Hydraulic => {
@@ -170,24 +168,23 @@ pub(super) fn parse(
     let design = match kind {
         "lqr" => LqDesign::Lqr {
             weights: weights(t, nominal, rate)?,
-            force_max: t.real_req(&CTRL_LQR[4])?,
+            force_max: t.real_req(key!(CTRL_LQR, "force_max"))?,
         },
         _ => {
-            let k = CTRL_MPC;
             let weights = weights(t, nominal, rate)?;
-            let int = |t: &mut Table<'_, '_>, i: usize| -> Result<i64, ScenarioError> {
-                Ok(t.int(&k[i])?.expect("has a default"))
+            let int = |t: &mut Table<'_, '_>, key: &Key| -> Result<i64, ScenarioError> {
+                Ok(t.int(key)?.expect("has a default"))
             };
             LqDesign::Mpc(MpcConfig {
                 weights,
-                force_max: t.real_req(&k[4])?,
-                force_rate_max: t.real_req(&k[5])?,
-                horizon: int(t, 6)? as usize,
-                preview: int(t, 7)? as usize,
-                slack_penalty: t.real_req(&k[8])?,
-                preview_noise: t.real_req(&k[9])?,
-                preview_seed: int(t, 10)? as u64,
-                formulation: match t.choice(&k[11])? {
+                force_max: t.real_req(key!(CTRL_MPC, "force_max"))?,
+                force_rate_max: t.real_req(key!(CTRL_MPC, "force_rate_max"))?,
+                horizon: int(t, key!(CTRL_MPC, "horizon"))? as usize,
+                preview: int(t, key!(CTRL_MPC, "preview"))? as usize,
+                slack_penalty: t.real_req(key!(CTRL_MPC, "slack_penalty"))?,
+                preview_noise: t.real_req(key!(CTRL_MPC, "preview_noise"))?,
+                preview_seed: int(t, key!(CTRL_MPC, "preview_seed"))? as u64,
+                formulation: match t.choice(key!(CTRL_MPC, "formulation"))? {
                     Some("condensed") if nominal.body.is_some() => {
                         return Err(t.error(
                             "formulation",

@@ -1,7 +1,7 @@
 //! Scenario side of the multi-corner models (seed 003): their presets and parameter keys, the
 //! `axle-bumps` road and the `backstepping` controller keys.
 
-use super::keys;
+use super::keys::{self, key};
 use super::reader::Table;
 use super::{Model, RoadSpec, ScenarioError, Tracks};
 use crate::control::BacksteppingGains;
@@ -162,13 +162,12 @@ pub(super) fn read_body(t: &mut Table<'_, '_>, preset: &str) -> Result<BodyParam
 /// The corner actuator dynamics ([`keys::CORNER_ACTUATOR`]); a rate limit needs a lag, since it
 /// acts on the lag's force state.
 pub(super) fn read_actuator(t: &mut Table<'_, '_>) -> Result<CornerActuator, ScenarioError> {
-    let k = keys::CORNER_ACTUATOR;
-    let tau = t.real_req(&k[0])?;
-    let force_max = t.real(&k[1], None)?;
-    let rate_max = t.real(&k[2], None)?;
+    let tau = t.real_req(key!(keys::CORNER_ACTUATOR, "actuator_tau"))?;
+    let force_max = t.real(key!(keys::CORNER_ACTUATOR, "actuator_force_max"), None)?;
+    let rate_max = t.real(key!(keys::CORNER_ACTUATOR, "actuator_rate_max"), None)?;
     if rate_max.is_some() && tau == 0.0 {
         return Err(t.error(
-            k[2].name,
+            "actuator_rate_max",
             "a rate limit acts on the lagged actuator force: it needs actuator_tau > 0".into(),
             Some("set actuator_tau (s), e.g. the actuator's time constant".into()),
         ));
@@ -195,12 +194,11 @@ pub struct AxleBumps {
 
 /// `[road] kind = "axle-bumps"`.
 pub(super) fn parse_axle_bumps(t: &mut Table<'_, '_>) -> Result<AxleBumps, ScenarioError> {
-    let k = keys::ROAD_AXLE_BUMPS;
     Ok(AxleBumps {
-        amplitude: t.real_req(&k[0])?,
-        duration: t.real_req(&k[1])?,
-        front_start: t.real_req(&k[2])?,
-        rear_start: t.real_req(&k[3])?,
+        amplitude: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "amplitude"))?,
+        duration: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "duration"))?,
+        front_start: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "front_start"))?,
+        rear_start: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "rear_start"))?,
     })
 }
 
@@ -208,18 +206,23 @@ pub(super) fn parse_axle_bumps(t: &mut Table<'_, '_>) -> Result<AxleBumps, Scena
 pub(super) fn parse_backstepping(
     t: &mut Table<'_, '_>,
 ) -> Result<BacksteppingGains<4>, ScenarioError> {
-    let k = keys::CTRL_BACKSTEPPING;
-    let linear = t.choice(&k[0])? == Some("linear");
+    let linear = t.choice(key!(keys::CTRL_BACKSTEPPING, "filter"))? == Some("linear");
     let mut g = BacksteppingGains {
-        eps0: t.real_req(&k[1])?,
-        kappa: t.real_req(&k[2])?,
-        m1: t.real_req(&k[3])?,
-        m2: t.real_req(&k[4])?,
-        c1: t.real_req(&k[5])?,
-        c2: t.real_req(&k[6])?,
+        eps0: t.real_req(key!(keys::CTRL_BACKSTEPPING, "eps0"))?,
+        kappa: t.real_req(key!(keys::CTRL_BACKSTEPPING, "kappa"))?,
+        m1: t.real_req(key!(keys::CTRL_BACKSTEPPING, "m1"))?,
+        m2: t.real_req(key!(keys::CTRL_BACKSTEPPING, "m2"))?,
+        c1: t.real_req(key!(keys::CTRL_BACKSTEPPING, "c1"))?,
+        c2: t.real_req(key!(keys::CTRL_BACKSTEPPING, "c2"))?,
         weights: [0.0; 4],
     };
-    for (w, key) in g.weights.iter_mut().zip(&k[7..]) {
+    let weights = [
+        key!(keys::CTRL_BACKSTEPPING, "kappa_1"),
+        key!(keys::CTRL_BACKSTEPPING, "kappa_2"),
+        key!(keys::CTRL_BACKSTEPPING, "kappa_3"),
+        key!(keys::CTRL_BACKSTEPPING, "kappa_4"),
+    ];
+    for (w, key) in g.weights.iter_mut().zip(weights) {
         *w = t.real_req(key)?;
     }
     if linear {

@@ -27,7 +27,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use toml::de::{DeTable, DeValue};
 
-use super::keys::{self, Default, Key, Kind};
+use super::keys::{self, Default, Key, Kind, key};
 use super::reader::{Table, describe, nearest, quoted};
 use super::{RoadSpec, Scenario, ScenarioError};
 
@@ -252,12 +252,16 @@ pub(crate) fn parse(
     else {
         return Ok(None);
     };
-    let sampling = t.choice(&PERTURBATION[0])?.unwrap_or("corners");
-    let samples = t.int(&PERTURBATION[1])?;
-    let seed = t.int(&PERTURBATION[2])?.unwrap_or(0) as u64;
-    let levels = t.int(&PERTURBATION[3])?.unwrap_or(3) as u32;
-    let road_seeds = t.int(&PERTURBATION[4])?.unwrap_or(1) as u64;
-    let worst_metric = t.text(&PERTURBATION[5])?.unwrap_or_default();
+    let sampling = t
+        .choice(key!(PERTURBATION, "sampling"))?
+        .unwrap_or("corners");
+    let samples = t.int(key!(PERTURBATION, "samples"))?;
+    let seed = t.int(key!(PERTURBATION, "seed"))?.unwrap_or(0) as u64;
+    let levels = t.int(key!(PERTURBATION, "levels"))?.unwrap_or(3) as u32;
+    let road_seeds = t.int(key!(PERTURBATION, "road_seeds"))?.unwrap_or(1) as u64;
+    let worst_metric = t
+        .text(key!(PERTURBATION, "worst_metric"))?
+        .unwrap_or_default();
     let metric_names = crate::metrics::METRICS.iter().map(|m| m.name);
     if !metric_names.clone().any(|m| m == worst_metric) {
         return Err(t.error(
@@ -388,14 +392,15 @@ fn parse_range(
     levels: u32,
     sampling: Sampling,
 ) -> Result<ParamRange, ScenarioError> {
-    let k = PERTURBATION_RANGE;
-    let rel = r.real(&k[0], None)?;
-    let min = r.real(&k[1], None)?;
-    let max = r.real(&k[2], None)?;
-    let normal = r.choice(&k[3])? == Some("normal");
-    let rel_std = r.real(&k[4], None)?;
-    let std = r.real(&k[5], None)?;
-    let levels = r.int(&k[6])?.map_or(levels, |l| l as u32);
+    let rel = r.real(key!(PERTURBATION_RANGE, "rel"), None)?;
+    let min = r.real(key!(PERTURBATION_RANGE, "min"), None)?;
+    let max = r.real(key!(PERTURBATION_RANGE, "max"), None)?;
+    let normal = r.choice(key!(PERTURBATION_RANGE, "dist"))? == Some("normal");
+    let rel_std = r.real(key!(PERTURBATION_RANGE, "rel_std"), None)?;
+    let std = r.real(key!(PERTURBATION_RANGE, "std"), None)?;
+    let levels = r
+        .int(key!(PERTURBATION_RANGE, "levels"))?
+        .map_or(levels, |l| l as u32);
     let Kind::Real {
         min: phys_lo,
         max: phys_hi,

@@ -1,7 +1,7 @@
 //! Keys of the two-loop controllers of seed 002 (Zhang et al. 2007): the inner
 //! feedback-linearising force loop shared by every kind, and each outer law's own.
 
-use super::{Default, Key, pos, real};
+use super::{Default, Key, join, pos, real};
 
 /// Inner force loop λ_t, 1/s.
 pub const LAMBDA_T: Key = pos(
@@ -85,30 +85,14 @@ pub const DSMC_LAYER: Key = pos(
     "boundary layer φ of σ",
 );
 
-/// Keys of the inner loop (every two-loop kind).
-const INNER: [Key; 4] = [LAMBDA_T, LAMBDA_C, K_C, F_MAX_RATIO];
+/// Keys of the inner loop (every two-loop kind; the force loop of `lqr` and `mpc` on this model).
+pub const INNER: [Key; 4] = [LAMBDA_T, LAMBDA_C, K_C, F_MAX_RATIO];
 
 /// `kind = "smc"`.
-pub const CTRL_SMC: &[Key] = &[
-    SURFACE_LAMBDA,
-    SMC_GAIN,
-    SMC_LAYER,
-    INNER[0],
-    INNER[1],
-    INNER[2],
-    INNER[3],
-];
+pub const CTRL_SMC: &[Key] = &join::<7>(&[SURFACE_LAMBDA, SMC_GAIN, SMC_LAYER], &INNER);
 /// `kind = "dynamic-smc"` and `"dynamic-smc-fuzzy"`.
-pub const CTRL_DSMC: &[Key] = &[
-    SURFACE_LAMBDA,
-    SURFACE_MU,
-    DSMC_GAIN,
-    DSMC_LAYER,
-    INNER[0],
-    INNER[1],
-    INNER[2],
-    INNER[3],
-];
+pub const CTRL_DSMC: &[Key] =
+    &join::<8>(&[SURFACE_LAMBDA, SURFACE_MU, DSMC_GAIN, DSMC_LAYER], &INNER);
 
 /// LQG weight on travel².
 pub const Q_TRAVEL: Key = real(
@@ -174,7 +158,8 @@ pub const NOISE_SEED: Key = Key {
 };
 
 /// `kind = "lqg"`.
-pub const CTRL_LQG: &[Key] = &[
+pub const CTRL_LQG: &[Key] = &join::<11>(&LQG_OWN, &INNER);
+const LQG_OWN: [Key; 7] = [
     Q_TRAVEL,
     Q_TYRE,
     R_FORCE,
@@ -182,8 +167,4 @@ pub const CTRL_LQG: &[Key] = &[
     TRAVEL_NOISE,
     ROAD_NOISE,
     NOISE_SEED,
-    INNER[0],
-    INNER[1],
-    INNER[2],
-    INNER[3],
 ];
