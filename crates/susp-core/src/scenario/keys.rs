@@ -17,8 +17,9 @@
 //! let _ = const { named(SIM, "dtt") }; // no such key: the constant fails to evaluate
 //! ```
 //!
-//! Tables that share keys are built from the shared keys with [`join`], and the kind list of
-//! the `kind` key is derived from [`CONTROLLERS`], so no name is kept in two lists by hand.
+//! Tables that share keys are built from the shared keys with [`join`]; the kind list of the
+//! `kind` key and the known-key set of [`is_known`] are derived from [`CONTROLLERS`] and
+//! [`model_params`], so adding a kind or a model adds its keys everywhere at once.
 
 pub mod lq_inner;
 pub mod two_loop;
@@ -1427,40 +1428,60 @@ pub const CTRL_BACKSTEPPING: &[Key] = &[
     weight("kappa_4"),
 ];
 
-/// Every key group, for telling a misspelt key from a key of another table or kind.
-const ALL: &[&[Key]] = &[
+/// The key groups of no controller kind and no model (those come from [`CONTROLLERS`] and
+/// [`model_params`]).
+const FIXED_GROUPS: &[&[Key]] = &[
     TOP,
     SIM,
     VEHICLE,
-    CAR_PARAMS,
-    HYD_PARAMS,
-    HYD_PLANT,
-    CORNER_ACTUATOR,
     ROAD,
     ROAD_SINE,
     ROAD_BUMP,
     ROAD_ISO,
-    CONTROLLER,
-    CTRL_SKYHOOK,
-    CTRL_OPEN_LOOP,
-    CTRL_PID,
-    CTRL_LYAPUNOV,
-    CTRL_SLIDING,
-    CTRL_FORCE_TRACKING,
-    CTRL_ADAPTIVE,
-    CTRL_LQR,
-    CTRL_MPC,
-    CTRL_BACKSTEPPING,
-    FULL_CAR_PARAMS,
     ROAD_AXLE_BUMPS,
+    CONTROLLER,
     LIMITS,
     METRICS,
-    CTRL_SMC,
-    CTRL_DSMC,
-    CTRL_LQG,
 ];
 
-/// Whether `name` is a key of any table or kind.
+/// Whether `name` is a key of any table, model or controller kind: tells a misspelt key from a
+/// key of another table or kind.
 pub fn is_known(name: &str) -> bool {
-    ALL.iter().any(|g| g.iter().any(|k| k.name == name))
+    let models = MODEL_NAMES
+        .iter()
+        .flat_map(|m| model_params(m).iter().copied());
+    let kinds = CONTROLLERS.iter().map(|c| c.keys);
+    FIXED_GROUPS
+        .iter()
+        .copied()
+        .chain(models)
+        .chain(kinds)
+        .any(|g| g.iter().any(|k| k.name == name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{CONTROLLER_KINDS, CONTROLLERS, is_known};
+
+    #[test]
+    fn known_keys_come_from_every_table_model_and_kind() {
+        for name in [
+            "name",
+            "dt",
+            "window",
+            "actuator_tau",
+            "tau",
+            "switch_gain",
+            "kappa_4",
+        ] {
+            assert!(is_known(name), "{name}");
+        }
+        assert!(!is_known("dtt"));
+    }
+
+    #[test]
+    fn controller_kinds_are_the_registry_names() {
+        let names: Vec<&str> = CONTROLLERS.iter().map(|c| c.name).collect();
+        assert_eq!(names, CONTROLLER_KINDS);
+    }
 }
