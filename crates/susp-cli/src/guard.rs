@@ -4,8 +4,8 @@
 //! Each guard names the estimate, the limit and the flag that raises it; a refused call exits
 //! with status 2 (bad usage), like an invalid scenario.
 
+use susp_core::engine::estimate::RunEstimate;
 use susp_core::scenario::Scenario;
-use susp_core::scenario::estimate::RunEstimate;
 
 /// Default `--max-log-size`: 1 GiB of MCAP logs for one call.
 pub const DEFAULT_MAX_LOG_BYTES: u64 = 1 << 30;

@@ -8,7 +8,8 @@
 mod api;
 pub mod atomic_file;
 mod catalog;
-mod config;
+pub mod config;
+pub mod estimate;
 mod keep_running;
 mod lanes;
 mod lq;

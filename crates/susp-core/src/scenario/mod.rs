@@ -8,7 +8,6 @@
 
 mod alleyne_hedrick;
 mod error;
-pub mod estimate;
 mod hashemipour;
 pub mod keys;
 mod mpc;
@@ -33,7 +32,7 @@ pub use reader::{MAX_SOURCE_BYTES, number_text};
 use reader::{Source, Table, nearest, quoted};
 
 use crate::control::Waveform;
-use crate::engine::{MAX_STEPS, SimConfig};
+use crate::engine::config::{ConfigError, MAX_STEPS, SimConfig};
 use crate::integrate::Method;
 use crate::plant::params::{self, Preset};
 use crate::plant::{
@@ -528,7 +527,7 @@ fn parse_root(
     let vehicle_table = resolved.get("vehicle").and_then(toml::Value::as_table);
     let perturbation =
         perturbation::parse(&mut pert_t, root, &vehicle_keys[1..], vehicle_table, &road)?;
-    pert_t.finish(&[perturbation::PERTURBATION], " in [perturbation]")?;
+    pert_t.finish(&[keys::PERTURBATION], " in [perturbation]")?;
     Ok(Scenario {
         name,
         description,
@@ -569,7 +568,7 @@ fn sim_config(
     window: Option<(f64, f64)>,
     travel_limit: Option<f64>,
     warnings: &[String],
-) -> Result<SimConfig, crate::engine::ConfigError> {
+) -> Result<SimConfig, ConfigError> {
     let mut c = SimConfig::new(sim.duration, sim.dt)?
         .with_method(sim.method)?
         .with_log_rate(sim.log_rate)?;

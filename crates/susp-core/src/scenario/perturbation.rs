@@ -27,7 +27,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use toml::de::{DeTable, DeValue};
 
-use super::keys::{self, Default, Key, Kind, key};
+use super::keys::{self, Key, Kind, MAX_SAMPLES, PERTURBATION, PERTURBATION_RANGE, key};
 use super::reader::{Table, describe, nearest, quoted};
 use super::{RoadSpec, Scenario, ScenarioError};
 
@@ -100,141 +100,8 @@ pub struct Sample {
     pub road_seed: Option<u64>,
 }
 
-/// Most samples one study may have.
-pub const MAX_SAMPLES: u64 = 1 << 32;
 /// Tries before a truncated normal gives up rejecting and clamps (an interval many σ away).
 const MAX_REJECTIONS: usize = 10_000;
-
-/// Sampling designs.
-pub const SAMPLINGS: &[&str] = &["corners", "monte-carlo", "grid"];
-
-/// `[perturbation]` keys (besides the parameter entries).
-pub const PERTURBATION: &[Key] = &[
-    Key {
-        name: "sampling",
-        unit: "",
-        kind: Kind::Choice(SAMPLINGS),
-        default: Default::Required,
-        doc: "design: 2^k bound combinations plus nominal, random draws, or a full grid",
-    },
-    Key {
-        name: "samples",
-        unit: "",
-        kind: Kind::Int {
-            min: 1,
-            max: MAX_SAMPLES as i64,
-        },
-        default: Default::Optional,
-        doc: "monte-carlo: number of parameter points",
-    },
-    Key {
-        name: "seed",
-        unit: "",
-        kind: Kind::Int {
-            min: 0,
-            max: i64::MAX,
-        },
-        default: Default::Int(0),
-        doc: "monte-carlo: seed (point p uses ChaCha8 stream p of it)",
-    },
-    Key {
-        name: "levels",
-        unit: "",
-        kind: Kind::Int { min: 2, max: 1000 },
-        default: Default::Int(3),
-        doc: "grid: values per parameter, min to max",
-    },
-    Key {
-        name: "road_seeds",
-        unit: "",
-        kind: Kind::Int {
-            min: 1,
-            max: 1_000_000,
-        },
-        default: Default::Int(1),
-        doc: "run every point on this many ISO 8608 roads, seeds [road] seed + 0, 1, …",
-    },
-    Key {
-        name: "worst_metric",
-        unit: "",
-        kind: Kind::Text,
-        default: Default::Str("sprung_accel_rms"),
-        doc: "metric whose largest value is reported as the worst case",
-    },
-];
-
-/// Keys of one parameter entry (`ms = { rel = 0.3 }`).
-pub const PERTURBATION_RANGE: &[Key] = &[
-    Key {
-        name: "rel",
-        unit: "",
-        kind: Kind::Real {
-            min: 0.0,
-            max: 10.0,
-            min_open: true,
-        },
-        default: Default::Optional,
-        doc: "relative half-range: nominal (1 ± rel)",
-    },
-    Key {
-        name: "min",
-        unit: "parameter unit",
-        kind: Kind::Real {
-            min: -1e30,
-            max: 1e30,
-            min_open: false,
-        },
-        default: Default::Optional,
-        doc: "lower bound (with max)",
-    },
-    Key {
-        name: "max",
-        unit: "parameter unit",
-        kind: Kind::Real {
-            min: -1e30,
-            max: 1e30,
-            min_open: false,
-        },
-        default: Default::Optional,
-        doc: "upper bound (with min)",
-    },
-    Key {
-        name: "dist",
-        unit: "",
-        kind: Kind::Choice(&["uniform", "normal"]),
-        default: Default::Str("uniform"),
-        doc: "monte-carlo distribution: uniform on the bounds, or normal about nominal truncated at the bounds (default: the key's physical range)",
-    },
-    Key {
-        name: "rel_std",
-        unit: "",
-        kind: Kind::Real {
-            min: 0.0,
-            max: 10.0,
-            min_open: true,
-        },
-        default: Default::Optional,
-        doc: "normal: standard deviation / nominal",
-    },
-    Key {
-        name: "std",
-        unit: "parameter unit",
-        kind: Kind::Real {
-            min: 0.0,
-            max: 1e30,
-            min_open: true,
-        },
-        default: Default::Optional,
-        doc: "normal: standard deviation",
-    },
-    Key {
-        name: "levels",
-        unit: "",
-        kind: Kind::Int { min: 2, max: 1000 },
-        default: Default::Optional,
-        doc: "grid: values of this parameter (default: the table's levels)",
-    },
-];
 
 /// Reads `[perturbation]` (absent: `None`). `params` are the `[vehicle]` parameter key groups
 /// of the chosen model, `vehicle` the resolved `[vehicle]` table (nominal values).

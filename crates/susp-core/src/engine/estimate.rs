@@ -7,9 +7,9 @@
 //! and rounded up (it over-estimates their logs by 10–60 % in the long run), not a bound: the order of magnitude is
 //! what a guard needs.
 
-use super::Scenario;
 use crate::engine::{self, Hooks, Layout, Recorder};
 use crate::metrics::MetricSet;
+use crate::scenario::Scenario;
 
 /// Log bytes per logged field and sample: a shortest round-trip decimal is about 17 digits
 /// that zstd barely compresses (7–9 bytes), the repeated field names compress to almost
