@@ -78,19 +78,32 @@ def test_metrics_match_cli_bit_for_bit(path: Path, cli_json: CliJson) -> None:
         assert_metrics_identical(r.metrics, doc["metrics"])
 
 
+def forms(path: Path) -> list[object]:
+    """The same scenario as a str path, TOML text, a dict, and its own resolved scenario."""
+    with path.open("rb") as f:
+        as_dict = tomllib.load(f)
+    return [str(path), path.read_text(), as_dict, susp.check(path)]
+
+
 @pytest.mark.parametrize("path", SCENARIOS, ids=scenario_id)
+def test_dict_text_and_path_forms_resolve_alike(path: Path) -> None:
+    """Every form of every shipped scenario validates to the same resolved scenario: what the
+    engine gets from the path it gets from the others (the runs below confirm it)."""
+    want = susp.check(path)
+    for form in forms(path):
+        assert susp.check(form) == want  # type: ignore[arg-type]
+
+
+# One scenario of each family (folder) run in every form: the resolved scenarios are equal for
+# all (above), so the engine's input is; these runs check that nothing else differs.
+FORM_RUNS = sorted({p.parent: p for p in reversed(SCENARIOS)}.values())
+
+
+@pytest.mark.parametrize("path", FORM_RUNS, ids=scenario_id)
 def test_dict_text_and_path_forms_agree(path: Path) -> None:
     from_path = run_or_error(path)
-    from_str_path = run_or_error(str(path))
-    text = path.read_text()
-    from_text = run_or_error(text)
-    with path.open("rb") as f:
-        from_dict = run_or_error(tomllib.load(f))
-    others = [from_str_path, from_text, from_dict]
-    # The resolved scenario is a complete scenario itself.
-    others.append(run_or_error(susp.check(path)))
-    for other in others:
-        assert_results_identical(from_path, other)
+    for other in forms(path):
+        assert_results_identical(from_path, run_or_error(other))
 
 
 def test_pathlike_and_relative_path(monkeypatch: pytest.MonkeyPatch) -> None:
