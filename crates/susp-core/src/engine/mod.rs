@@ -48,6 +48,10 @@ pub enum Error {
     /// Writing the log failed.
     #[error("log: {0}")]
     Io(#[from] std::io::Error),
+    /// The scenario's stored controller design is not of its model (only a scenario assembled
+    /// by hand, not by the parser, can hold one).
+    #[error("the {0} design of the scenario is not of its model's size")]
+    Design(&'static str),
 }
 
 /// Callbacks into the caller during a run.
@@ -123,10 +127,15 @@ pub fn run(
         (ControllerKind::Passive, _) => {
             simulate(&scn.config, &car, &mut Passive, road, recorders, hooks)
         }
-        (ControllerKind::Lqr { weights, force_max }, _) => {
-            lq::run_lqr(scn, &car, weights, *force_max, road, recorders, hooks)
+        (
+            ControllerKind::Lqr {
+                force_max, design, ..
+            },
+            _,
+        ) => lq::run_lqr(scn, &car, design, *force_max, road, recorders, hooks),
+        (ControllerKind::Mpc { cfg, design }, _) => {
+            lq::run_mpc(scn, &car, cfg, design, road, recorders, hooks)
         }
-        (ControllerKind::Mpc(cfg), _) => lq::run_mpc(scn, &car, cfg, road, recorders, hooks),
         (ControllerKind::LqInner { law, inner, every }, _) => {
             lq::run_inner(scn, law, inner, *every, road, recorders, hooks)
         }

@@ -302,12 +302,15 @@ where
             let mut c = OpenLoop::new(waveform, amplitude, offset, frequency, start, sampled);
             simulate(&scn.config, plant, &mut c, road, recorders, hooks)
         }
-        ControllerKind::Lqr { weights, force_max } => {
-            let mut c = CornerMpc::lqr(nominal, weights, rate(scn), *force_max)
-                .expect("the parser solved this DARE");
+        ControllerKind::Lqr {
+            force_max, design, ..
+        } => {
+            let lq = *design.corners::<N, C>().ok_or(Error::Design("lqr"))?;
+            let mut c = CornerMpc::<P, N, C>::designed_lqr(lq, *force_max);
             simulate(&scn.config, plant, &mut c, road, recorders, hooks)
         }
-        ControllerKind::Mpc(cfg) => {
+        ControllerKind::Mpc { cfg, design } => {
+            let lq = *design.corners::<N, C>().ok_or(Error::Design("mpc"))?;
             let sensor = (cfg.preview > 0).then(|| {
                 CornerPreview::new(
                     Box::new(feet.road(&scn.road)),
@@ -316,8 +319,14 @@ where
                 )
             });
             let updates = (scn.sim.duration * rate(scn)).ceil() as usize + 1;
-            let mut c = CornerMpc::mpc(nominal, cfg, rate(scn), scn.travel_limit, sensor, updates)
-                .expect("the parser solved this DARE");
+            let mut c = CornerMpc::<P, N, C>::designed_mpc(
+                lq,
+                cfg,
+                rate(scn),
+                scn.travel_limit,
+                sensor,
+                updates,
+            );
             simulate(&scn.config, plant, &mut c, road, recorders, hooks)
         }
         // The registry admits no other law for multi-corner models; passive is the default.

@@ -25,11 +25,12 @@ use toml::de::DeTable;
 
 pub use alleyne_hedrick::ForceTrackingSpec;
 pub use error::ScenarioError;
-pub use mpc::{ForceLoop, LqDesign};
+pub use mpc::{ForceLoop, LqDesign, LqProblem};
 pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
 pub use perturbation::{Dist, ParamRange, Perturbation, Sample, Sampling};
 pub use reader::{MAX_SOURCE_BYTES, number_text};
 use reader::{Source, Table, nearest, quoted};
+pub use two_loop::OuterDesign;
 
 use crate::control::Waveform;
 use crate::engine::{MAX_STEPS, SimConfig};
@@ -190,9 +191,16 @@ pub enum ControllerKind {
         weights: crate::control::LqWeights,
         /// Force limit, N.
         force_max: f64,
+        /// The problem designed from the weights (quarter or multi-corner).
+        design: LqProblem,
     },
     /// Constrained MPC with road preview.
-    Mpc(crate::control::MpcConfig),
+    Mpc {
+        /// The MPC's parameters.
+        cfg: crate::control::MpcConfig,
+        /// The problem designed from its weights (quarter or multi-corner).
+        design: LqProblem,
+    },
     /// `lqr` or `mpc` on an actuator model, its force tracked by an inner loop.
     LqInner {
         /// The law of the linear car.
@@ -205,7 +213,7 @@ pub enum ControllerKind {
     /// An outer law over the feedback-linearising force loop (seed 002).
     TwoLoop {
         /// Outer law.
-        outer: crate::control::two_loop::OuterDesign,
+        outer: OuterDesign,
         /// Inner force loop.
         inner: crate::control::two_loop::force_linearising::InnerGains,
     },
@@ -228,7 +236,7 @@ pub struct ControllerSpec {
 impl ControllerSpec {
     /// Name of the law.
     pub fn name(&self) -> &'static str {
-        match self.kind {
+        match &self.kind {
             ControllerKind::Passive => "passive",
             ControllerKind::Skyhook { .. } => "skyhook",
             ControllerKind::OpenLoop { .. } => "open-loop",
@@ -241,7 +249,7 @@ impl ControllerSpec {
             }
             ControllerKind::ForceTracking(ForceTrackingSpec::Regional(..)) => "adaptive-regional",
             ControllerKind::Lqr { .. } => "lqr",
-            ControllerKind::Mpc(_) => "mpc",
+            ControllerKind::Mpc { .. } => "mpc",
             ControllerKind::LqInner { law, .. } => law.name(),
             ControllerKind::TwoLoop { outer, .. } => outer.name(),
             ControllerKind::Backstepping(_) => "backstepping",
@@ -987,7 +995,13 @@ fn parse_controller(
             nominal,
         });
     }
-    if let Some(kind) = mpc::parse(kind, t, &nominal, rate.unwrap_or(1.0 / sim.dt))? {
+    if let Some(kind) = mpc::parse(
+        kind,
+        t,
+        &nominal,
+        vehicle.actuator,
+        rate.unwrap_or(1.0 / sim.dt),
+    )? {
         return Ok(ControllerSpec {
             kind,
             rate,

@@ -4,15 +4,89 @@
 
 use super::keys::{CTRL_LQR, CTRL_MPC, lq_inner};
 use super::reader::Table;
+use core::any::Any;
+
 use super::{BodyParams, ControllerKind, Model, ScenarioError, Vehicle};
 use crate::control::hydraulic::force_tracking::ForceTrackingLaw;
 use crate::control::lq::mpc::{CornerLq, Formulation};
 use crate::control::two_loop::force_linearising::InnerGains;
 use crate::control::{LqCar, LqWeights, MpcConfig};
-use crate::plant::{FullCar, HalfCar};
+use crate::linalg::RiccatiError;
+use crate::plant::{Actuated, CornerActuator, FullCar, HalfCar};
+
+/// The sampled LQ problem of the controller's model (its DARE solved), designed while the
+/// parser validates the weights and kept so that the engine runs exactly this design instead
+/// of solving the same DARE again. The multi-corner problems are of the nominal body behind the
+/// simulated vehicle's corner actuators, as the engine wraps it (more states when they lag).
+#[derive(Debug, Clone, PartialEq)]
+pub enum LqProblem {
+    /// The linear quarter car (also under an inner force loop).
+    Quarter(Box<LqCar>),
+    /// The half car with ideal actuators.
+    Half(Box<CornerLq<8, 2>>),
+    /// The half car with lagging actuators.
+    HalfLagged(Box<CornerLq<10, 2>>),
+    /// The full car with ideal actuators.
+    Full(Box<CornerLq<14, 4>>),
+    /// The full car with lagging actuators.
+    FullLagged(Box<CornerLq<18, 4>>),
+}
+
+impl LqProblem {
+    /// Designs the problem of `nominal` (behind the corner actuators `act` on a multi-corner
+    /// body) with weights `w`, sampled at `rate` Hz.
+    fn design(
+        nominal: &Vehicle,
+        act: CornerActuator,
+        w: &LqWeights,
+        rate: f64,
+    ) -> Result<Self, RiccatiError> {
+        let period = 1.0 / rate;
+        Ok(match nominal.body {
+            Some(BodyParams::Full(p)) => {
+                let m = Actuated::new(FullCar::new(p), act);
+                if act.lagged() {
+                    Self::FullLagged(Box::new(CornerLq::<18, 4>::new(&m, w, period)?))
+                } else {
+                    Self::Full(Box::new(CornerLq::<14, 4>::new(&m, w, period)?))
+                }
+            }
+            Some(BodyParams::Half(p)) => {
+                let m = Actuated::new(HalfCar::new(p), act);
+                if act.lagged() {
+                    Self::HalfLagged(Box::new(CornerLq::<10, 2>::new(&m, w, period)?))
+                } else {
+                    Self::Half(Box::new(CornerLq::<8, 2>::new(&m, w, period)?))
+                }
+            }
+            None => Self::Quarter(Box::new(LqCar::new(&nominal.car, w, period)?)),
+        })
+    }
+
+    /// The quarter car's problem; None for a multi-corner one.
+    pub fn quarter(&self) -> Option<&LqCar> {
+        match self {
+            Self::Quarter(car) => Some(car),
+            _ => None,
+        }
+    }
+
+    /// The multi-corner problem with `N` states and `C` corners; None when the design has
+    /// another size.
+    pub fn corners<const N: usize, const C: usize>(&self) -> Option<&CornerLq<N, C>> {
+        let lq: &dyn Any = match self {
+            Self::Quarter(_) => return None,
+            Self::Half(lq) => lq.as_ref(),
+            Self::HalfLagged(lq) => lq.as_ref(),
+            Self::Full(lq) => lq.as_ref(),
+            Self::FullLagged(lq) => lq.as_ref(),
+        };
+        lq.downcast_ref()
+    }
+}
 
 /// An `lqr` or `mpc` design of the linear quarter car.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum LqDesign {
     /// Clamped discrete LQR.
     Lqr {
@@ -20,9 +94,16 @@ pub enum LqDesign {
         weights: LqWeights,
         /// Force limit, N.
         force_max: f64,
+        /// The problem designed from the weights.
+        design: LqProblem,
     },
     /// Constrained MPC with road preview.
-    Mpc(MpcConfig),
+    Mpc {
+        /// The MPC's parameters.
+        cfg: MpcConfig,
+        /// The problem designed from its weights.
+        design: LqProblem,
+    },
 }
 
 impl LqDesign {
@@ -30,7 +111,7 @@ impl LqDesign {
     pub fn name(&self) -> &'static str {
         match self {
             LqDesign::Lqr { .. } => "lqr",
-            LqDesign::Mpc(_) => "mpc",
+            LqDesign::Mpc { .. } => "mpc",
         }
     }
 }
@@ -44,12 +125,14 @@ pub enum ForceLoop {
     Sliding(ForceTrackingLaw),
 }
 
-/// The LQ weights, checked by solving the DARE of the nominal car at the law's `rate` (Hz).
+/// The LQ weights and their design, checked by solving the DARE of the nominal model (behind
+/// the corner actuators `act`) at the law's `rate` (Hz).
 fn weights(
     t: &mut Table<'_, '_>,
     nominal: &Vehicle,
+    act: CornerActuator,
     rate: f64,
-) -> Result<LqWeights, ScenarioError> {
+) -> Result<(LqWeights, LqProblem), ScenarioError> {
     let k = CTRL_LQR;
     let w = LqWeights {
         accel: t.real_req(&k[0])?,
@@ -57,20 +140,14 @@ fn weights(
         tyre: t.real_req(&k[2])?,
         force: t.real_req(&k[3])?,
     };
-    let period = 1.0 / rate;
-    let design = match nominal.body {
-        Some(BodyParams::Full(p)) => CornerLq::new(&FullCar::new(p), &w, period).map(|_| ()),
-        Some(BodyParams::Half(p)) => CornerLq::new(&HalfCar::new(p), &w, period).map(|_| ()),
-        None => LqCar::new(&nominal.car, &w, period).map(|_| ()),
-    };
-    design.map_err(|e| {
+    let design = LqProblem::design(nominal, act, &w, rate).map_err(|e| {
         t.error(
             "w_force",
             format!("the discrete LQR design failed: {e}"),
             Some("give w_accel > 0 or w_force > 0, and w_travel, w_tyre > 0".into()),
         )
     })?;
-    Ok(w)
+    Ok((w, design))
 }
 
 /// Rejects any of `keys` present in `t`: they belong to another model's inner loop.
@@ -142,7 +219,10 @@ fn force_loop(
             )),
         ));
     }
-    Ok((Some((inner, every.round() as u32)), outer))
+    // The law runs at exactly the rate the engine derives from the two (`outer` may differ from
+    // it in the last bits), so that its stored design is the one the engine runs.
+    let every = every.round() as u32;
+    Ok((Some((inner, every)), rate / f64::from(every)))
 }
 
 /// The largest force the inner loop can deliver, N, and what limits it.
@@ -156,11 +236,13 @@ fn force_ceiling(inner: &ForceLoop, nominal: &Vehicle) -> (f64, &'static str) {
     }
 }
 
-/// `kind = "lqr"` or `"mpc"` with the controller sampled at `rate` Hz; None for other kinds.
+/// `kind = "lqr"` or `"mpc"` with the controller sampled at `rate` Hz, its model `nominal`
+/// behind the simulated vehicle's corner actuators `act`; None for other kinds.
 pub(super) fn parse(
     kind: &str,
     t: &mut Table<'_, '_>,
     nominal: &Vehicle,
+    act: CornerActuator,
     rate: f64,
 ) -> Result<Option<ControllerKind>, ScenarioError> {
     if kind != "lqr" && kind != "mpc" {
@@ -168,17 +250,21 @@ pub(super) fn parse(
     }
     let (inner, rate) = force_loop(t, nominal, rate)?;
     let design = match kind {
-        "lqr" => LqDesign::Lqr {
-            weights: weights(t, nominal, rate)?,
-            force_max: t.real_req(&CTRL_LQR[4])?,
-        },
+        "lqr" => {
+            let (weights, design) = weights(t, nominal, act, rate)?;
+            LqDesign::Lqr {
+                weights,
+                force_max: t.real_req(&CTRL_LQR[4])?,
+                design,
+            }
+        }
         _ => {
             let k = CTRL_MPC;
-            let weights = weights(t, nominal, rate)?;
+            let (weights, design) = weights(t, nominal, act, rate)?;
             let int = |t: &mut Table<'_, '_>, i: usize| -> Result<i64, ScenarioError> {
                 Ok(t.int(&k[i])?.expect("has a default"))
             };
-            LqDesign::Mpc(MpcConfig {
+            let cfg = MpcConfig {
                 weights,
                 force_max: t.real_req(&k[4])?,
                 force_rate_max: t.real_req(&k[5])?,
@@ -201,18 +287,27 @@ pub(super) fn parse(
                     Some("condensed") => Formulation::Condensed,
                     _ => Formulation::Sparse,
                 },
-            })
+            };
+            LqDesign::Mpc { cfg, design }
         }
     };
     Ok(Some(match inner {
         None => match design {
-            LqDesign::Lqr { weights, force_max } => ControllerKind::Lqr { weights, force_max },
-            LqDesign::Mpc(cfg) => ControllerKind::Mpc(cfg),
+            LqDesign::Lqr {
+                weights,
+                force_max,
+                design,
+            } => ControllerKind::Lqr {
+                weights,
+                force_max,
+                design,
+            },
+            LqDesign::Mpc { cfg, design } => ControllerKind::Mpc { cfg, design },
         },
         Some((inner, every)) => {
-            let force_max = match design {
-                LqDesign::Lqr { force_max, .. } => force_max,
-                LqDesign::Mpc(c) => c.force_max,
+            let force_max = match &design {
+                LqDesign::Lqr { force_max, .. } => *force_max,
+                LqDesign::Mpc { cfg, .. } => cfg.force_max,
             };
             let (ceiling, what) = force_ceiling(&inner, nominal);
             if force_max >= ceiling {

@@ -4,10 +4,34 @@
 use super::keys::two_loop as k;
 use super::reader::Table;
 use super::{ControllerKind, ScenarioError, Vehicle};
-use crate::control::two_loop::OuterDesign;
 use crate::control::two_loop::force_linearising::InnerGains;
 use crate::control::two_loop::lqg::{Lqg, LqgDesign};
 use crate::control::two_loop::smc::{DsmcGains, SmcGains};
+
+/// Which outer law over the fast-valve force loop, with its parameters (what a scenario's
+/// `[controller]` selects).
+#[derive(Debug, Clone, PartialEq)]
+pub enum OuterDesign {
+    /// Conventional sliding mode ([`crate::control::two_loop::smc::StaticSmc`]).
+    Smc(SmcGains),
+    /// Dynamic sliding mode, fuzzy-tuned or not ([`crate::control::two_loop::smc::DynamicSmc`]).
+    DynamicSmc(DsmcGains),
+    /// LQR on a Kalman estimate, designed (its Riccati equations solved) while the parser
+    /// validates it: the engine runs a copy of this law instead of solving them again.
+    Lqg(Box<Lqg>),
+}
+
+impl OuterDesign {
+    /// The scenario `kind` of this design.
+    pub fn name(&self) -> &'static str {
+        match self {
+            OuterDesign::Smc(_) => "smc",
+            OuterDesign::DynamicSmc(g) if g.fuzzy => "dynamic-smc-fuzzy",
+            OuterDesign::DynamicSmc(_) => "dynamic-smc",
+            OuterDesign::Lqg(_) => "lqg",
+        }
+    }
+}
 
 /// The two-loop kinds.
 const KINDS: &[&str] = &["smc", "dynamic-smc", "dynamic-smc-fuzzy", "lqg"];
@@ -47,17 +71,17 @@ pub(super) fn parse(
                 seed: t.int(&k::NOISE_SEED)?.unwrap_or(0) as u64,
             };
             // Solve the Riccati equations now, so that a bad design is a scenario error.
-            if let Err(e) = Lqg::new(&nominal.car, design, period, inner.f_max) {
-                return Err(t.error(
+            let lqg = Lqg::new(&nominal.car, design, period, inner.f_max).map_err(|e| {
+                t.error(
                     k::Q_TRAVEL.name,
                     format!("the LQG design has no stabilising solution: {e}"),
                     Some(
                         "check the weights q_travel, q_tyre, r_force and the noise intensities"
                             .into(),
                     ),
-                ));
-            }
-            OuterDesign::Lqg(design)
+                )
+            })?;
+            OuterDesign::Lqg(Box::new(lqg))
         }
         _ => OuterDesign::DynamicSmc(DsmcGains {
             lambda: t.real_req(&k::SURFACE_LAMBDA)?,

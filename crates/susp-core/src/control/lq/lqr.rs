@@ -34,11 +34,20 @@ impl Lqr {
         rate: f64,
         force_max: f64,
     ) -> Result<Self, RiccatiError> {
-        Ok(Self {
-            car: LqCar::new(p, weights, 1.0 / rate)?,
+        Ok(Self::designed(
+            LqCar::new(p, weights, 1.0 / rate)?,
+            force_max,
+        ))
+    }
+
+    /// LQR of an already designed problem `car` (the scenario parser solves the DARE while
+    /// validating the weights and keeps it), saturated at ±`force_max` N.
+    pub fn designed(car: LqCar, force_max: f64) -> Self {
+        Self {
+            car,
             force_max,
             force: 0.0,
-        })
+        }
     }
 
     /// The discrete problem.

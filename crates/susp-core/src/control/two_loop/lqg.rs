@@ -163,7 +163,7 @@ pub fn discretise(
 }
 
 /// LQR on a Kalman estimate.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Lqg {
     design: LqgDesign,
     a: M4,

@@ -6,13 +6,11 @@
 //! composes one with the inner loop into a [`Controller`] of
 //! [`ForceActuatorQuarterCar`].
 
-pub mod design;
 pub mod force_linearising;
 pub mod fuzzy;
 pub mod lqg;
 pub mod smc;
 
-pub use design::OuterDesign;
 use force_linearising::ForceLinearising;
 
 use crate::SimError;

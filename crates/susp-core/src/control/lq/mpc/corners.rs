@@ -333,17 +333,16 @@ where
     ///
     /// The DARE's error.
     pub fn lqr(plant: P, w: &LqWeights, rate: f64, force_max: f64) -> Result<Self, RiccatiError> {
-        let lq = CornerLq::new(&plant, w, 1.0 / rate)?;
-        Ok(Self::with(
-            lq,
+        Ok(Self::designed_lqr(
+            CornerLq::new(&plant, w, 1.0 / rate)?,
             force_max,
-            f64::INFINITY,
-            None,
-            0,
-            None,
-            None,
-            0,
         ))
+    }
+
+    /// The clamped discrete LQR of an already designed problem `lq` of the model `P` (the
+    /// scenario parser solves the DARE while validating the weights and keeps it).
+    pub fn designed_lqr(lq: CornerLq<N, C>, force_max: f64) -> Self {
+        Self::with(lq, force_max, f64::INFINITY, None, 0, None, None, 0)
     }
 
     /// The MPC of `plant` at `rate` Hz with travel limit `travel` (m), an optional preview
@@ -361,9 +360,30 @@ where
         expected_updates: usize,
     ) -> Result<Self, RiccatiError> {
         let lq = CornerLq::new(&plant, &cfg.weights, 1.0 / rate)?;
+        Ok(Self::designed_mpc(
+            lq,
+            cfg,
+            rate,
+            travel,
+            sensor,
+            expected_updates,
+        ))
+    }
+
+    /// The MPC of an already designed problem `lq` of the model `P`, sampled at `rate` Hz (the
+    /// rate `lq` was discretised at; the scenario parser solves the DARE while validating the
+    /// weights and keeps it); the other arguments as in [`CornerMpc::mpc`].
+    pub fn designed_mpc(
+        lq: CornerLq<N, C>,
+        cfg: &MpcConfig,
+        rate: f64,
+        travel: Option<f64>,
+        sensor: Option<CornerPreview<C>>,
+        expected_updates: usize,
+    ) -> Self {
         let step = cfg.force_rate_max / rate;
         let qp = build_qp(&lq, cfg, step, travel);
-        Ok(Self::with(
+        Self::with(
             lq,
             cfg.force_max,
             step,
@@ -372,7 +392,7 @@ where
             sensor,
             Some(qp),
             expected_updates,
-        ))
+        )
     }
 
     #[allow(clippy::too_many_arguments)]

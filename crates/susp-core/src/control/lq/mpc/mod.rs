@@ -208,8 +208,21 @@ impl Mpc {
         preview: Option<Preview>,
         expected_updates: usize,
     ) -> Result<Self, RiccatiError> {
-        let period = 1.0 / rate;
-        let car = LqCar::new(p, &cfg.weights, period)?;
+        let car = LqCar::new(p, &cfg.weights, 1.0 / rate)?;
+        Ok(Self::designed(&car, cfg, travel, preview, expected_updates))
+    }
+
+    /// MPC of an already designed problem `car` (sampled at its period; the scenario parser
+    /// solves the DARE while validating the weights and keeps it); the other arguments as in
+    /// [`Mpc::new`].
+    pub fn designed(
+        car: &LqCar,
+        cfg: &MpcConfig,
+        travel: Option<f64>,
+        preview: Option<Preview>,
+        expected_updates: usize,
+    ) -> Self {
+        let period = car.period;
         let lim = QpLimits {
             horizon: cfg.horizon,
             force_max: cfg.force_max,
@@ -218,8 +231,8 @@ impl Mpc {
             penalty: cfg.slack_penalty,
             formulation: cfg.formulation,
         };
-        Ok(Self {
-            qp: MpcQp::new(&car, &lim),
+        Self {
+            qp: MpcQp::new(car, &lim),
             cfg: *cfg,
             preview,
             w: vec![0.0; cfg.horizon + 1],
@@ -227,7 +240,7 @@ impl Mpc {
             last: None,
             fallback: false,
             record: QpRecord::with_capacity(expected_updates),
-        })
+        }
     }
 
     /// The discrete problem the QP and the fallback share.
