@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plot of the hydraulic-parameter estimates of seed 001 (Alleyne & Hedrick) converging to two
+"""Plot of the hydraulic-parameter estimates of Alleyne & Hedrick converging to two
 sets of values: docs/reproductions/alleyne-hedrick-estimates.png.
 
 Runs the release CLI (`cargo build --release -p susp-cli` first) on the asymmetric-valve
@@ -83,7 +83,7 @@ def main():
         panel(axes[1], t, log, [("", "-", "")], pos, neg,
               "adaptive-force-tracking (one set) on the same asymmetric valve")
     axes[1].set_xlabel("t (s)")
-    fig.suptitle("Seed 001, 2 Hz 1.27 cm sine, asymmetric valve: true α = 1.3 α₀, γ₊ = 1.2 γ₀, γ₋ = 0.8 γ₀ "
+    fig.suptitle("Alleyne & Hedrick, 2 Hz 1.27 cm sine, asymmetric valve: true α = 1.3 α₀, γ₊ = 1.2 γ₀, γ₋ = 0.8 γ₀ "
                  "(β = 3 β₀, off scale)",
                  fontsize=9)
     fig.tight_layout()

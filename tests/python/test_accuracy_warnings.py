@@ -1,4 +1,4 @@
-"""Issue 14, items 2 and 9 from Python: accuracy warnings and finite roads.
+"""From Python: accuracy warnings and finite roads.
 
 A step that RK4 keeps stable but not accurate is a `UserWarning` from `run`, `check` and
 `sweep` (the CLI prints the same text on stderr); `[sim] accuracy = "strict"` makes it a

@@ -1,5 +1,4 @@
-"""`susp.run(..., log=PATH)` writes its log atomically and reports a failing one (issue 14, items
-3 and 6).
+"""`susp.run(..., log=PATH)` writes its log atomically and reports a failing one.
 
 The log goes to a temporary file beside PATH that is renamed into place when complete, so
 threads sharing one path leave one whole log, a symlink at PATH is replaced (its target is never

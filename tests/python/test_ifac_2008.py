@@ -1,4 +1,4 @@
-"""The committed IFAC 2008 reproduction document matches the shipped scenarios (seed 003).
+"""The committed IFAC 2008 reproduction document matches the shipped scenarios.
 
 Runs scripts/reports/reproduce_ifac_2008.py --check against the release CLI; skipped when the binary
 is not built.

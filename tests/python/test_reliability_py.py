@@ -1,4 +1,4 @@
-"""Issue 14, Python side: nothing crashes the interpreter, nothing wrong comes back silently.
+"""The Python side of reliability: nothing crashes the interpreter, nothing wrong comes back silently.
 
 * self-containing or absurdly deep dicts and lists raise ScenarioError naming the key path
   (each case runs in a subprocess, so a SIGSEGV is a failed test instead of a dead pytest);

@@ -1,4 +1,4 @@
-"""Seed 002 (Zhang et al. 2007): the committed reproduction document matches the shipped
+"""Zhang et al. 2007: the committed reproduction document matches the shipped
 scenarios, and the facts we do reproduce hold on the CLI output.
 
 Skipped when the release CLI is not built.

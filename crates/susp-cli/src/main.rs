@@ -231,10 +231,14 @@ fn run_one(scn: &Scenario, log: Option<&Path>) -> Outcome {
     Outcome { metrics, log }
 }
 
+/// The metrics as a JSON object of numbers and booleans. A finished run's metrics are finite
+/// (the engine stops otherwise); one that was interrupted before its metric window opened has
+/// no value for the windowed ones, and those are left out rather than written as null.
 fn metric_json(m: &MetricSet) -> serde_json::Value {
     let mut obj = serde_json::Map::new();
     for x in m.as_slice() {
         let v = match x.value {
+            MetricValue::Real(r) if !r.is_finite() => continue,
             MetricValue::Real(r) => serde_json::json!(r),
             MetricValue::Bool(b) => serde_json::json!(b),
             MetricValue::Count(c) => serde_json::json!(c),

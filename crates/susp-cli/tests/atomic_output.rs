@@ -1,4 +1,4 @@
-//! Outputs are atomic and their failures are reported, not hidden (issue 14, items 3 and 6).
+//! Outputs are atomic and their failures are reported, not hidden.
 //!
 //! Every output (`-o`/`--out-dir` MCAP logs, `--samples-csv`, `--log-samples`) is written to a
 //! temporary file and renamed into place when complete: a killed rerun keeps the previous log,

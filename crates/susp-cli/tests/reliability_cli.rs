@@ -1,4 +1,4 @@
-//! Issue 14, items 4, 5, 7, 8 and 10 (CLI parts): signals, stdout/stderr write errors, bounded
+//! Signals, stdout/stderr write errors, bounded
 //! resources, the run-size estimate and the small ones — each against the `susp` binary.
 //!
 //! Every test runs the binary in its own fresh directory and bounds its own waiting (a child

@@ -1,4 +1,4 @@
-//! Issue 14, items 2 and 9, through the `susp` binary: exit codes and messages.
+//! Finite roads and accuracy warnings through the `susp` binary: exit codes and messages.
 //!
 //! * A filtered-noise grid too fine for the run is refused by `check` and `run` with exit 2,
 //!   naming `road.dx` and the bound (it used to pass `check`, and `run --json` printed `null`

@@ -1,4 +1,4 @@
-//! Issue 14, item 9: accuracy, not only stability.
+//! Accuracy, not only stability.
 //!
 //! `dt = 0.04 s` passes the RK4 stability check on the quarter car and gives body-acceleration
 //! metrics tens of percent off. An RK4 step with fewer than 10 steps per period of the plant's

@@ -1,4 +1,4 @@
-//! Issue 14, item 2: roads and results are finite, and a road's work is bounded by the run.
+//! Roads and results are finite, and a road's work is bounded by the run.
 //!
 //! A filtered-noise grid too fine for the run (`dx = 1e-300`, `dx = 1e-9`) is a located
 //! scenario error naming `road.dx` and the bound; the generator returns NaN (never a wrapped

@@ -1,4 +1,4 @@
-//! Seed 001 (Alleyne & Hedrick): seal friction and the asymmetric valve of the hydraulic plant
+//! Alleyne & Hedrick: seal friction and the asymmetric valve of the hydraulic plant
 //! against hand computation; the sliding force-tracking law against its design equation
 //! s' = −k s; the adaptive laws against their Lyapunov function.
 

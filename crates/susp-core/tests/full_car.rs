@@ -1,4 +1,4 @@
-//! Truth tests of the multi-corner models (seed 003): rest, natural frequencies against an
+//! Truth tests of the multi-corner models (IFAC 2008): rest, natural frequencies against an
 //! independent mass/stiffness eigenproblem, roll symmetry, energy balance, per-wheel roads, the
 //! backstepping error system, and the IFAC 2008 claims we reproduce.
 

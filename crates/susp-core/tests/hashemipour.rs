@@ -1,4 +1,4 @@
-//! Seed 000 (Hashemipour et al. 2014) laws against independent truths: the sliding surfaces and
+//! Hashemipour et al. 2014 laws against independent truths: the sliding surfaces and
 //! the Lyapunov body acceleration decay at their design rates on an exact nominal model, the
 //! integrated reference model's free response has the LQR closed-loop eigenvalues, the PID
 //! integrator is bounded, bad keys are rejected, and the paper's qualitative claims that we

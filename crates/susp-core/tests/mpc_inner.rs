@@ -1,4 +1,4 @@
-//! The `mpc` and `lqr` laws of the linear quarter car over the actuators' force loops (issue 8):
+//! The `mpc` and `lqr` laws of the linear quarter car over the actuators' force loops:
 //! the inner loop tracks the held demand within the bound its error dynamics give, the demand
 //! keeps the MPC's hard limits, and as the inner loop becomes ideal the composed run converges to
 //! the run of the same law on the linear car (the independent truth: a plant with an ideal force

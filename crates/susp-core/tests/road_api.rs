@@ -1,6 +1,6 @@
 //! `engine::sample_road` (the road behind Python's `susp.road`): times outside the road's domain
 //! are refused, the work of a filtered-noise road is bounded, the progress hook can stop it, and
-//! the samples do not depend on the order of the times (issue 14, items 2 and 10).
+//! the samples do not depend on the order of the times.
 
 use susp_core::SimError;
 use susp_core::engine::{self, Hooks, MAX_ROAD_GRID_VALUES, RoadError};

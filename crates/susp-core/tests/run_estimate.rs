@@ -1,4 +1,4 @@
-//! The run-size estimate (issue 14 item 8) against real runs: the steps are the grid's, the log
+//! The run-size estimate against real runs: the steps are the grid's, the log
 //! samples those written, and the estimated MCAP size is an over-estimate of the real one by
 //! less than a factor of 2 on shipped scenarios of three plant families — close enough for a
 //! guard that refuses runs of gigabytes.

@@ -654,7 +654,7 @@ fn resolved_holds_preset_values_and_defaults() {
             .unwrap_or_else(|| panic!("{t}.{k} not resolved"))
             .clone()
     };
-    // Preset values (alleyne-hedrick, seed 001).
+    // Preset values (alleyne-hedrick, Alleyne & Hedrick).
     assert_eq!(get("vehicle", "ms").as_float(), Some(290.0));
     assert_eq!(get("vehicle", "mu").as_float(), Some(59.0));
     assert_eq!(get("vehicle", "ks").as_float(), Some(16_812.0));

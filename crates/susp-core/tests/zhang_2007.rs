@@ -1,4 +1,4 @@
-//! Seed 002 (Zhang et al. 2007) end to end: the force-rate metric against a hand calculation,
+//! Zhang et al. 2007 end to end: the force-rate metric against a hand calculation,
 //! the force-actuator model's keys, and the two-loop controllers on a perturbed plant.
 
 use susp_core::engine::{self, Hooks};

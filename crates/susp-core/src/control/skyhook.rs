@@ -1,5 +1,5 @@
 //! Ideal sky-hook damper (Karnopp): F = −c_sky z_s', a damper from the body to the inertial
-//! frame realised by the actuator between body and wheel (seed 001, C = 3000 N s/m).
+//! frame realised by the actuator between body and wheel (Alleyne & Hedrick, C = 3000 N s/m).
 
 use super::{Context, Controller};
 use crate::SimError;

@@ -4,7 +4,7 @@
 //! it alone, bit for bit.
 //!
 //! Covered: the quarter-car families that parameter studies use (passive, open loop on the
-//! hydraulic car, the seed-000 laws). Anything else — and any group whose scenarios differ in
+//! hydraulic car, the Hashemipour laws). Anything else — and any group whose scenarios differ in
 //! more than the vehicle's parameters — is left to the caller to run sample by sample.
 
 use super::simulate::{RoadValues, simulate_lanes};

@@ -178,7 +178,7 @@ pub fn run(
                 Model::FullCar | Model::HalfCar => unreachable!("multi_corner::run drives these"),
             }
         }
-        // Seed 000 laws: the registry restricts them to the hydraulic model; they carry the
+        // Hashemipour et al. 2014 laws: the registry restricts them to the hydraulic model; they carry the
         // controller's nominal model, not the simulated one.
         (ControllerKind::PidReference(g), _) => {
             let mut c = PidReference::new(nominal_hydraulic(scn), *g).map_err(lqr_failed)?;
@@ -192,7 +192,7 @@ pub fn run(
             let mut c = SlidingTwoSurface::new(nominal_hydraulic(scn), *g).map_err(lqr_failed)?;
             simulate(&scn.config, &hyd, &mut c, road, recorders, hooks)
         }
-        // Seed 001 force tracking: likewise hydraulic only, with the nominal model.
+        // Alleyne & Hedrick force tracking: likewise hydraulic only, with the nominal model.
         (ControllerKind::ForceTracking(spec), _) => {
             let n = nominal_hydraulic(scn);
             let params = |law| ForceTrackingParams {

@@ -2,7 +2,7 @@
 //! scenario's `[road]`, and the dispatch of their controllers.
 //!
 //! - `axle-bumps`: explicit inputs, one 1 − cos bump under both front wheels and one under both
-//!   rear wheels at their own start times (seed 003).
+//!   rear wheels at their own start times (IFAC 2008).
 //! - An `iso8608` road at the vehicle speed v: the front wheels see their track's profile at t,
 //!   the rear wheels the same profile delayed by the wheelbase over the speed, (a + b) / v.
 //!   Before the profile reaches them (t < delay) the rear wheels stand on its start height.

@@ -1,4 +1,4 @@
-//! Building the two-loop controllers of seed 002 on the fast-valve force-actuator plant: each
+//! Building the two-loop controllers of Zhang et al. 2007 on the fast-valve force-actuator plant: each
 //! outer law gets the controller's nominal model and drives the same inner force loop.
 
 use super::record::Recorder;

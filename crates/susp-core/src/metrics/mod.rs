@@ -93,7 +93,7 @@ pub const METRICS: &[MetricInfo] = &[
     info(
         "actuator_force_rate_rms",
         "N/s",
-        "RMS of (F_k − F_k−1)/dt over successive samples in the window, the step mean of F' (largest corner; chattering, seed 002)",
+        "RMS of (F_k − F_k−1)/dt over successive samples in the window, the step mean of F' (largest corner; chattering, Zhang et al. 2007)",
     ),
     info("control_energy", "N^2 s", "∫ F² dt summed over corners"),
     info(

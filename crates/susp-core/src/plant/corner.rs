@@ -2,7 +2,7 @@
 //! rigid body and one wheel, and the [`MultiCorner`] view of a model that corner-wise control
 //! laws (per-corner sky-hook, the IFAC 2008 backstepping law) are written against.
 //!
-//! One corner i (seed 003, eqs. 4–7, in the sign convention of `plant/mod.rs`):
+//! One corner i (IFAC 2008, eqs. 4–7, in the sign convention of `plant/mod.rs`):
 //!
 //! ```text
 //! P_i  = k_si (z_si − z_ui) + b_si (z_si' − z_ui')      suspension force, compression < 0

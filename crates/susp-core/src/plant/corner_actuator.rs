@@ -17,7 +17,7 @@
 //!
 //! [`Actuated`] wraps any [`MultiCorner`] model with these dynamics; its state is the model's
 //! followed by the C force states when lagged (`M = N + C`), or the model's alone (`M = N`).
-//! Seed 003 assumes ideal actuators; the lag and limits are the extension.
+//! IFAC 2008 assumes ideal actuators; the lag and limits are the extension.
 
 use nalgebra::SVector;
 

@@ -1,5 +1,4 @@
-//! Quarter car with the simplified (fast-valve) hydraulic actuator of seed 002 (Zhang et al.
-//! 2007; seed notes, section 002).
+//! Quarter car with the simplified (fast-valve) hydraulic actuator of Zhang et al. 2007.
 //!
 //! With the spool taken as fast (x_v = u), F = A P_L turns the load-pressure equation of
 //! [`super::hydraulic`] into a force equation:
@@ -9,8 +8,8 @@
 //! Q(F, u) = sgn(P_s − sgn(u) F/A) √|P_s − sgn(u) F/A|
 //! ```
 //!
-//! with a = α, b = β, c = γ of the Alleyne–Hedrick set (seed notes: the paper's own numbers are
-//! missing; the lineage uses that set). States x = (z_s, z_s', z_u, z_u', F) in m, m/s, m, m/s,
+//! with a = α, b = β, c = γ of the Alleyne–Hedrick set (Zhang et al. give no numbers of their own
+//! for them; the Alleyne–Hedrick set is the one the other papers use). States x = (z_s, z_s', z_u, z_u', F) in m, m/s, m, m/s,
 //! N; input u is the valve opening in m. |F| < P_s A is a physical invariant (the load pressure
 //! cannot exceed the supply): [`Plant::check`] stops the run when it is violated.
 

@@ -1,4 +1,4 @@
-//! 7-DOF full vehicle (seed 003, IFAC 2008, Fig. 1 and eqs. 1–7): a rigid body free to heave,
+//! 7-DOF full vehicle (IFAC 2008, Fig. 1 and eqs. 1–7): a rigid body free to heave,
 //! pitch and roll on four suspension corners, each with a wheel on a tyre spring and one force
 //! actuator.
 //!
@@ -44,7 +44,7 @@ use crate::GRAVITY;
 use crate::num::sincos;
 use crate::signal::SignalInfo;
 
-/// Full-vehicle parameters (seed 003, Table 1). Front corners share the front values, rear
+/// Full-vehicle parameters (IFAC 2008, Table 1). Front corners share the front values, rear
 /// corners the rear values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FullCarParams {
@@ -68,7 +68,7 @@ pub struct FullCarParams {
     pub d: f64,
 }
 
-/// Seed 003, Table 1, as printed. The printed track (c = 1 m to the right wheels, d = 2 m to
+/// IFAC 2008, Table 1, as printed. The printed track (c = 1 m to the right wheels, d = 2 m to
 /// the left ones, a 3 m track with the CG 1 m off the centre line) is not a real car's, but it is
 /// what the published figures were computed with; it is also why the symmetric bumps roll the
 /// body. The printed damper unit "N/m" is read as N s/m.

@@ -44,7 +44,7 @@ pub struct HalfCarParams {
     pub b: f64,
 }
 
-/// The left half of the IFAC 2008 car (seed 003, Table 1): half its body mass and pitch inertia
+/// The left half of the IFAC 2008 car (Table 1): half its body mass and pitch inertia
 /// on one front and one rear corner of Table 1. Not from a paper: chosen so that half-car and
 /// full-car runs of the same vehicle can be compared (same axle loads per wheel on a
 /// centred-CG car, same pitch and bounce frequencies).

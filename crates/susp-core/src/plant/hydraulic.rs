@@ -1,6 +1,6 @@
 //! Electro-hydraulic quarter car: the 2-DOF mechanics driven by a double-acting cylinder whose
-//! servo valve has a first-order spool lag (seeds 000 and 001; seed notes,
-//! "Electro-hydraulic actuator").
+//! servo valve has a first-order spool lag (Hashemipour et al. 2014 and Alleyne & Hedrick, whose actuator
+//! models agree).
 //!
 //! ```text
 //! F    = A P_L − F_f(z_s' − z_u')
@@ -9,11 +9,11 @@
 //! F_f(v) = F_c tanh(v / v_s) + b_f v
 //! ```
 //!
-//! F_f is the piston seal friction of seed 001 (default zero), opposing the relative velocity:
+//! F_f is the piston seal friction of Alleyne & Hedrick (default zero), opposing the relative velocity:
 //! in extension (v > 0) it pulls the body down and the wheel up. (α, β, γ) are those of the
 //! spool direction: `alpha`, `beta`, `gamma` while x_v ≥ 0 and `alpha_neg`, `beta_neg`,
 //! `gamma_neg` while x_v < 0 (an asymmetric valve; the presets are symmetric), which is what the
-//! region-dependent adaptation of seed 001 identifies.
+//! region-dependent adaptation of Alleyne & Hedrick identifies.
 //!
 //! States x = (z_s, z_s', z_u, z_u', P_L, x_v) in m, m/s, m, m/s, Pa, m; input u is the valve
 //! command in m (the steady-state spool position). |P_L| < P_s is a physical invariant (the

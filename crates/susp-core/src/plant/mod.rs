@@ -1,6 +1,6 @@
 //! Plant models: the vehicle and its actuator as a first-order ODE x' = f(x, u, road).
 //!
-//! Sign conventions (seed notes, "Notation"): heights up positive from static equilibrium;
+//! Sign conventions (those of the papers reproduced here): heights up positive from static equilibrium;
 //! suspension travel = z_s − z_u (positive in extension); tyre deflection = z_u − z_r
 //! (negative when the tyre is compressed); actuator force F acts up on the body and down on
 //! the wheel.

@@ -1,6 +1,6 @@
 //! Physical parameters of the quarter-car plants and the named presets of the source papers.
 
-/// Linear quarter-car parameters (seed notes, "Notation" and 000 Table 1).
+/// Linear quarter-car parameters (the notation of Hashemipour et al. 2014, Table 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QuarterCarParams {
     /// Sprung (quarter body) mass m_s, kg.
@@ -17,7 +17,7 @@ pub struct QuarterCarParams {
     pub bt: f64,
 }
 
-/// Electro-hydraulic actuator parameters (seed notes, "Electro-hydraulic actuator").
+/// Electro-hydraulic actuator parameters (Alleyne & Hedrick; Hashemipour et al. 2014).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HydraulicParams {
     /// Piston area A, m².
@@ -38,7 +38,7 @@ pub struct HydraulicParams {
     pub beta_neg: f64,
     /// γ while x_v < 0, N/(m^(5/2) kg^(1/2)).
     pub gamma_neg: f64,
-    /// Piston seal friction (seed 001: the force on the body is A P_L − F_f).
+    /// Piston seal friction (Alleyne & Hedrick: the force on the body is A P_L − F_f).
     pub friction: SealFriction,
 }
 
@@ -68,7 +68,7 @@ impl HydraulicParams {
 }
 
 /// Seal friction between piston and cylinder: F_f = F_c tanh(v / v_s) + b_f v, with v the
-/// relative velocity z_s' − z_u' (seed 001 names F_f without a model; Coulomb friction smoothed
+/// relative velocity z_s' − z_u' (Alleyne & Hedrick names F_f without a model; Coulomb friction smoothed
 /// over v_s plus viscous friction is the usual reading).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SealFriction {
@@ -102,10 +102,10 @@ pub struct Preset {
     pub hydraulic: HydraulicParams,
 }
 
-/// Alleyne & Hedrick (seed 001): no tyre damping, A = 3.35e-4 m², γ = 1.545e9.
+/// Alleyne & Hedrick: no tyre damping, A = 3.35e-4 m², γ = 1.545e9.
 pub const ALLEYNE_HEDRICK: Preset = Preset {
     name: "alleyne-hedrick",
-    source: "seed 001, Alleyne & Hedrick, IEEE TCST 1995 (parameter table)",
+    source: "Alleyne & Hedrick, IEEE TCST 1995 (parameter table)",
     car: QuarterCarParams {
         ms: 290.0,
         mu: 59.0,
@@ -124,11 +124,11 @@ pub const ALLEYNE_HEDRICK: Preset = Preset {
     ),
 };
 
-/// Hashemipour, Rezaei & Khaliji 2014 (seed 000, Table 1): tyre damping 500 N s/m,
+/// Hashemipour, Rezaei & Khaliji 2014 (Table 1): tyre damping 500 N s/m,
 /// A = 3.354e-4 m², γ = 1.5459e9.
 pub const HASHEMIPOUR_2014: Preset = Preset {
     name: "hashemipour-2014",
-    source: "seed 000, Hashemipour et al., Res. J. Recent Sci. 2014, Table 1",
+    source: "Hashemipour et al., Res. J. Recent Sci. 2014, Table 1",
     car: QuarterCarParams {
         ms: 290.0,
         mu: 59.0,

@@ -6,7 +6,7 @@
 //! ```
 //!
 //! States x = (z_s, z_s', z_u, z_u') in m and m/s; input F in N (up on the body, down on the
-//! wheel). Source: the common model of seeds 000 and 001 (seed notes, "Mechanics").
+//! wheel). Source: the common model of Hashemipour et al. 2014 and Alleyne & Hedrick.
 
 use nalgebra::SVector;
 

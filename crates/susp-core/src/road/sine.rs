@@ -3,7 +3,7 @@
 use super::{Road, RoadSample};
 use crate::num::{TAU, sincos};
 
-/// A sine road (seed 001's 1 Hz / 2.54 cm and 2 Hz / 1.27 cm tests).
+/// A sine road (Alleyne & Hedrick's 1 Hz / 2.54 cm and 2 Hz / 1.27 cm tests).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sine {
     /// Amplitude a, m.

@@ -1,4 +1,4 @@
-//! `[controller]` keys of the seed-001 laws (Alleyne & Hedrick): `skyhook-force-tracking`,
+//! `[controller]` keys of the Alleyne & Hedrick laws: `skyhook-force-tracking`,
 //! `adaptive-force-tracking` and `adaptive-regional`.
 
 use super::keys::{CTRL_ADAPTIVE, CTRL_FORCE_TRACKING, key};
@@ -73,7 +73,7 @@ fn adaptation(t: &mut Table<'_, '_>, nominal: &Vehicle) -> Result<AdaptationPara
     Ok(AdaptationParams { gains, bounds })
 }
 
-/// The seed-001 kinds; None for other kinds.
+/// The Alleyne–Hedrick kinds; None for other kinds.
 pub(super) fn parse(
     kind: &str,
     t: &mut Table<'_, '_>,

@@ -1,4 +1,4 @@
-//! `[controller]` keys of the seed-000 laws (Hashemipour et al. 2014): `pid-reference`,
+//! `[controller]` keys of the Hashemipour laws (Hashemipour et al. 2014): `pid-reference`,
 //! `lyapunov` and `sliding-two-surface`.
 
 use super::keys::{CTRL_LYAPUNOV, CTRL_PID, CTRL_REFERENCE, CTRL_SLIDING, key};

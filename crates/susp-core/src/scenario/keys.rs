@@ -431,7 +431,7 @@ pub const MODELS: &[(&str, &str)] = &[
     ),
     (
         "quarter-car-force-actuator",
-        "quarter car with the fast-valve hydraulic force actuator, 5 states (input: valve opening, m; seed 002)",
+        "quarter car with the fast-valve hydraulic force actuator, 5 states (input: valve opening, m; Zhang et al. 2007)",
     ),
 ];
 
@@ -553,7 +553,7 @@ const FAST_VALVE: [Key; 5] = [
 ];
 
 /// Non-ideal actuator keys of the simulated quarter-car-hydraulic (`[vehicle]` only: the
-/// controllers' nominal models are ideal): seal friction and an asymmetric valve (seed 001).
+/// controllers' nominal models are ideal): seal friction and an asymmetric valve (Alleyne & Hedrick).
 pub const HYD_PLANT: &[Key] = &[
     real(
         "friction_coulomb",
@@ -792,42 +792,42 @@ pub const CONTROLLERS: &[ControllerInfo] = &[
     },
     ControllerInfo {
         name: "pid-reference",
-        doc: "PID on the body-acceleration error against the LQR-optimised sky-hook reference model (seed 000)",
+        doc: "PID on the body-acceleration error against the LQR-optimised sky-hook reference model (Hashemipour et al. 2014)",
         models: &["quarter-car-hydraulic"],
         keys: CTRL_PID,
         nominal: true,
     },
     ControllerInfo {
         name: "lyapunov",
-        doc: "valve law making the body acceleration decay as a' = −λ a (V = a², seed 000)",
+        doc: "valve law making the body acceleration decay as a' = −λ a (V = a², Hashemipour et al. 2014)",
         models: &["quarter-car-hydraulic"],
         keys: CTRL_LYAPUNOV,
         nominal: true,
     },
     ControllerInfo {
         name: "sliding-two-surface",
-        doc: "two-surface sliding mode (load pressure, spool) tracking the LQR-optimised sky-hook reference (seed 000)",
+        doc: "two-surface sliding mode (load pressure, spool) tracking the LQR-optimised sky-hook reference (Hashemipour et al. 2014)",
         models: &["quarter-car-hydraulic"],
         keys: CTRL_SLIDING,
         nominal: true,
     },
     ControllerInfo {
         name: "skyhook-force-tracking",
-        doc: "sliding force tracking of the sky-hook force −C z_s' with fixed nominal α, β, γ (seed 001)",
+        doc: "sliding force tracking of the sky-hook force −C z_s' with fixed nominal α, β, γ (Alleyne & Hedrick)",
         models: &["quarter-car-hydraulic"],
         keys: CTRL_FORCE_TRACKING,
         nominal: true,
     },
     ControllerInfo {
         name: "adaptive-force-tracking",
-        doc: "sky-hook force tracking with Lyapunov adaptation of α, β, γ (seed 001, standard scheme)",
+        doc: "sky-hook force tracking with Lyapunov adaptation of α, β, γ (Alleyne & Hedrick, standard scheme)",
         models: &["quarter-car-hydraulic"],
         keys: CTRL_ADAPTIVE,
         nominal: true,
     },
     ControllerInfo {
         name: "adaptive-regional",
-        doc: "sky-hook force tracking with separate α, β, γ estimates for x_v ≥ 0 and x_v < 0 (seed 001, modified scheme)",
+        doc: "sky-hook force tracking with separate α, β, γ estimates for x_v ≥ 0 and x_v < 0 (Alleyne & Hedrick, modified scheme)",
         models: &["quarter-car-hydraulic"],
         keys: CTRL_ADAPTIVE,
         nominal: true,
@@ -848,35 +848,35 @@ pub const CONTROLLERS: &[ControllerInfo] = &[
     },
     ControllerInfo {
         name: "backstepping",
-        doc: "backstepping on the CG heave with a travel-dependent nonlinear filter (seed 003); the corner forces cancel the wheel coupling and share the heave demand",
+        doc: "backstepping on the CG heave with a travel-dependent nonlinear filter (IFAC 2008); the corner forces cancel the wheel coupling and share the heave demand",
         models: MULTI_CORNER_MODELS,
         keys: CTRL_BACKSTEPPING,
         nominal: true,
     },
     ControllerInfo {
         name: "smc",
-        doc: "conventional sliding mode on s = z_s' + λ (z_s − z_u) commanding the feedback-linearising force loop (seed 002)",
+        doc: "conventional sliding mode on s = z_s' + λ (z_s − z_u) commanding the feedback-linearising force loop (Zhang et al. 2007)",
         models: &["quarter-car-force-actuator"],
         keys: CTRL_SMC,
         nominal: true,
     },
     ControllerInfo {
         name: "dynamic-smc",
-        doc: "dynamic sliding mode (control variable F_d') on σ = ṡ + μ s over the force loop (seed 002)",
+        doc: "dynamic sliding mode (control variable F_d') on σ = ṡ + μ s over the force loop (Zhang et al. 2007)",
         models: &["quarter-car-force-actuator"],
         keys: CTRL_DSMC,
         nominal: true,
     },
     ControllerInfo {
         name: "dynamic-smc-fuzzy",
-        doc: "dynamic sliding mode with a fuzzy system tuning the switching gain from σ and σ' (seed 002)",
+        doc: "dynamic sliding mode with a fuzzy system tuning the switching gain from σ and σ' (Zhang et al. 2007)",
         models: &["quarter-car-force-actuator"],
         keys: CTRL_DSMC,
         nominal: true,
     },
     ControllerInfo {
         name: "lqg",
-        doc: "LQR on a Kalman estimate from noisy body acceleration and travel, over the force loop (seed 002)",
+        doc: "LQR on a Kalman estimate from noisy body acceleration and travel, over the force loop (Zhang et al. 2007)",
         models: &["quarter-car-force-actuator"],
         keys: CTRL_LQG,
         nominal: true,
@@ -960,7 +960,7 @@ pub const CTRL_OPEN_LOOP: &[Key] = &[
     ),
 ];
 
-/// Reference-model keys of `pid-reference` and `sliding-two-surface` (seed 000): the sky-hook
+/// Reference-model keys of `pid-reference` and `sliding-two-surface` (Hashemipour et al. 2014): the sky-hook
 /// damper and the LQR weights of J = ∫ (ξᵀ Q ξ + R u_ref²) dt (N² s) for
 /// ξ = (z_u − z_r, z_u', z_s − z_u, z_s'), Q = diag(q_tyre, q_wheel_velocity, q_travel,
 /// q_body_velocity).
@@ -1225,7 +1225,7 @@ pub const METRICS: &[Key] = &[Key {
 
 /// Valve laws of the force-tracking controllers.
 pub const VALVE_LAWS: &[&str] = &["fast", "second-surface"];
-/// `kind = "skyhook-force-tracking"` (seed 001). The nominal α, β, γ are the law's model (the
+/// `kind = "skyhook-force-tracking"` (Alleyne & Hedrick). The nominal α, β, γ are the law's model (the
 /// adaptive kinds' initial estimates); A, P_s, τ and the car parameters are taken as known.
 pub const CTRL_FORCE_TRACKING: &[Key] = &FORCE_TRACKING;
 const FORCE_TRACKING: [Key; 5] = [
@@ -1377,7 +1377,7 @@ const KT_REAR: Key = pos(
 const CG_FRONT: Key = pos("cg_front", "m", 10.0, Default::Preset, "CG to front axle a");
 const CG_REAR: Key = pos("cg_rear", "m", 10.0, Default::Preset, "CG to rear axle b");
 
-/// `model = "full-car"` parameters (seed 003, Table 1), in `FullCarParams` order.
+/// `model = "full-car"` parameters (IFAC 2008, Table 1), in `FullCarParams` order.
 pub const FULL_CAR_PARAMS: &[Key] = &[
     BODY_MASS,
     PITCH_INERTIA,
@@ -1457,7 +1457,7 @@ pub const CORNER_ACTUATOR: &[Key] = &[
 ];
 
 /// `[road] kind = "axle-bumps"` (multi-corner models): z_r = μ (1 − cos 2π(t − t₀)/D) under
-/// both front wheels from `front_start` and both rear wheels from `rear_start` (seed 003).
+/// both front wheels from `front_start` and both rear wheels from `rear_start` (IFAC 2008).
 pub const ROAD_AXLE_BUMPS: &[Key] = &[
     real(
         "amplitude",
@@ -1503,7 +1503,7 @@ const fn weight(name: &'static str) -> Key {
         "wheel weight κ_i of ξ = Σ κ_i z_ui (normalised to Σ κ_i = 1; the half car uses κ_1, κ_2)",
     )
 }
-/// `kind = "backstepping"` (seed 003, Table 2).
+/// `kind = "backstepping"` (IFAC 2008, Table 2).
 pub const CTRL_BACKSTEPPING: &[Key] = &[
     choice(
         "filter",

@@ -66,9 +66,9 @@ pub enum Model {
     QuarterCar,
     /// Quarter car with the electro-hydraulic actuator.
     Hydraulic,
-    /// Quarter car with the fast-valve force actuator (seed 002).
+    /// Quarter car with the fast-valve force actuator (Zhang et al. 2007).
     ForceActuator,
-    /// 7-DOF full vehicle (seed 003).
+    /// 7-DOF full vehicle (IFAC 2008).
     FullCar,
     /// 4-DOF pitch-plane half car.
     HalfCar,
@@ -177,13 +177,13 @@ pub enum ControllerKind {
         /// s.
         start: f64,
     },
-    /// PID against the sky-hook reference model (seed 000).
+    /// PID against the sky-hook reference model (Hashemipour et al. 2014).
     PidReference(crate::control::PidGains),
-    /// Lyapunov body-acceleration law (seed 000).
+    /// Lyapunov body-acceleration law (Hashemipour et al. 2014).
     Lyapunov(crate::control::LyapunovGains),
-    /// Two-surface sliding mode (seed 000).
+    /// Two-surface sliding mode (Hashemipour et al. 2014).
     SlidingTwoSurface(crate::control::SlidingGains),
-    /// Sliding force tracking of the sky-hook force, fixed or adaptive (seed 001).
+    /// Sliding force tracking of the sky-hook force, fixed or adaptive (Alleyne & Hedrick).
     ForceTracking(ForceTrackingSpec),
     /// Clamped discrete LQR on the sampled car.
     Lqr {
@@ -210,14 +210,14 @@ pub enum ControllerKind {
         /// Inner samples per law sample (`rate` / `outer_rate`).
         every: u32,
     },
-    /// An outer law over the feedback-linearising force loop (seed 002).
+    /// An outer law over the feedback-linearising force loop (Zhang et al. 2007).
     TwoLoop {
         /// Outer law.
         outer: OuterDesign,
         /// Inner force loop.
         inner: crate::control::two_loop::force_linearising::InnerGains,
     },
-    /// Backstepping with the nonlinear (or, with κ = 0, linear) filter (seed 003).
+    /// Backstepping with the nonlinear (or, with κ = 0, linear) filter (IFAC 2008).
     Backstepping(crate::control::BacksteppingGains<4>),
 }
 

@@ -119,9 +119,9 @@ impl LqDesign {
 /// The inner loop tracking an LQ law's force on an actuator model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ForceLoop {
-    /// Feedback linearisation of the fast-valve actuator (seed 002).
+    /// Feedback linearisation of the fast-valve actuator (Zhang et al. 2007).
     Linearising(InnerGains),
-    /// Sliding force tracking on the hydraulic actuator (seed 001; `c_sky` = 0, unused).
+    /// Sliding force tracking on the hydraulic actuator (Alleyne & Hedrick; `c_sky` = 0, unused).
     Sliding(ForceTrackingLaw),
 }
 

@@ -1,4 +1,4 @@
-//! Scenario side of the multi-corner models (seed 003): their presets and parameter keys, the
+//! Scenario side of the multi-corner models (IFAC 2008): their presets and parameter keys, the
 //! `axle-bumps` road and the `backstepping` controller keys.
 
 use super::keys::{self, key};
@@ -33,7 +33,7 @@ pub struct BodyPreset {
 pub const BODY_PRESETS: &[BodyPreset] = &[
     BodyPreset {
         name: "ifac-2008",
-        source: "seed 003, IFAC 2008 full vehicle, Table 1 as printed (c = 1 m, d = 2 m)",
+        source: "IFAC 2008 full vehicle, Table 1 as printed (c = 1 m, d = 2 m)",
         params: BodyParams::Full(IFAC_2008),
     },
     BodyPreset {
@@ -179,7 +179,7 @@ pub(super) fn read_actuator(t: &mut Table<'_, '_>) -> Result<CornerActuator, Sce
     })
 }
 
-/// Explicit per-axle bumps (seed 003): z_r = μ (1 − cos 2π(t − t₀)/D) for t₀ ≤ t ≤ t₀ + D.
+/// Explicit per-axle bumps (IFAC 2008): z_r = μ (1 − cos 2π(t − t₀)/D) for t₀ ≤ t ≤ t₀ + D.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxleBumps {
     /// μ, m (peak 2μ).

@@ -1,4 +1,4 @@
-//! `[controller]` of the two-loop kinds of seed 002: `smc`, `dynamic-smc`, `dynamic-smc-fuzzy`
+//! `[controller]` of the two-loop kinds of Zhang et al. 2007: `smc`, `dynamic-smc`, `dynamic-smc-fuzzy`
 //! and `lqg`, each an outer law over the feedback-linearising force loop.
 
 use super::keys::two_loop as k;

@@ -56,28 +56,28 @@ class SweepResult:
         self.worst_metric: str = report["worst_metric"]
         self.statistics: dict[str, dict[str, Any]] = report["statistics"]
         self.nominal: dict[str, float] = {
-            k: _num(v["nominal"]) for k, v in self.statistics.items()
+            k: _num(v.get("nominal")) for k, v in self.statistics.items()
         }
-        self.worst: dict[str, Any] | None = report["worst"]
+        self.worst: dict[str, Any] | None = report.get("worst")
         self.parameter_names: list[str] = [p["name"] for p in report["parameters"]]
         self.metric_names: list[str] = list(self.statistics)
         samples = report.get("samples", [])
         self.index = np.array([s["index"] for s in samples], dtype=np.int64)
         self.parameters: dict[str, np.ndarray] = {
-            n: np.array([_num(s["parameters"][n]) for s in samples], dtype=np.float64)
+            n: np.array([_num(s["parameters"].get(n)) for s in samples], dtype=np.float64)
             for n in self.parameter_names
         }
         self.metrics: dict[str, np.ndarray] = {
             n: np.array(
-                [_num(s["metrics"][n]) if s["metrics"] else math.nan for s in samples],
+                [_num(s["metrics"].get(n)) if "metrics" in s else math.nan for s in samples],
                 dtype=np.float64,
             )
             for n in self.metric_names
         }
         self.status = np.array([s["status"] for s in samples], dtype=object)
         self.ok = self.status == "ok"
-        self.errors: list[str | None] = [s["error"] for s in samples]
-        seeds = [s["road_seed"] for s in samples]
+        self.errors: list[str | None] = [s.get("error") for s in samples]
+        seeds = [s.get("road_seed") for s in samples]
         self.road_seeds = (
             np.array(seeds, dtype=np.uint64) if samples and seeds[0] is not None else None
         )

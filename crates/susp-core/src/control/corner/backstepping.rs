@@ -1,4 +1,4 @@
-//! Backstepping with a travel-dependent nonlinear filter (seed 003, IFAC 2008, eqs. 9–21), for
+//! Backstepping with a travel-dependent nonlinear filter (IFAC 2008, eqs. 9–21), for
 //! any multi-corner plant (written for the full car; the half car uses the same law).
 //!
 //! ```text
@@ -36,7 +36,7 @@ use crate::plant::RoadSample;
 use crate::plant::corner::MultiCorner;
 use crate::signal::{InputVector, SignalInfo};
 
-/// Design constants of the law (seed 003, Table 2).
+/// Design constants of the law (IFAC 2008, Table 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BacksteppingGains<const C: usize> {
     /// Base filter bandwidth ε0, rad/s.
@@ -56,7 +56,7 @@ pub struct BacksteppingGains<const C: usize> {
 }
 
 impl BacksteppingGains<4> {
-    /// Table 2 of seed 003: ε0 = 1.5, κ = 0.0165, m1 = 0.015, m2 = 0.005, c1 = c2 = 1,
+    /// Table 2 of IFAC 2008: ε0 = 1.5, κ = 0.0165, m1 = 0.015, m2 = 0.005, c1 = c2 = 1,
     /// κ_i = 0.25.
     pub const IFAC_2008: Self = Self {
         eps0: 1.5,

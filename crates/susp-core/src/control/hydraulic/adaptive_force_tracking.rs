@@ -1,4 +1,4 @@
-//! Sliding force tracking with on-line estimates of the hydraulic parameters (seed 001,
+//! Sliding force tracking with on-line estimates of the hydraulic parameters (Alleyne & Hedrick,
 //! Alleyne & Hedrick, section V, "standard adaptation").
 //!
 //! With the spool at x_v,des (fast valve), the law of [`crate::control::hydraulic::force_tracking`] leaves

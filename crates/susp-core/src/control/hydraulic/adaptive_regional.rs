@@ -1,4 +1,4 @@
-//! Region-dependent adaptation (seed 001, Alleyne & Hedrick, section VI, "modified adaptation"):
+//! Region-dependent adaptation (Alleyne & Hedrick, section VI, "modified adaptation"):
 //! separate estimates θ̂₊ for x_v ≥ 0 and θ̂₋ for x_v < 0.
 //!
 //! With V = s²/2 + Σ θ̃₊²/(2ρθ_0²) + Σ θ̃₋²/(2ρθ_0²), only the set of the region the spool is in

@@ -1,4 +1,4 @@
-//! Sliding force tracking of a sky-hook force by the electro-hydraulic actuator (seed 001,
+//! Sliding force tracking of a sky-hook force by the electro-hydraulic actuator (Alleyne & Hedrick,
 //! Alleyne & Hedrick), shared by the fixed-parameter and the adaptive laws.
 //!
 //! Desired force and surface (force error over the piston area):

@@ -1,9 +1,9 @@
-//! Inversion of the electro-hydraulic actuator model for the model-based laws of seed 000
+//! Inversion of the electro-hydraulic actuator model for the model-based laws of Hashemipour et al. 2014
 //! (Hashemipour et al. 2014): the nominal model's accelerations and jerks at a measured state,
 //! the spool position that produces a desired load-pressure rate, and the valve command that
 //! brings the spool to it through its first-order lag.
 //!
-//! Model (seed notes, "Electro-hydraulic actuator"; states x = (z_s, z_s', z_u, z_u', P_L, x_v)):
+//! Model (the electro-hydraulic actuator of `plant/hydraulic.rs`; states x = (z_s, z_s', z_u, z_u', P_L, x_v)):
 //!
 //! ```text
 //! m_s z_s'' = −k_s δ − b_s v + A P_L                      δ = z_s − z_u, v = z_s' − z_u'
@@ -22,7 +22,7 @@
 //! The laws see the full state and the road height and velocity; the road acceleration z_r''
 //! (needed only through the tyre damping b_t) is the backward difference of z_r' between
 //! controller samples. Seal friction, where the nominal model has any, is not inverted: it acts
-//! as a disturbance (seed 000's model has none).
+//! as a disturbance (Hashemipour et al. 2014's model has none).
 
 use nalgebra::SVector;
 
@@ -133,7 +133,7 @@ pub fn spool_for_rate(
 /// u = x_v + τ (x_v,des' − k₂ s₂)
 /// ```
 ///
-/// (seed 000, eq. 49). Returns (u, s₂).
+/// (Hashemipour et al. 2014, eq. 49). Returns (u, s₂).
 pub fn spool_command(tau: f64, x_v: f64, target: &SpoolTarget, k2: f64) -> (f64, f64) {
     let s2 = x_v - target.x_v;
     (x_v + tau * (target.rate - k2 * s2), s2)

@@ -1,4 +1,4 @@
-//! Lyapunov body-acceleration law of seed 000 (Hashemipour et al. 2014, eqs. 31–39).
+//! Lyapunov body-acceleration law of Hashemipour et al. 2014, eqs. 31–39.
 //!
 //! Candidate V = (z_s'')²; asking V' = −2λ V, i.e. a' = −λ a for the body acceleration
 //! a = z_s'' = (−k_s δ − b_s v + A P_L)/m_s, and differentiating through the nominal model,

@@ -1,4 +1,4 @@
-//! PID on the body-acceleration error against the LQR-optimised sky-hook reference (seed 000,
+//! PID on the body-acceleration error against the LQR-optimised sky-hook reference (Hashemipour et al. 2014,
 //! Hashemipour et al. 2014, eq. 30):
 //!
 //! ```text

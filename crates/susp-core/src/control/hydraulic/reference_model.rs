@@ -1,4 +1,4 @@
-//! The LQR-optimised sky-hook reference model of seed 000 (Hashemipour et al. 2014, eqs. 15–20):
+//! The LQR-optimised sky-hook reference model of Hashemipour et al. 2014, eqs. 15–20:
 //! the linear quarter car with a sky-hook damper C_sky from the body to the inertial frame (no
 //! reaction on the wheel) and an extra force u_ref between body and wheel chosen by LQR.
 //!
@@ -16,7 +16,7 @@
 //! Reading: the extracted eq. (15) shows no passive damper b_s in the reference, but the
 //! matching step (eqs. 40–42, A P_L,des = u_ref − C_sky z_s') holds only when the reference has
 //! the plant's passive damper, so it is kept. Defaults R = 0.1, Q = diag(1e3, 100, 1e5, 5e6),
-//! C_sky = 1000 N s/m (seed notes, 000). The cost ∫ (ξᵀQξ + R u_ref²) dt is in N² s, so the Q
+//! C_sky = 1000 N s/m (Hashemipour et al. 2014). The cost ∫ (ξᵀQξ + R u_ref²) dt is in N² s, so the Q
 //! entries are in N²/m² (displacements) and N² s²/m² (velocities) and R is dimensionless.
 //!
 //! The model is driven by the same road as the plant and integrated inside the controller from

@@ -1,5 +1,5 @@
 //! Sliding force tracking of the sky-hook force with fixed nominal hydraulic parameters
-//! (seed 001, Alleyne & Hedrick, section IV): the law of [`crate::control::hydraulic::force_tracking`] with
+//! (Alleyne & Hedrick, section IV): the law of [`crate::control::hydraulic::force_tracking`] with
 //! θ̂ = (α, β, γ) of the nominal model.
 
 use crate::SimError;

@@ -1,4 +1,4 @@
-//! Two-surface sliding-mode tracking of the LQR-optimised sky-hook reference (seed 000,
+//! Two-surface sliding-mode tracking of the LQR-optimised sky-hook reference (Hashemipour et al. 2014,
 //! Hashemipour et al. 2014, eqs. 40–49).
 //!
 //! Matching the plant's body equation m_s z_s'' = −k_s δ − b_s v + A P_L to the reference's

@@ -5,7 +5,7 @@
 //!
 //! In relative coordinates ξ = (z_s − z_u, z_s', z_u − z_r, z_u') (travel, body velocity, tyre
 //! deflection, wheel velocity; m, m/s) with actuator force F (N) and road velocity w = z_r' (m/s),
-//! Newton's laws for the two masses (seed notes, "Mechanics") give
+//! Newton's laws for the two masses give
 //!
 //! ```text
 //! ξ₁' = ξ₂ − ξ₄

@@ -1,12 +1,12 @@
 //! The sampled LQ laws of the linear quarter car (`lqr`, `mpc`) as outer loops over an
-//! actuator's force loop (issue 8).
+//! actuator's force loop.
 //!
 //! The law is designed on the linear quarter car with an ideal force actuator (see
 //! [`LqCar`](crate::control::LqCar)): its prediction model holds the force F_k over each of its periods
 //! T. On the fast-valve plant ([`ForceActuatorQuarterCar`](crate::plant::ForceActuatorQuarterCar))
 //! the demand is tracked by the feedback-linearising loop through the two-loop seam
 //! ([`LqOuter`] is an [`OuterLoop`] of [`TwoLoop`](crate::control::two_loop::TwoLoop)); on the 6-state
-//! hydraulic plant by the seed-001 sliding force-tracking law ([`ForceTracked`]).
+//! hydraulic plant by the Alleyne–Hedrick sliding force-tracking law ([`ForceTracked`]).
 //!
 //! # Timing and the demand's rate
 //!
@@ -138,7 +138,7 @@ impl<L: LqLaw> OuterLoop for LqOuter<L> {
     }
 }
 
-/// A sampled LQ law whose held force demand the seed-001 sliding law tracks on the hydraulic
+/// A sampled LQ law whose held force demand the Alleyne–Hedrick sliding law tracks on the hydraulic
 /// plant (fixed nominal α, β, γ; the valve law of its parameters).
 #[derive(Debug, Clone)]
 pub struct ForceTracked<L> {

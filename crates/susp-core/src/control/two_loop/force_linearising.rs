@@ -1,4 +1,4 @@
-//! Inner force loop of seed 002 (Zhang et al. 2007; seed notes, section 002): feedback
+//! Inner force loop of Zhang et al. 2007: feedback
 //! linearisation of the fast-valve actuator of
 //! [`ForceActuatorQuarterCar`](crate::plant::force_actuator::ForceActuatorQuarterCar) with a
 //! force saturation and an anti-windup state ξ.

@@ -13,7 +13,7 @@
 //! y = Σ_ij w_ij y_ij / Σ_ij w_ij
 //! ```
 //!
-//! (Wang, *A Course in Fuzzy Systems and Control*, 1997, centre-average defuzzifier). Seed 002
+//! (Wang, *A Course in Fuzzy Systems and Control*, 1997, centre-average defuzzifier). Zhang et al. 2007
 //! (Zhang et al. 2007) tunes its sliding-mode gain with such a system but the extracted text
 //! stops before the rule base; [`GAIN_TUNER`] is our design, documented there.
 
@@ -61,7 +61,7 @@ pub const GAIN_MEDIUM: f64 = 1.0;
 /// Output set "big".
 pub const GAIN_BIG: f64 = 1.6;
 
-/// Switching-gain tuner of the dynamic sliding mode (our design for seed 002).
+/// Switching-gain tuner of the dynamic sliding mode (our design for Zhang et al. 2007).
 ///
 /// Inputs: x₁ = σ / φ (sliding variable over the boundary layer) and x₂ = σ' / K₀ (its rate over
 /// the nominal switching rate), each with labels N, Z, P. Output: the factor K / K₀.

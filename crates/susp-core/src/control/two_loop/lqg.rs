@@ -1,4 +1,4 @@
-//! LQG outer loop, the baseline of seed 002 (Zhang et al. 2007): LQR state feedback on a
+//! LQG outer loop, the baseline of Zhang et al. 2007: LQR state feedback on a
 //! steady-state Kalman-filter estimate from noisy measurements of body acceleration and
 //! suspension travel. The weights and noise levels are not in the extracted text; ours are
 //! documented on [`LqgDesign`].

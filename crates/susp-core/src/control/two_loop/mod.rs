@@ -1,4 +1,4 @@
-//! Two-loop control of the fast-valve actuator (seed 002, Zhang et al. 2007): an outer law on
+//! Two-loop control of the fast-valve actuator (Zhang et al. 2007): an outer law on
 //! the quarter car produces a desired force F_d and its rate F_d', and the inner
 //! [`ForceLinearising`] loop turns them into the valve command.
 //!

@@ -1,4 +1,4 @@
-//! Sliding-mode outer loops of seed 002 (Zhang et al. 2007) on the nominal 2-DOF quarter car:
+//! Sliding-mode outer loops of Zhang et al. 2007 on the nominal 2-DOF quarter car:
 //! a conventional (static) law whose output is the force, and the paper's dynamic law whose
 //! output is the force rate, optionally with the fuzzy gain tuner of [`crate::control::two_loop::fuzzy`].
 //!

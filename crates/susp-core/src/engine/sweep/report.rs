@@ -95,44 +95,58 @@ pub struct SweepReport {
     pub log_error: Option<String>,
 }
 
-fn num(x: f64) -> Value {
-    if x.is_finite() { json!(x) } else { Value::Null }
+/// Inserts `x` under `key` when it is finite. A value that does not exist (the spread of one
+/// sample, a parameter or metric of a failed sample) is left out rather than written as null:
+/// the document holds numbers only.
+fn put(o: &mut Map<String, Value>, key: &str, x: f64) {
+    if x.is_finite() {
+        o.insert(key.to_owned(), json!(x));
+    }
+}
+
+/// Inserts `v` under `key` when there is one.
+fn put_some<T: serde::Serialize>(o: &mut Map<String, Value>, key: &str, v: Option<T>) {
+    if let Some(v) = v {
+        o.insert(key.to_owned(), json!(v));
+    }
 }
 
 impl SweepReport {
     fn params_json(&self, values: &[f64]) -> Value {
-        let m: Map<String, Value> = self
-            .perturbation
-            .params
-            .iter()
-            .zip(values)
-            .map(|(p, v)| (p.key.name.to_owned(), num(*v)))
-            .collect();
+        let mut m = Map::new();
+        for (p, v) in self.perturbation.params.iter().zip(values) {
+            put(&mut m, p.key.name, *v);
+        }
         Value::Object(m)
     }
 
+    /// One sample: `metrics` when it finished, `error` when it failed, `road_seed` on a
+    /// random road.
     fn sample_json(&self, r: &SampleResult) -> Value {
-        let metrics = match &r.outcome {
-            Ok(v) => Value::Object(
-                self.stats
-                    .iter()
-                    .zip(v)
-                    .map(|(s, x)| (s.name.to_owned(), num(*x)))
-                    .collect(),
-            ),
-            Err(_) => Value::Null,
-        };
-        json!({
-            "index": r.index,
-            "parameters": self.params_json(&r.values),
-            "road_seed": r.road_seed,
-            "status": if r.outcome.is_ok() { "ok" } else { "failed" },
-            "metrics": metrics,
-            "error": r.outcome.as_ref().err(),
-        })
+        let mut o = Map::new();
+        o.insert("index".into(), json!(r.index));
+        o.insert("parameters".into(), self.params_json(&r.values));
+        put_some(&mut o, "road_seed", r.road_seed);
+        let status = if r.outcome.is_ok() { "ok" } else { "failed" };
+        o.insert("status".into(), json!(status));
+        match &r.outcome {
+            Ok(v) => {
+                let mut m = Map::new();
+                for (s, x) in self.stats.iter().zip(v) {
+                    put(&mut m, s.name, *x);
+                }
+                o.insert("metrics".into(), Value::Object(m));
+            }
+            Err(e) => {
+                o.insert("error".into(), json!(e));
+            }
+        }
+        Value::Object(o)
     }
 
-    /// The report as JSON (the CLI's `--json`, and what the Python `SweepResult` reads).
+    /// The report as JSON (the CLI's `--json`, and what the Python `SweepResult` reads). It holds
+    /// finite numbers only: a value that does not exist is left out (`std` of a single sample,
+    /// `worst` when no sample finished, `log_error` when the logs were written).
     pub fn to_json(&self) -> Value {
         let p = &self.perturbation;
         let params: Vec<Value> = p
@@ -143,20 +157,37 @@ impl SweepReport {
                     crate::scenario::Dist::Uniform => json!({"kind": "uniform"}),
                     crate::scenario::Dist::Normal { std } => json!({"kind": "normal", "std": std}),
                 };
-                json!({"name": r.key.name, "unit": r.key.unit, "nominal": r.nominal,
-                       "min": num(r.lo), "max": num(r.hi), "dist": dist, "levels": r.levels})
+                let mut o = Map::new();
+                o.insert("name".into(), json!(r.key.name));
+                o.insert("unit".into(), json!(r.key.unit));
+                o.insert("nominal".into(), json!(r.nominal));
+                put(&mut o, "min", r.lo);
+                put(&mut o, "max", r.hi);
+                o.insert("dist".into(), dist);
+                o.insert("levels".into(), json!(r.levels));
+                Value::Object(o)
             })
             .collect();
         let stats: Map<String, Value> = self
             .stats
             .iter()
             .map(|s| {
-                let mut o = json!({"unit": s.unit, "nominal": num(s.nominal), "count": s.count,
-                    "mean": num(s.mean), "std": num(s.std), "min": num(s.min), "max": num(s.max)});
-                for ((q, _), v) in QUANTILES.iter().zip(s.quantiles) {
-                    o[*q] = num(v);
+                let mut o = Map::new();
+                o.insert("unit".into(), json!(s.unit));
+                put(&mut o, "nominal", s.nominal);
+                o.insert("count".into(), json!(s.count));
+                for (key, x) in [
+                    ("mean", s.mean),
+                    ("std", s.std),
+                    ("min", s.min),
+                    ("max", s.max),
+                ] {
+                    put(&mut o, key, x);
                 }
-                (s.name.to_owned(), o)
+                for ((q, _), v) in QUANTILES.iter().zip(s.quantiles) {
+                    put(&mut o, q, v);
+                }
+                (s.name.to_owned(), Value::Object(o))
             })
             .collect();
         let mut doc = json!({
@@ -168,12 +199,16 @@ impl SweepReport {
             "completed": self.completed,
             "failed": self.failures.len(),
             "cancelled": self.cancelled,
-            "log_error": self.log_error,
             "worst_metric": p.worst_metric,
             "statistics": stats,
-            "worst": self.worst.as_ref().map(|w| self.sample_json(w)),
             "failures": self.failures.iter().map(|f| self.sample_json(f)).collect::<Vec<_>>(),
         });
+        if let Some(e) = &self.log_error {
+            doc["log_error"] = json!(e);
+        }
+        if let Some(w) = &self.worst {
+            doc["worst"] = self.sample_json(w);
+        }
         if let Some(s) = &self.samples {
             doc["samples"] = s.iter().map(|r| self.sample_json(r)).collect();
         }

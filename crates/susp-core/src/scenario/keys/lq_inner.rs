@@ -1,6 +1,6 @@
-//! Keys of the `lqr` and `mpc` laws over an actuator's force loop (issue 8): the law's own
+//! Keys of the `lqr` and `mpc` laws over an actuator's force loop: the law's own
 //! sample rate, and the inner loop's gains, which are the keys of the loops they reuse (the
-//! seed-002 feedback-linearising loop on `quarter-car-force-actuator`, the seed-001 sliding
+//! Zhang feedback-linearising loop on `quarter-car-force-actuator`, the Alleyne–Hedrick sliding
 //! force tracking on `quarter-car-hydraulic`).
 
 use super::{CTRL_FORCE_TRACKING, Default, Key, join, named, pos, two_loop};

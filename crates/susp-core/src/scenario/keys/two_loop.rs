@@ -1,4 +1,4 @@
-//! Keys of the two-loop controllers of seed 002 (Zhang et al. 2007): the inner
+//! Keys of the two-loop controllers of Zhang et al. 2007: the inner
 //! feedback-linearising force loop shared by every kind, and each outer law's own.
 
 use super::{Default, Key, join, pos, real};
