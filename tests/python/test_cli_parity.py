@@ -117,11 +117,13 @@ def test_pathlike_and_relative_path(monkeypatch: pytest.MonkeyPatch) -> None:
     assert_results_identical(susp.run(P()), susp.run(path.name))
 
 
-def test_check_returns_the_resolved_scenario() -> None:
-    for path in SCENARIOS:
-        r = run_or_error(path)
-        if isinstance(r, susp.Result):
-            assert susp.check(path) == r.scenario
+@pytest.mark.parametrize("path", FORM_RUNS, ids=scenario_id)
+def test_check_returns_the_resolved_scenario(path: Path) -> None:
+    """`Result.scenario` is what `susp.check` resolves (every scenario resolves alike in every
+    form above, so one run per family shows that the run reports it)."""
+    r = run_or_error(path)
+    if isinstance(r, susp.Result):
+        assert susp.check(path) == r.scenario
 
 
 def test_resolved_scenario_fills_in_defaults_and_preset() -> None:

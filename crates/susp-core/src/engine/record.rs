@@ -22,6 +22,45 @@ pub const ROAD_FIELDS: [SignalInfo; 2] = [
 ];
 
 /// A consumer of one run's signals at the log rate.
+///
+/// The engine calls [`Recorder::begin`] with the run's [`Layout`], [`Recorder::record`] at every
+/// logged grid point, [`Recorder::warn`] for each warning and [`Recorder::end`] once. A
+/// recorder of the peak suspension travel, m:
+///
+/// ```
+/// use susp_core::SimError;
+/// use susp_core::control::Passive;
+/// use susp_core::engine::{Hooks, Layout, Recorder, SimConfig, simulate};
+/// use susp_core::metrics::MetricSet;
+/// use susp_core::plant::{QuarterCar, params};
+/// use susp_core::road::{Bump, Road};
+///
+/// #[derive(Default)]
+/// struct PeakTravel { field: usize, peak: f64 }
+///
+/// impl Recorder for PeakTravel {
+///     fn begin(&mut self, layout: &Layout) -> std::io::Result<()> {
+///         self.field = layout.plant.iter().position(|s| s.name == "susp_travel").unwrap_or(0);
+///         Ok(())
+///     }
+///     fn record(&mut self, _t: f64, plant: &[f64], _road: &[f64], _control: &[f64]) -> std::io::Result<()> {
+///         self.peak = self.peak.max(plant[self.field].abs());
+///         Ok(())
+///     }
+///     fn end(&mut self, _t: f64, _outcome: Result<&MetricSet, &SimError>) -> std::io::Result<()> {
+///         Ok(())
+///     }
+/// }
+///
+/// let car = QuarterCar { p: params::ALLEYNE_HEDRICK.car };
+/// let mut road = Bump { height: 0.05, duration: 0.4, start: 0.2 };
+/// let cfg = SimConfig::new(2.0, 1e-3)?;                  // every grid point logged
+/// let mut peak = PeakTravel::default();
+/// let m = simulate(&cfg, &car, &mut Passive, |t| road.sample(t), &mut [&mut peak], &mut Hooks::default())?;
+/// // Logged at every step, the recorder sees the peak the metrics report.
+/// assert_eq!(Some(peak.peak), m.get("susp_travel_peak").map(|v| v.as_f64()));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub trait Recorder {
     /// Called once before the first sample.
     fn begin(&mut self, layout: &Layout) -> std::io::Result<()>;
