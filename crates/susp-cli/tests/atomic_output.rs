@@ -20,7 +20,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
-use common::tmpdir;
+use common::{code, files_in, text, tmpdir};
 
 const SUSP: &str = env!("CARGO_BIN_EXE_susp");
 
@@ -90,32 +90,6 @@ fn run_with_file_limit(dir: &Path, args: &[&str], bytes: u64) -> Output {
     }
     c.output().expect("run susp")
 }
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-#[track_caller]
-fn code(o: &Output, want: i32) {
-    assert_eq!(
-        o.status.code(),
-        Some(want),
-        "exit status\n--- stdout:\n{}\n--- stderr:\n{}",
-        text(&o.stdout),
-        text(&o.stderr)
-    );
-}
-
-/// Names of the files in `dir`, sorted (temporary files included: they start with a dot).
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
 /// The number of messages of a complete MCAP (summary, footer and every message readable), or
 /// why it is not one.
 fn mcap_messages(bytes: &[u8]) -> Result<u64, String> {

@@ -9,7 +9,7 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 mod common;
-use common::tmpdir;
+use common::{code, files_in, text, tmpdir};
 
 const SUSP: &str = env!("CARGO_BIN_EXE_susp");
 
@@ -57,32 +57,6 @@ fn susp(dir: &Path, args: &[&str]) -> Output {
         .output()
         .expect("run susp")
 }
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-#[track_caller]
-fn code(o: &Output, want: i32) {
-    assert_eq!(
-        o.status.code(),
-        Some(want),
-        "exit status\n--- stdout:\n{}\n--- stderr:\n{}",
-        text(&o.stdout),
-        text(&o.stderr)
-    );
-}
-
-/// Names of the files in `dir`, sorted.
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
 /// Expands `{a,b}` alternatives and `[x]` optional parts of a file pattern.
 fn expand_pattern(p: &str) -> Vec<String> {
     let open = p.find(['{', '[']);

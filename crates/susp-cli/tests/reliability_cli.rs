@@ -12,14 +12,9 @@ use std::time::{Duration, Instant};
 use serde_json::Value;
 
 mod common;
-use common::{TmpDir, tmpdir};
+use common::{TmpDir, code, text, tmpdir};
 
 const SUSP: &str = env!("CARGO_BIN_EXE_susp");
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
 /// Runs `susp args` in `dir`, killing it after `limit`.
 fn susp_within(dir: &Path, args: &[&str], limit: Duration) -> Output {
     let child = Command::new(SUSP)
@@ -76,17 +71,6 @@ fn wait_status(child: &mut Child, limit: Duration) -> ExitStatus {
         }
         std::thread::sleep(Duration::from_millis(10));
     }
-}
-
-#[track_caller]
-fn code(o: &Output, want: i32) {
-    assert_eq!(
-        o.status.code(),
-        Some(want),
-        "exit status\n--- stdout:\n{}\n--- stderr:\n{}",
-        text(&o.stdout),
-        text(&o.stderr)
-    );
 }
 
 fn shipped(rel: &str) -> String {

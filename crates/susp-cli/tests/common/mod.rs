@@ -1,6 +1,7 @@
 //! Helpers shared by the CLI's integration tests.
 
 use std::path::{Path, PathBuf};
+use std::process::Output;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A new empty directory, unique per test and process; removed at the end of a passing test
@@ -45,4 +46,32 @@ pub fn tmpdir(tag: &str) -> TmpDir {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     TmpDir(d)
+}
+
+/// Bytes of a child's output as text.
+pub fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// Asserts the exit status, showing the child's stdout and stderr when it differs.
+#[track_caller]
+pub fn code(o: &Output, want: i32) {
+    assert_eq!(
+        o.status.code(),
+        Some(want),
+        "exit status\n--- stdout:\n{}\n--- stderr:\n{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+}
+
+/// Names of the files in `dir`, sorted (temporary files included: they start with a dot).
+#[allow(dead_code)] // not every test binary lists a directory
+pub fn files_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
 }
