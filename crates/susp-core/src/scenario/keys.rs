@@ -143,6 +143,24 @@ pub struct Key {
     pub doc: &'static str,
 }
 
+/// An integer key in [min, max].
+const fn int(
+    name: &'static str,
+    unit: &'static str,
+    min: i64,
+    max: i64,
+    default: Default,
+    doc: &'static str,
+) -> Key {
+    Key {
+        name,
+        unit,
+        kind: Kind::Int { min, max },
+        default,
+        doc,
+    }
+}
+
 const fn real(
     name: &'static str,
     unit: &'static str,
@@ -241,43 +259,38 @@ pub const PERTURBATION: &[Key] = &[
         default: Default::Required,
         doc: "design: 2^k bound combinations plus nominal, random draws, or a full grid",
     },
-    Key {
-        name: "samples",
-        unit: "",
-        kind: Kind::Int {
-            min: 1,
-            max: MAX_SAMPLES as i64,
-        },
-        default: Default::Optional,
-        doc: "monte-carlo: number of parameter points",
-    },
-    Key {
-        name: "seed",
-        unit: "",
-        kind: Kind::Int {
-            min: 0,
-            max: i64::MAX,
-        },
-        default: Default::Int(0),
-        doc: "monte-carlo: seed (point p uses ChaCha8 stream p of it)",
-    },
-    Key {
-        name: "levels",
-        unit: "",
-        kind: Kind::Int { min: 2, max: 1000 },
-        default: Default::Int(3),
-        doc: "grid: values per parameter, min to max",
-    },
-    Key {
-        name: "road_seeds",
-        unit: "",
-        kind: Kind::Int {
-            min: 1,
-            max: 1_000_000,
-        },
-        default: Default::Int(1),
-        doc: "run every point on this many ISO 8608 roads, seeds [road] seed + 0, 1, …",
-    },
+    int(
+        "samples",
+        "",
+        1,
+        MAX_SAMPLES as i64,
+        Default::Optional,
+        "monte-carlo: number of parameter points",
+    ),
+    int(
+        "seed",
+        "",
+        0,
+        i64::MAX,
+        Default::Int(0),
+        "monte-carlo: seed (point p uses ChaCha8 stream p of it)",
+    ),
+    int(
+        "levels",
+        "",
+        2,
+        1000,
+        Default::Int(3),
+        "grid: values per parameter, min to max",
+    ),
+    int(
+        "road_seeds",
+        "",
+        1,
+        1_000_000,
+        Default::Int(1),
+        "run every point on this many ISO 8608 roads, seeds [road] seed + 0, 1, …",
+    ),
     Key {
         name: "worst_metric",
         unit: "",
@@ -351,13 +364,14 @@ pub const PERTURBATION_RANGE: &[Key] = &[
         default: Default::Optional,
         doc: "normal: standard deviation",
     },
-    Key {
-        name: "levels",
-        unit: "",
-        kind: Kind::Int { min: 2, max: 1000 },
-        default: Default::Optional,
-        doc: "grid: values of this parameter (default: the table's levels)",
-    },
+    int(
+        "levels",
+        "",
+        2,
+        1000,
+        Default::Optional,
+        "grid: values of this parameter (default: the table's levels)",
+    ),
 ];
 
 /// Integration methods.
@@ -724,16 +738,14 @@ pub const ROAD_ISO: &[Key] = &[
         Default::Str("harmonic"),
         "sum of seeded cosines, or white noise through a first-order filter (w = 2)",
     ),
-    Key {
-        name: "seed",
-        unit: "",
-        kind: Kind::Int {
-            min: 0,
-            max: i64::MAX,
-        },
-        default: Default::Int(0),
-        doc: "random seed (phases or noise)",
-    },
+    int(
+        "seed",
+        "",
+        0,
+        i64::MAX,
+        Default::Int(0),
+        "random seed (phases or noise)",
+    ),
     pos(
         "dx",
         "m",
@@ -1159,20 +1171,22 @@ const MPC_OWN: [Key; 7] = [
         Default::Real(1e5),
         "actuator force-rate limit (hard)",
     ),
-    Key {
-        name: "horizon",
-        unit: "samples",
-        kind: Kind::Int { min: 1, max: 200 },
-        default: Default::Int(20),
-        doc: "prediction horizon H in controller samples",
-    },
-    Key {
-        name: "preview",
-        unit: "samples",
-        kind: Kind::Int { min: 0, max: 1000 },
-        default: Default::Int(0),
-        doc: "road samples known ahead (look-ahead sensor; 0: road is an unknown disturbance)",
-    },
+    int(
+        "horizon",
+        "samples",
+        1,
+        200,
+        Default::Int(20),
+        "prediction horizon H in controller samples",
+    ),
+    int(
+        "preview",
+        "samples",
+        0,
+        1000,
+        Default::Int(0),
+        "road samples known ahead (look-ahead sensor; 0: road is an unknown disturbance)",
+    ),
     pos(
         "slack_penalty",
         "",
@@ -1188,16 +1202,14 @@ const MPC_OWN: [Key; 7] = [
         Default::Real(0.0),
         "standard deviation of the previewed road heights' noise",
     ),
-    Key {
-        name: "preview_seed",
-        unit: "",
-        kind: Kind::Int {
-            min: 0,
-            max: i64::MAX,
-        },
-        default: Default::Int(0),
-        doc: "seed of the preview noise (ChaCha8)",
-    },
+    int(
+        "preview_seed",
+        "",
+        0,
+        i64::MAX,
+        Default::Int(0),
+        "seed of the preview noise (ChaCha8)",
+    ),
     choice(
         "formulation",
         MPC_FORMULATIONS,
