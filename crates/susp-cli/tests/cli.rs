@@ -32,9 +32,9 @@ const METRIC_NAMES: [&str; 14] = [
 ];
 // What the parser accepts: the catalogue must list exactly these.
 use susp_core::scenario::keys::{
-    CONTROLLER_KINDS as CONTROLLERS, MODEL_NAMES as MODELS, PRESET_NAMES as PRESETS,
-    ROAD_KINDS as ROADS,
+    MODEL_NAMES as MODELS, PRESET_NAMES as PRESETS, ROAD_KINDS as ROADS,
 };
+use susp_core::scenario::registry::CONTROLLER_KINDS as CONTROLLERS;
 
 fn sorted(v: &[&str]) -> Vec<String> {
     let mut v: Vec<String> = v.iter().map(|s| s.to_string()).collect();

@@ -7,7 +7,7 @@ use susp_core::control::LqCar;
 use susp_core::control::lq::mpc::CornerLq;
 use susp_core::engine::{self, Error, Hooks};
 use susp_core::plant::{Actuated, FullCar, HalfCar};
-use susp_core::scenario::{BodyParams, ControllerKind, LqDesign, LqProblem, Scenario};
+use susp_core::scenario::{BodyParams, ControllerKind, LqDesign, LqProblem, LqSpec, Scenario};
 
 const FULL_CAR_LQR: &str = include_str!("../../../scenarios/mpc/full-car-bump-lqr.toml");
 const INNER_MPC: &str = include_str!("../../../scenarios/mpc/bump-mpc-force-actuator.toml");
@@ -39,9 +39,12 @@ fn rate(scn: &Scenario) -> f64 {
 fn multi_corner_designs_are_the_actuated_nominal_models() {
     for (half, lag) in [(false, false), (false, true), (true, false), (true, true)] {
         let scn = corners(half, lag);
-        let ControllerKind::Lqr {
-            weights, design, ..
-        } = &scn.controller.kind
+        let ControllerKind::Lq(LqSpec {
+            law: LqDesign::Lqr {
+                weights, design, ..
+            },
+            inner: None,
+        }) = &scn.controller.kind
         else {
             panic!("an lqr scenario");
         };
@@ -73,11 +76,10 @@ fn multi_corner_designs_are_the_actuated_nominal_models() {
 #[test]
 fn inner_loop_design_is_sampled_at_the_engines_law_rate() {
     let scn = parse(INNER_MPC);
-    let ControllerKind::LqInner {
+    let ControllerKind::Lq(LqSpec {
         law: LqDesign::Mpc { cfg, design },
-        every,
-        ..
-    } = &scn.controller.kind
+        inner: Some((_, every)),
+    }) = &scn.controller.kind
     else {
         panic!("an mpc over an inner loop");
     };
@@ -90,15 +92,19 @@ fn inner_loop_design_is_sampled_at_the_engines_law_rate() {
 fn a_design_of_another_model_is_an_error_of_the_run() {
     let mut scn = corners(false, false);
     let quarter = parse(INNER_MPC);
-    let ControllerKind::LqInner {
+    let ControllerKind::Lq(LqSpec {
         law: LqDesign::Mpc { design, .. },
         ..
-    } = &quarter.controller.kind
+    }) = &quarter.controller.kind
     else {
         panic!("an mpc over an inner loop");
     };
     let wrong: LqProblem = design.clone();
-    if let ControllerKind::Lqr { design, .. } = &mut scn.controller.kind {
+    if let ControllerKind::Lq(LqSpec {
+        law: LqDesign::Lqr { design, .. },
+        ..
+    }) = &mut scn.controller.kind
+    {
         *design = wrong;
     }
     let e = engine::run(&scn, &mut [], &mut Hooks::default()).unwrap_err();

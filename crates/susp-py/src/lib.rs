@@ -205,7 +205,9 @@ fn run_err(py: Python<'_>, e: engine::Error, log: Option<&Path>, written: bool) 
             Some(p) => os_err(py, &io, "writing log", p),
             None => os_err_at(py, &io, "I/O error", None),
         },
-        e @ engine::Error::Design(_) => pyo3::exceptions::PyValueError::new_err(e.to_string()),
+        e @ (engine::Error::Design(_) | engine::Error::Unsupported { .. }) => {
+            pyo3::exceptions::PyValueError::new_err(e.to_string())
+        }
     }
 }
 

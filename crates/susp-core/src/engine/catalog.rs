@@ -7,6 +7,7 @@ use crate::metrics::METRICS;
 use crate::plant::params::PRESETS;
 use crate::scenario::keys::{self, Default, Key, Kind};
 use crate::scenario::multi_corner::BODY_PRESETS;
+use crate::scenario::registry;
 
 fn key_json(k: &Key) -> Value {
     let (kind, range) = match k.kind {
@@ -71,7 +72,7 @@ pub fn catalog() -> Value {
             json!({"name": p.name, "source": p.source, "parameters": params})
         }))
         .collect();
-    let controllers: Vec<Value> = keys::CONTROLLERS
+    let controllers: Vec<Value> = registry::CONTROLLERS
         .iter()
         .map(|c| {
             let mut ks: Vec<&Key> = c.keys.iter().collect();
@@ -105,7 +106,7 @@ pub fn catalog() -> Value {
     json!({
         "sim": keys_json(&[keys::SIM]),
         "vehicle": keys_json(&[keys::VEHICLE]),
-        "controller": keys_json(&[keys::CONTROLLER]),
+        "controller": keys_json(&[registry::CONTROLLER]),
         "limits": keys_json(&[keys::LIMITS]),
         "metrics_table": keys_json(&[keys::METRICS]),
         "perturbation": keys_json(&[keys::PERTURBATION]),

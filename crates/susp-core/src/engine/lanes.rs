@@ -3,16 +3,17 @@
 //! integrations overlap in the CPU. Each sample's result is the one [`run`](super::run) gives
 //! it alone, bit for bit.
 //!
-//! Covered: the quarter-car families that parameter studies use (passive, open loop on the
-//! hydraulic car, the Hashemipour laws). Anything else — and any group whose scenarios differ in
-//! more than the vehicle's parameters — is left to the caller to run sample by sample.
+//! Covered: the controller kinds whose registry entry implements `Law::lanes` with [`group`]
+//! (passive, open loop on the hydraulic car, the Hashemipour laws: those parameter studies
+//! use). Anything else — and any group whose scenarios differ in more than the vehicle's
+//! parameters — is left to the caller to run sample by sample.
 
 use super::simulate::{RoadValues, simulate_lanes};
-use super::{Error, Hooks, build_road, nominal_hydraulic};
-use crate::control::{Controller, Lyapunov, OpenLoop, Passive, PidReference, SlidingTwoSurface};
+use super::{Error, Hooks, build_road};
+use crate::control::Controller;
 use crate::metrics::MetricSet;
-use crate::plant::{HydraulicQuarterCar, Plant, QuarterCar, RoadSample};
-use crate::scenario::{ControllerKind, Model, Scenario};
+use crate::plant::{Plant, RoadSample};
+use crate::scenario::Scenario;
 
 /// Samples per group: four independent chains of square roots and divisions keep the core's
 /// floating-point units busy where one leaves them waiting (`bench/sweep_throughput.py`: about
@@ -44,61 +45,12 @@ pub fn run_lanes(scns: &[Scenario; LANES], hooks: &mut Hooks<'_>) -> Option<Lane
     if !scns.iter().all(|s| compatible(first, s)) {
         return None;
     }
-    let hydraulic = |s: &Scenario| HydraulicQuarterCar {
-        car: s.vehicle.car,
-        hyd: s.vehicle.hyd,
-    };
-    let sampled = first.controller.rate.is_some();
-    match (&first.controller.kind, first.vehicle.model) {
-        (ControllerKind::Passive, _) => group(
-            scns,
-            |s| QuarterCar { p: s.vehicle.car },
-            |_| Some(Passive),
-            hooks,
-        ),
-        (
-            &ControllerKind::OpenLoop {
-                waveform,
-                amplitude,
-                offset,
-                frequency,
-                start,
-            },
-            Model::Hydraulic,
-        ) => group(
-            scns,
-            hydraulic,
-            |_| {
-                Some(OpenLoop::new(
-                    waveform, amplitude, offset, frequency, start, sampled,
-                ))
-            },
-            hooks,
-        ),
-        (ControllerKind::PidReference(g), _) => group(
-            scns,
-            hydraulic,
-            |s| PidReference::new(nominal_hydraulic(s), *g).ok(),
-            hooks,
-        ),
-        (ControllerKind::Lyapunov(g), _) => group(
-            scns,
-            hydraulic,
-            |s| Some(Lyapunov::new(nominal_hydraulic(s), *g)),
-            hooks,
-        ),
-        (ControllerKind::SlidingTwoSurface(g), _) => group(
-            scns,
-            hydraulic,
-            |s| SlidingTwoSurface::new(nominal_hydraulic(s), *g).ok(),
-            hooks,
-        ),
-        _ => None,
-    }
+    first.controller.kind.lanes(scns, hooks)
 }
 
-/// Builds each sample's plant and controller and runs them as lanes on the group's one road.
-fn group<const N: usize, P, C>(
+/// Builds each sample's plant and controller and runs them as lanes on the group's one road
+/// (None when a controller cannot be built: the samples then run alone and report why).
+pub(crate) fn group<const N: usize, P, C>(
     scns: &[Scenario; LANES],
     plant: impl Fn(&Scenario) -> P,
     ctrl: impl Fn(&Scenario) -> Option<C>,

@@ -13,17 +13,12 @@
 //! - Every corner's actuator has the scenario's [`CornerActuator`](crate::plant::CornerActuator)
 //!   dynamics (ideal by default).
 
-use super::lq::rate;
-use super::{Error, HARMONICS, Hooks, Recorder, RoadValues, build_road, simulate};
-use crate::control::lq::mpc::{CornerMpc, CornerPreview};
-use crate::control::{Backstepping, BacksteppingGains, CornerSkyhook, OpenLoop, Passive};
+use super::{CornerRun, Error, HARMONICS, Hooks, Recorder, RoadValues, build_road};
 use crate::metrics::MetricSet;
 use crate::plant::{Actuated, FullCar, HalfCar, MultiCorner, RoadSample};
 use crate::road::parallel_track::isotropic_coherence;
 use crate::road::{Bump, FilteredNoiseRoad, HarmonicRoad, Road};
-use crate::scenario::{
-    AxleBumps, BodyParams, ControllerKind, IsoMethod, RoadSpec, Scenario, Tracks,
-};
+use crate::scenario::{AxleBumps, BodyParams, IsoMethod, RoadSpec, Scenario, Tracks};
 use crate::signal::{InputVector, SignalInfo};
 
 /// Where a wheel runs: on the rear axle (it sees the front profile delayed by wheelbase /
@@ -185,7 +180,7 @@ where
 
 /// Where a vehicle's wheels run: what the per-wheel road of a scenario needs.
 #[derive(Debug, Clone, Copy)]
-struct Footprint<const C: usize> {
+pub(crate) struct Footprint<const C: usize> {
     wheels: [Wheel; C],
     /// a + b, m.
     wheelbase: f64,
@@ -195,7 +190,10 @@ struct Footprint<const C: usize> {
 
 impl<const C: usize> Footprint<C> {
     /// A fresh instance of the scenario's road under the wheels.
-    fn road(&self, spec: &RoadSpec) -> impl FnMut(f64) -> [RoadSample; C] + Send + use<C> {
+    pub(crate) fn road(
+        &self,
+        spec: &RoadSpec,
+    ) -> impl FnMut(f64) -> [RoadSample; C] + Send + use<C> {
         corner_road(spec, self.wheels, self.wheelbase, self.track_width)
     }
 }
@@ -270,66 +268,6 @@ where
     [f64; C]: InputVector,
     [RoadSample; C]: Default,
 {
-    let road = feet.road(&scn.road);
-    let sampled = scn.controller.rate.is_some();
-    match &scn.controller.kind {
-        ControllerKind::Skyhook { c_sky } => {
-            let mut c = CornerSkyhook::new(*c_sky, nominal);
-            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
-        }
-        ControllerKind::Backstepping(g) => {
-            let mut weights = [0.0; C];
-            weights.copy_from_slice(&g.weights[..C]);
-            let gains = BacksteppingGains {
-                eps0: g.eps0,
-                kappa: g.kappa,
-                m1: g.m1,
-                m2: g.m2,
-                c1: g.c1,
-                c2: g.c2,
-                weights,
-            };
-            let mut c = Backstepping::new(nominal, gains);
-            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
-        }
-        &ControllerKind::OpenLoop {
-            waveform,
-            amplitude,
-            offset,
-            frequency,
-            start,
-        } => {
-            let mut c = OpenLoop::new(waveform, amplitude, offset, frequency, start, sampled);
-            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
-        }
-        ControllerKind::Lqr {
-            force_max, design, ..
-        } => {
-            let lq = *design.corners::<N, C>().ok_or(Error::Design("lqr"))?;
-            let mut c = CornerMpc::<P, N, C>::designed_lqr(lq, *force_max);
-            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
-        }
-        ControllerKind::Mpc { cfg, design } => {
-            let lq = *design.corners::<N, C>().ok_or(Error::Design("mpc"))?;
-            let sensor = (cfg.preview > 0).then(|| {
-                CornerPreview::new(
-                    Box::new(feet.road(&scn.road)),
-                    cfg.preview_noise,
-                    cfg.preview_seed,
-                )
-            });
-            let updates = (scn.sim.duration * rate(scn)).ceil() as usize + 1;
-            let mut c = CornerMpc::<P, N, C>::designed_mpc(
-                lq,
-                cfg,
-                rate(scn),
-                scn.travel_limit,
-                sensor,
-                updates,
-            );
-            simulate(&scn.config, plant, &mut c, road, recorders, hooks)
-        }
-        // The registry admits no other law for multi-corner models; passive is the default.
-        _ => simulate(&scn.config, plant, &mut Passive, road, recorders, hooks),
-    }
+    let run = CornerRun::new(scn, (plant, nominal), feet, recorders, hooks);
+    scn.controller.kind.corners(run)
 }

@@ -21,9 +21,8 @@
 //! `kind` key and the known-key set of [`is_known`] are derived from [`CONTROLLERS`] and
 //! [`model_params`], so adding a kind or a model adds its keys everywhere at once.
 
-pub mod lq_inner;
-pub mod two_loop;
-pub use two_loop::{CTRL_DSMC, CTRL_LQG, CTRL_SMC};
+// Each controller kind's keys live with its parser in `scenario/registry/`, which also derives
+// the `[controller]` table and the known-key set from them.
 
 /// The key called `name` in `table`, checked at compile time: `key!(keys::SIM, "dt")`.
 macro_rules! key {
@@ -144,7 +143,7 @@ pub struct Key {
 }
 
 /// An integer key in [min, max].
-const fn int(
+pub(crate) const fn int(
     name: &'static str,
     unit: &'static str,
     min: i64,
@@ -161,7 +160,7 @@ const fn int(
     }
 }
 
-const fn real(
+pub(crate) const fn real(
     name: &'static str,
     unit: &'static str,
     min: f64,
@@ -181,7 +180,7 @@ const fn real(
         doc,
     }
 }
-const fn pos(
+pub(crate) const fn pos(
     name: &'static str,
     unit: &'static str,
     max: f64,
@@ -200,7 +199,7 @@ const fn pos(
         doc,
     }
 }
-const fn choice(
+pub(crate) const fn choice(
     name: &'static str,
     options: &'static [&'static str],
     default: Default,
@@ -779,133 +778,6 @@ pub struct ControllerInfo {
     pub nominal: bool,
 }
 
-/// Every controller kind, in the order `susp list` shows them.
-pub const CONTROLLERS: &[ControllerInfo] = &[
-    ControllerInfo {
-        name: "passive",
-        doc: "no actuator force (on the hydraulic model the actuator is removed)",
-        models: MODEL_NAMES,
-        keys: &[],
-        nominal: false,
-    },
-    ControllerInfo {
-        name: "skyhook",
-        doc: "ideal sky-hook damper F = −c_sky z_s' (multi-corner models: f_i = −c_sky z_si' at every corner)",
-        models: &["quarter-car", "full-car", "half-car"],
-        keys: CTRL_SKYHOOK,
-        nominal: false,
-    },
-    ControllerInfo {
-        name: "open-loop",
-        doc: "open-loop command waveform applied to every plant input",
-        models: MODEL_NAMES,
-        keys: CTRL_OPEN_LOOP,
-        nominal: false,
-    },
-    ControllerInfo {
-        name: "pid-reference",
-        doc: "PID on the body-acceleration error against the LQR-optimised sky-hook reference model (Hashemipour et al. 2014)",
-        models: &["quarter-car-hydraulic"],
-        keys: CTRL_PID,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "lyapunov",
-        doc: "valve law making the body acceleration decay as a' = −λ a (V = a², Hashemipour et al. 2014)",
-        models: &["quarter-car-hydraulic"],
-        keys: CTRL_LYAPUNOV,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "sliding-two-surface",
-        doc: "two-surface sliding mode (load pressure, spool) tracking the LQR-optimised sky-hook reference (Hashemipour et al. 2014)",
-        models: &["quarter-car-hydraulic"],
-        keys: CTRL_SLIDING,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "skyhook-force-tracking",
-        doc: "sliding force tracking of the sky-hook force −C z_s' with fixed nominal α, β, γ (Alleyne & Hedrick)",
-        models: &["quarter-car-hydraulic"],
-        keys: CTRL_FORCE_TRACKING,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "adaptive-force-tracking",
-        doc: "sky-hook force tracking with Lyapunov adaptation of α, β, γ (Alleyne & Hedrick, standard scheme)",
-        models: &["quarter-car-hydraulic"],
-        keys: CTRL_ADAPTIVE,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "adaptive-regional",
-        doc: "sky-hook force tracking with separate α, β, γ estimates for x_v ≥ 0 and x_v < 0 (Alleyne & Hedrick, modified scheme)",
-        models: &["quarter-car-hydraulic"],
-        keys: CTRL_ADAPTIVE,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "lqr",
-        doc: "discrete LQR state feedback on the sampled car (same problem as mpc), clamped to ±force_max; on actuator models its force is tracked by the inner force loop",
-        models: LQ_MODELS,
-        keys: CTRL_LQR,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "mpc",
-        doc: "constrained MPC on Clarabel: force and rate limits, soft travel and lift-off limits, road preview; on actuator models its force is tracked by the inner force loop",
-        models: LQ_MODELS,
-        keys: CTRL_MPC,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "backstepping",
-        doc: "backstepping on the CG heave with a travel-dependent nonlinear filter (IFAC 2008); the corner forces cancel the wheel coupling and share the heave demand",
-        models: MULTI_CORNER_MODELS,
-        keys: CTRL_BACKSTEPPING,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "smc",
-        doc: "conventional sliding mode on s = z_s' + λ (z_s − z_u) commanding the feedback-linearising force loop (Zhang et al. 2007)",
-        models: &["quarter-car-force-actuator"],
-        keys: CTRL_SMC,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "dynamic-smc",
-        doc: "dynamic sliding mode (control variable F_d') on σ = ṡ + μ s over the force loop (Zhang et al. 2007)",
-        models: &["quarter-car-force-actuator"],
-        keys: CTRL_DSMC,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "dynamic-smc-fuzzy",
-        doc: "dynamic sliding mode with a fuzzy system tuning the switching gain from σ and σ' (Zhang et al. 2007)",
-        models: &["quarter-car-force-actuator"],
-        keys: CTRL_DSMC,
-        nominal: true,
-    },
-    ControllerInfo {
-        name: "lqg",
-        doc: "LQR on a Kalman estimate from noisy body acceleration and travel, over the force loop (Zhang et al. 2007)",
-        models: &["quarter-car-force-actuator"],
-        keys: CTRL_LQG,
-        nominal: true,
-    },
-];
-
-/// Controller kinds (the names of [`CONTROLLERS`], as the `kind` key's choices).
-pub const CONTROLLER_KINDS: &[&str] = &{
-    let mut out = [""; CONTROLLERS.len()];
-    let mut i = 0;
-    while i < out.len() {
-        out[i] = CONTROLLERS[i].name;
-        i += 1;
-    }
-    out
-};
-
 /// `[controller]` keys of the nominal model of model-based controllers (the parameter keys of
 /// [`CAR_PARAMS`] and [`HYD_PARAMS`] follow them, defaulting to this preset's values, not to the
 /// simulated vehicle's overrides: a perturbed plant runs against a nominal controller).
@@ -915,309 +787,6 @@ pub const NOMINAL: &[Key] = &[choice(
     Default::Optional,
     "preset of the controller's nominal model (default: the vehicle's preset, without its overrides)",
 )];
-/// `[controller]` keys common to every kind.
-pub const CONTROLLER: &[Key] = &[
-    choice(
-        "kind",
-        CONTROLLER_KINDS,
-        Default::Str("passive"),
-        "control law",
-    ),
-    pos(
-        "rate",
-        "Hz",
-        1e7,
-        Default::Optional,
-        "sample rate with zero-order hold (default: every step; 1/dt must be a multiple)",
-    ),
-];
-/// `kind = "skyhook"`.
-pub const CTRL_SKYHOOK: &[Key] = &[real(
-    "c_sky",
-    "N s/m",
-    0.0,
-    1e7,
-    Default::Real(3000.0),
-    "sky-hook damping (F = −c_sky z_s')",
-)];
-/// Open-loop waveforms.
-pub const WAVEFORMS: &[&str] = &["constant", "sine", "step"];
-/// `kind = "open-loop"`.
-pub const CTRL_OPEN_LOOP: &[Key] = &[
-    choice("waveform", WAVEFORMS, Default::Required, "command shape"),
-    real(
-        "amplitude",
-        "input unit",
-        -1e9,
-        1e9,
-        Default::Real(0.0),
-        "amplitude (N for a force, m for a valve command)",
-    ),
-    real(
-        "offset",
-        "input unit",
-        -1e9,
-        1e9,
-        Default::Real(0.0),
-        "offset added to the waveform",
-    ),
-    pos("frequency", "Hz", 1e4, Default::Real(1.0), "sine frequency"),
-    real(
-        "start",
-        "s",
-        0.0,
-        1e6,
-        Default::Real(0.0),
-        "start of the step or sine",
-    ),
-];
-
-/// Reference-model keys of `pid-reference` and `sliding-two-surface` (Hashemipour et al. 2014): the sky-hook
-/// damper and the LQR weights of J = ∫ (ξᵀ Q ξ + R u_ref²) dt (N² s) for
-/// ξ = (z_u − z_r, z_u', z_s − z_u, z_s'), Q = diag(q_tyre, q_wheel_velocity, q_travel,
-/// q_body_velocity).
-pub const CTRL_REFERENCE: &[Key] = &REFERENCE_KEYS;
-const REFERENCE_KEYS: [Key; 6] = [
-    real(
-        "c_sky",
-        "N s/m",
-        0.0,
-        1e7,
-        Default::Real(1000.0),
-        "reference model's sky-hook damping C_sky (body to inertial frame)",
-    ),
-    real(
-        "q_tyre",
-        "N^2/m^2",
-        0.0,
-        1e15,
-        Default::Real(1e3),
-        "LQR weight on the tyre deflection z_u − z_r",
-    ),
-    real(
-        "q_wheel_velocity",
-        "N^2 s^2/m^2",
-        0.0,
-        1e15,
-        Default::Real(100.0),
-        "LQR weight on the wheel velocity z_u'",
-    ),
-    real(
-        "q_travel",
-        "N^2/m^2",
-        0.0,
-        1e15,
-        Default::Real(1e5),
-        "LQR weight on the suspension travel z_s − z_u",
-    ),
-    real(
-        "q_body_velocity",
-        "N^2 s^2/m^2",
-        0.0,
-        1e15,
-        Default::Real(5e6),
-        "LQR weight on the body velocity z_s'",
-    ),
-    pos(
-        "r",
-        "",
-        1e15,
-        Default::Real(0.1),
-        "LQR weight R on the reference force u_ref (N²/N²)",
-    ),
-];
-/// `kind = "pid-reference"`: the reference keys, then the PID gains on the valve command u (m)
-/// for the error a_ref − z_s'' (m/s²).
-pub const CTRL_PID: &[Key] = &join::<11>(&REFERENCE_KEYS, &PID_OWN);
-const PID_OWN: [Key; 5] = [
-    real(
-        "kp",
-        "s^2",
-        0.0,
-        1.0,
-        Default::Real(5e-6),
-        "proportional gain K_p (m of valve command per m/s² of error)",
-    ),
-    real(
-        "ki",
-        "s",
-        0.0,
-        10.0,
-        Default::Real(5e-5),
-        "integral gain K_i",
-    ),
-    real(
-        "kd",
-        "s^3",
-        0.0,
-        1.0,
-        Default::Real(2.5e-8),
-        "derivative gain K_d",
-    ),
-    pos(
-        "t_filter",
-        "s",
-        10.0,
-        Default::Real(5e-3),
-        "derivative-filter time constant T_f (K_d s/(T_f s + 1))",
-    ),
-    pos(
-        "u_max",
-        "m",
-        1.0,
-        Default::Real(0.01),
-        "valve-command saturation ±u_max (the integrator is clamped so |K_i ∫e| ≤ u_max)",
-    ),
-];
-/// `kind = "lyapunov"`.
-pub const CTRL_LYAPUNOV: &[Key] = &[
-    pos(
-        "lambda",
-        "1/s",
-        1e5,
-        Default::Real(30.0),
-        "decay rate λ of the body acceleration (a' = −λ a)",
-    ),
-    pos(
-        "k_spool",
-        "1/s",
-        1e5,
-        Default::Real(90.0),
-        "spool-tracking rate k_v (s_v' = −k_v s_v through the valve lag)",
-    ),
-];
-/// `kind = "sliding-two-surface"`: the reference keys, then the surface rates.
-pub const CTRL_SLIDING: &[Key] = &join::<8>(&REFERENCE_KEYS, &SLIDING_OWN);
-const SLIDING_OWN: [Key; 2] = [
-    pos(
-        "k1",
-        "1/s",
-        1e5,
-        Default::Real(90.0),
-        "pressure-surface rate k₁ (s₁ = P_L − P_L,des, s₁' = −k₁ s₁)",
-    ),
-    pos(
-        "k2",
-        "1/s",
-        1e5,
-        Default::Real(90.0),
-        "spool-surface rate k₂ (s₂ = x_v − x_v,des, s₂' = −k₂ s₂)",
-    ),
-];
-
-/// `w_accel`: the LQ weights shared by `lqr` and `mpc` (stage cost
-/// w_a z_s''² + w_t (z_s − z_u)² + w_d (z_u − z_r)² + w_f F² per controller sample).
-const W_ACCEL: Key = real(
-    "w_accel",
-    "s^4/m^2",
-    0.0,
-    1e12,
-    Default::Real(1.0),
-    "LQ weight on body acceleration",
-);
-const W_TRAVEL: Key = real(
-    "w_travel",
-    "1/m^2",
-    0.0,
-    1e12,
-    Default::Real(1e3),
-    "LQ weight on suspension travel z_s − z_u",
-);
-const W_TYRE: Key = real(
-    "w_tyre",
-    "1/m^2",
-    0.0,
-    1e12,
-    Default::Real(1e4),
-    "LQ weight on tyre deflection z_u − z_r",
-);
-const W_FORCE: Key = real(
-    "w_force",
-    "1/N^2",
-    0.0,
-    1e6,
-    Default::Real(1e-8),
-    "LQ weight on actuator force",
-);
-const FORCE_MAX: Key = pos(
-    "force_max",
-    "N",
-    1e7,
-    Default::Real(3000.0),
-    "actuator force limit ±force_max (hard)",
-);
-/// Models the `lqr` and `mpc` laws drive (the actuator models through an inner force loop).
-const LQ_MODELS: &[&str] = &[
-    "quarter-car",
-    "quarter-car-force-actuator",
-    "quarter-car-hydraulic",
-    "full-car",
-    "half-car",
-];
-/// The keys of the LQ problem, shared by `lqr` and `mpc`.
-const LQ: [Key; 5] = [W_ACCEL, W_TRAVEL, W_TYRE, W_FORCE, FORCE_MAX];
-/// `kind = "lqr"`: the LQ keys, then the inner-loop keys of [`lq_inner::ALL`].
-pub const CTRL_LQR: &[Key] = &join::<14>(&LQ, &lq_inner::ALL);
-/// `kind = "mpc"`: the LQ keys, the MPC's own, then the inner-loop keys.
-pub const CTRL_MPC: &[Key] = &join::<21>(&join::<12>(&LQ, &MPC_OWN), &lq_inner::ALL);
-/// QP formulations of `kind = "mpc"`.
-pub const MPC_FORMULATIONS: &[&str] = &["sparse", "condensed"];
-/// The MPC's own keys.
-const MPC_OWN: [Key; 7] = [
-    pos(
-        "force_rate_max",
-        "N/s",
-        1e9,
-        Default::Real(1e5),
-        "actuator force-rate limit (hard)",
-    ),
-    int(
-        "horizon",
-        "samples",
-        1,
-        200,
-        Default::Int(20),
-        "prediction horizon H in controller samples",
-    ),
-    int(
-        "preview",
-        "samples",
-        0,
-        1000,
-        Default::Int(0),
-        "road samples known ahead (look-ahead sensor; 0: road is an unknown disturbance)",
-    ),
-    pos(
-        "slack_penalty",
-        "",
-        1e12,
-        Default::Real(1e4),
-        "exact L1 penalty per unit of normalised travel or lift-off violation",
-    ),
-    real(
-        "preview_noise",
-        "m",
-        0.0,
-        1.0,
-        Default::Real(0.0),
-        "standard deviation of the previewed road heights' noise",
-    ),
-    int(
-        "preview_seed",
-        "",
-        0,
-        i64::MAX,
-        Default::Int(0),
-        "seed of the preview noise (ChaCha8)",
-    ),
-    choice(
-        "formulation",
-        MPC_FORMULATIONS,
-        Default::Str("sparse"),
-        "QP posed with the states as variables (\"sparse\") or eliminated (\"condensed\"); same minimiser",
-    ),
-];
-
 /// `[limits]`.
 pub const LIMITS: &[Key] = &[pos(
     "travel",
@@ -1234,85 +803,6 @@ pub const METRICS: &[Key] = &[Key {
     default: Default::Optional,
     doc: "[t0, t1]: restrict every metric to this time window",
 }];
-
-/// Valve laws of the force-tracking controllers.
-pub const VALVE_LAWS: &[&str] = &["fast", "second-surface"];
-/// `kind = "skyhook-force-tracking"` (Alleyne & Hedrick). The nominal α, β, γ are the law's model (the
-/// adaptive kinds' initial estimates); A, P_s, τ and the car parameters are taken as known.
-pub const CTRL_FORCE_TRACKING: &[Key] = &FORCE_TRACKING;
-const FORCE_TRACKING: [Key; 5] = [
-    real(
-        "c_sky",
-        "N s/m",
-        0.0,
-        1e7,
-        Default::Real(3000.0),
-        "sky-hook damping C of the desired force F_des = −C z_s'",
-    ),
-    pos(
-        "sliding_gain",
-        "1/s",
-        1e5,
-        Default::Real(30.0),
-        "k of s' = −k s, s = P_L − F_des/A",
-    ),
-    choice(
-        "valve",
-        VALVE_LAWS,
-        Default::Str("fast"),
-        "\"fast\": command the desired spool position (valve lag ignored, as in the paper); \"second-surface\": spool surface x_v − x̄ with x̄ the filtered desired position",
-    ),
-    pos(
-        "valve_gain",
-        "1/s",
-        1e6,
-        Default::Real(200.0),
-        "second-surface gain k₂ (s₂' = −k₂ s₂)",
-    ),
-    pos(
-        "valve_filter",
-        "s",
-        1.0,
-        Default::Real(0.002),
-        "second-surface filter time constant τ_f of the desired spool position",
-    ),
-];
-/// `kind = "adaptive-force-tracking"` and `"adaptive-regional"`: the force-tracking keys and the
-/// adaptation gains (θ̂_i' = ρ_i θ_0,i² s φ_i, θ_0 the nominal value).
-pub const CTRL_ADAPTIVE: &[Key] = &join::<9>(&FORCE_TRACKING, &ADAPTATION);
-const ADAPTATION: [Key; 4] = [
-    real(
-        "gain_alpha",
-        "1/Pa^2",
-        0.0,
-        1.0,
-        Default::Real(1e-15),
-        "adaptation gain ρ_α (relative to the nominal α squared; 0 freezes α̂)",
-    ),
-    real(
-        "gain_beta",
-        "1/Pa^2",
-        0.0,
-        1.0,
-        Default::Real(1e-15),
-        "adaptation gain ρ_β (relative to the nominal β squared; 0 freezes β̂)",
-    ),
-    real(
-        "gain_gamma",
-        "1/Pa^2",
-        0.0,
-        1.0,
-        Default::Real(1e-15),
-        "adaptation gain ρ_γ (relative to the nominal γ squared; 0 freezes γ̂)",
-    ),
-    Key {
-        name: "bounds",
-        unit: "",
-        kind: Kind::Pair,
-        default: Default::Optional,
-        doc: "[lo, hi], 0 < lo < hi: project every estimate into [lo, hi] × its nominal value (default: no projection)",
-    },
-];
 
 const BODY_MASS: Key = pos(
     "body_mass",
@@ -1504,77 +994,9 @@ pub const ROAD_AXLE_BUMPS: &[Key] = &[
     ),
 ];
 
-/// Filters of `kind = "backstepping"`.
-pub const BACKSTEPPING_FILTERS: &[&str] = &["nonlinear", "linear"];
-const fn weight(name: &'static str) -> Key {
-    pos(
-        name,
-        "",
-        1e3,
-        Default::Real(0.25),
-        "wheel weight κ_i of ξ = Σ κ_i z_ui (normalised to Σ κ_i = 1; the half car uses κ_1, κ_2)",
-    )
-}
-/// `kind = "backstepping"` (IFAC 2008, Table 2).
-pub const CTRL_BACKSTEPPING: &[Key] = &[
-    choice(
-        "filter",
-        BACKSTEPPING_FILTERS,
-        Default::Str("nonlinear"),
-        "\"nonlinear\": bandwidth ε0 + κ φ(ζ); \"linear\": κ = 0",
-    ),
-    pos(
-        "eps0",
-        "1/s",
-        1e4,
-        Default::Real(1.5),
-        "base filter bandwidth ε0",
-    ),
-    real(
-        "kappa",
-        "1/s",
-        0.0,
-        1e4,
-        Default::Real(0.0165),
-        "gain κ of the nonlinearity φ(ζ) (ignored by the linear filter)",
-    ),
-    pos(
-        "m1",
-        "m",
-        1.0,
-        Default::Real(0.015),
-        "dead-zone half width m1 of φ(ζ)",
-    ),
-    pos(
-        "m2",
-        "m",
-        1.0,
-        Default::Real(0.005),
-        "scale m2: φ = ((|ζ| − m1)/m2)² outside",
-    ),
-    pos(
-        "c1",
-        "1/s",
-        1e4,
-        Default::Real(1.0),
-        "first backstepping gain c1",
-    ),
-    pos(
-        "c2",
-        "1/s",
-        1e4,
-        Default::Real(1.0),
-        "second backstepping gain c2",
-    ),
-    weight("kappa_1"),
-    weight("kappa_2"),
-    weight("kappa_3"),
-    weight("kappa_4"),
-];
-
-/// The key groups of no controller kind and no model (those come from [`CONTROLLERS`] and
-/// [`model_params`]).
-const FIXED_GROUPS: &[&[Key]] = &[
+/// The key groups of no controller kind and no model (those come from the controller
+/// registry and [`model_params`]).
+pub(crate) const FIXED_GROUPS: &[&[Key]] = &[
     TOP,
     SIM,
     VEHICLE,
@@ -1583,49 +1005,6 @@ const FIXED_GROUPS: &[&[Key]] = &[
     ROAD_BUMP,
     ROAD_ISO,
     ROAD_AXLE_BUMPS,
-    CONTROLLER,
     LIMITS,
     METRICS,
 ];
-
-/// Whether `name` is a key of any table, model or controller kind: tells a misspelt key from a
-/// key of another table or kind.
-pub fn is_known(name: &str) -> bool {
-    let models = MODEL_NAMES
-        .iter()
-        .flat_map(|m| model_params(m).iter().copied());
-    let kinds = CONTROLLERS.iter().map(|c| c.keys);
-    FIXED_GROUPS
-        .iter()
-        .copied()
-        .chain(models)
-        .chain(kinds)
-        .any(|g| g.iter().any(|k| k.name == name))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{CONTROLLER_KINDS, CONTROLLERS, is_known};
-
-    #[test]
-    fn known_keys_come_from_every_table_model_and_kind() {
-        for name in [
-            "name",
-            "dt",
-            "window",
-            "actuator_tau",
-            "tau",
-            "switch_gain",
-            "kappa_4",
-        ] {
-            assert!(is_known(name), "{name}");
-        }
-        assert!(!is_known("dtt"));
-    }
-
-    #[test]
-    fn controller_kinds_are_the_registry_names() {
-        let names: Vec<&str> = CONTROLLERS.iter().map(|c| c.name).collect();
-        assert_eq!(names, CONTROLLER_KINDS);
-    }
-}

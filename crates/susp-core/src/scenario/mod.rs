@@ -6,33 +6,30 @@
 //! scenario (defaults and preset values filled in) is kept as TOML for logs and Python. See
 //! `scenarios/README.md` for the format.
 
-mod alleyne_hedrick;
 mod error;
-mod hashemipour;
 pub mod keys;
-mod mpc;
 pub(crate) mod multi_corner;
 pub mod numerics;
 mod perturbation;
 mod reader;
-mod two_loop;
+pub mod registry;
 
 use std::path::Path;
 
 use nalgebra::{SMatrix, SVector};
 use toml::de::DeTable;
 
-pub use alleyne_hedrick::ForceTrackingSpec;
 pub use error::ScenarioError;
 use keys::key;
-pub use mpc::{ForceLoop, LqDesign, LqProblem};
 pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
 pub use perturbation::{Dist, ParamRange, Perturbation, Sample, Sampling};
 pub use reader::{MAX_SOURCE_BYTES, number_text};
 use reader::{Source, Table, nearest, quoted};
-pub use two_loop::OuterDesign;
+pub use registry::{
+    BacksteppingSpec, ControllerKind, ForceLoop, ForceTrackingSpec, HashemipourSpec, LqDesign,
+    LqProblem, LqSpec, OpenLoopSpec, OuterDesign, PassiveSpec, SkyhookSpec, TwoLoopSpec,
+};
 
-use crate::control::Waveform;
 use crate::engine::config::{ConfigError, MAX_STEPS, SimConfig};
 use crate::integrate::Method;
 use crate::plant::params::{self, Preset};
@@ -154,73 +151,6 @@ pub enum Tracks {
     Isotropic,
 }
 
-/// `[controller]` kind and its keys.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ControllerKind {
-    /// No actuator force.
-    Passive,
-    /// Sky-hook damper.
-    Skyhook {
-        /// N s/m.
-        c_sky: f64,
-    },
-    /// Open-loop command.
-    OpenLoop {
-        /// Shape.
-        waveform: Waveform,
-        /// Amplitude, input unit.
-        amplitude: f64,
-        /// Offset, input unit.
-        offset: f64,
-        /// Hz.
-        frequency: f64,
-        /// s.
-        start: f64,
-    },
-    /// PID against the sky-hook reference model (Hashemipour et al. 2014).
-    PidReference(crate::control::PidGains),
-    /// Lyapunov body-acceleration law (Hashemipour et al. 2014).
-    Lyapunov(crate::control::LyapunovGains),
-    /// Two-surface sliding mode (Hashemipour et al. 2014).
-    SlidingTwoSurface(crate::control::SlidingGains),
-    /// Sliding force tracking of the sky-hook force, fixed or adaptive (Alleyne & Hedrick).
-    ForceTracking(ForceTrackingSpec),
-    /// Clamped discrete LQR on the sampled car.
-    Lqr {
-        /// Stage-cost weights.
-        weights: crate::control::LqWeights,
-        /// Force limit, N.
-        force_max: f64,
-        /// The problem designed from the weights (quarter or multi-corner).
-        design: LqProblem,
-    },
-    /// Constrained MPC with road preview.
-    Mpc {
-        /// The MPC's parameters.
-        cfg: crate::control::MpcConfig,
-        /// The problem designed from its weights (quarter or multi-corner).
-        design: LqProblem,
-    },
-    /// `lqr` or `mpc` on an actuator model, its force tracked by an inner loop.
-    LqInner {
-        /// The law of the linear car.
-        law: LqDesign,
-        /// The inner force loop, at the controller rate.
-        inner: ForceLoop,
-        /// Inner samples per law sample (`rate` / `outer_rate`).
-        every: u32,
-    },
-    /// An outer law over the feedback-linearising force loop (Zhang et al. 2007).
-    TwoLoop {
-        /// Outer law.
-        outer: OuterDesign,
-        /// Inner force loop.
-        inner: crate::control::two_loop::force_linearising::InnerGains,
-    },
-    /// Backstepping with the nonlinear (or, with κ = 0, linear) filter (IFAC 2008).
-    Backstepping(crate::control::BacksteppingGains<4>),
-}
-
 /// `[controller]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerSpec {
@@ -234,26 +164,9 @@ pub struct ControllerSpec {
 }
 
 impl ControllerSpec {
-    /// Name of the law.
+    /// Name of the law (`kind`).
     pub fn name(&self) -> &'static str {
-        match &self.kind {
-            ControllerKind::Passive => "passive",
-            ControllerKind::Skyhook { .. } => "skyhook",
-            ControllerKind::OpenLoop { .. } => "open-loop",
-            ControllerKind::PidReference(_) => "pid-reference",
-            ControllerKind::Lyapunov(_) => "lyapunov",
-            ControllerKind::SlidingTwoSurface(_) => "sliding-two-surface",
-            ControllerKind::ForceTracking(ForceTrackingSpec::Fixed(_)) => "skyhook-force-tracking",
-            ControllerKind::ForceTracking(ForceTrackingSpec::Adaptive(..)) => {
-                "adaptive-force-tracking"
-            }
-            ControllerKind::ForceTracking(ForceTrackingSpec::Regional(..)) => "adaptive-regional",
-            ControllerKind::Lqr { .. } => "lqr",
-            ControllerKind::Mpc { .. } => "mpc",
-            ControllerKind::LqInner { law, .. } => law.name(),
-            ControllerKind::TwoLoop { outer, .. } => outer.name(),
-            ControllerKind::Backstepping(_) => "backstepping",
-        }
+        self.kind.name()
     }
 }
 
@@ -328,7 +241,11 @@ impl Scenario {
 
     /// Validates scenario text; `file` names it in errors.
     pub fn parse(text: &str, file: Option<&str>) -> Result<Self, ScenarioError> {
-        let src = Source { text, file };
+        let src = Source {
+            text,
+            file,
+            known: registry::is_known,
+        };
         let root = DeTable::parse(text).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
             src.error(
@@ -500,11 +417,11 @@ fn parse_root(
         RoadSpec::Iso8608 { .. } => &[keys::ROAD, keys::ROAD_ISO],
         RoadSpec::AxleBumps(_) => &[keys::ROAD, keys::ROAD_AXLE_BUMPS],
     };
-    let info = keys::CONTROLLERS
+    let info = registry::CONTROLLERS
         .iter()
         .find(|c| c.name == controller.name())
         .expect("CONTROLLERS lists every kind");
-    let mut controller_keys: Vec<&[keys::Key]> = vec![keys::CONTROLLER, info.keys];
+    let mut controller_keys: Vec<&[keys::Key]> = vec![registry::CONTROLLER, info.keys];
     if info.nominal {
         // The nominal model is ideal: no seal friction, a symmetric valve.
         controller_keys.extend(
@@ -973,10 +890,10 @@ fn parse_controller(
     sim: &Sim,
 ) -> Result<ControllerSpec, ScenarioError> {
     let kind = t
-        .choice(key!(keys::CONTROLLER, "kind"))?
+        .choice(key!(registry::CONTROLLER, "kind"))?
         .unwrap_or("passive");
-    let rate = t.real(key!(keys::CONTROLLER, "rate"), None)?;
-    let info = keys::CONTROLLERS
+    let rate = t.real(key!(registry::CONTROLLER, "rate"), None)?;
+    let info = registry::CONTROLLERS
         .iter()
         .find(|c| c.name == kind)
         .expect("CONTROLLERS lists every kind");
@@ -1004,66 +921,14 @@ fn parse_controller(
     if let Some(r) = rate {
         check_multiple(t, "rate", r, sim.dt)?;
     }
-    if let Some(kind) = alleyne_hedrick::parse(kind, t, &nominal)? {
-        return Ok(ControllerSpec {
-            kind,
-            rate,
-            nominal,
-        });
-    }
-    if let Some(kind) = mpc::parse(
-        kind,
-        t,
-        &nominal,
-        vehicle.actuator,
-        rate.unwrap_or(1.0 / sim.dt),
-    )? {
-        return Ok(ControllerSpec {
-            kind,
-            rate,
-            nominal,
-        });
-    }
-    if let Some(kind) = two_loop::parse(kind, t, &nominal, rate.map_or(sim.dt, |r| 1.0 / r))? {
-        return Ok(ControllerSpec {
-            kind,
-            rate,
-            nominal,
-        });
-    }
-    if let Some(kind) = hashemipour::parse(kind, t, &nominal)? {
-        return Ok(ControllerSpec {
-            kind,
-            rate,
-            nominal,
-        });
-    }
-    let kind = match kind {
-        "backstepping" => ControllerKind::Backstepping(multi_corner::parse_backstepping(t)?),
-        "skyhook" => ControllerKind::Skyhook {
-            c_sky: t.real_req(key!(keys::CTRL_SKYHOOK, "c_sky"))?,
-        },
-        "open-loop" => {
-            let waveform = match t
-                .choice(key!(keys::CTRL_OPEN_LOOP, "waveform"))?
-                .unwrap_or("constant")
-            {
-                "sine" => Waveform::Sine,
-                "step" => Waveform::Step,
-                _ => Waveform::Constant,
-            };
-            ControllerKind::OpenLoop {
-                waveform,
-                amplitude: t.real_req(key!(keys::CTRL_OPEN_LOOP, "amplitude"))?,
-                offset: t.real_req(key!(keys::CTRL_OPEN_LOOP, "offset"))?,
-                frequency: t.real_req(key!(keys::CTRL_OPEN_LOOP, "frequency"))?,
-                start: t.real_req(key!(keys::CTRL_OPEN_LOOP, "start"))?,
-            }
-        }
-        _ => ControllerKind::Passive,
+    let cx = registry::ParseCx {
+        vehicle,
+        nominal: &nominal,
+        sim,
+        rate,
     };
     Ok(ControllerSpec {
-        kind,
+        kind: ControllerKind::parse(kind, t, &cx)?,
         rate,
         nominal,
     })

@@ -4,7 +4,6 @@
 use super::keys::{self, key};
 use super::reader::Table;
 use super::{Model, RoadSpec, ScenarioError, Tracks};
-use crate::control::BacksteppingGains;
 use crate::plant::full_car::IFAC_2008;
 use crate::plant::half_car::IFAC_2008_HALF;
 use crate::plant::{CornerActuator, CornerParams, FullCarParams, HalfCarParams};
@@ -200,35 +199,6 @@ pub(super) fn parse_axle_bumps(t: &mut Table<'_, '_>) -> Result<AxleBumps, Scena
         front_start: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "front_start"))?,
         rear_start: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "rear_start"))?,
     })
-}
-
-/// `[controller] kind = "backstepping"`: the gains, κ set to 0 by `filter = "linear"`.
-pub(super) fn parse_backstepping(
-    t: &mut Table<'_, '_>,
-) -> Result<BacksteppingGains<4>, ScenarioError> {
-    let linear = t.choice(key!(keys::CTRL_BACKSTEPPING, "filter"))? == Some("linear");
-    let mut g = BacksteppingGains {
-        eps0: t.real_req(key!(keys::CTRL_BACKSTEPPING, "eps0"))?,
-        kappa: t.real_req(key!(keys::CTRL_BACKSTEPPING, "kappa"))?,
-        m1: t.real_req(key!(keys::CTRL_BACKSTEPPING, "m1"))?,
-        m2: t.real_req(key!(keys::CTRL_BACKSTEPPING, "m2"))?,
-        c1: t.real_req(key!(keys::CTRL_BACKSTEPPING, "c1"))?,
-        c2: t.real_req(key!(keys::CTRL_BACKSTEPPING, "c2"))?,
-        weights: [0.0; 4],
-    };
-    let weights = [
-        key!(keys::CTRL_BACKSTEPPING, "kappa_1"),
-        key!(keys::CTRL_BACKSTEPPING, "kappa_2"),
-        key!(keys::CTRL_BACKSTEPPING, "kappa_3"),
-        key!(keys::CTRL_BACKSTEPPING, "kappa_4"),
-    ];
-    for (w, key) in g.weights.iter_mut().zip(weights) {
-        *w = t.real_req(key)?;
-    }
-    if linear {
-        g.kappa = 0.0;
-    }
-    Ok(g)
 }
 
 /// Which roads a model can drive on: `axle-bumps` needs several axles; a multi-corner model

@@ -27,7 +27,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use toml::de::{DeTable, DeValue};
 
-use super::keys::{self, Key, Kind, MAX_SAMPLES, PERTURBATION, PERTURBATION_RANGE, key};
+use super::keys::{Key, Kind, MAX_SAMPLES, PERTURBATION, PERTURBATION_RANGE, key};
 use super::reader::{Table, describe, nearest, quoted};
 use super::{RoadSpec, Scenario, ScenarioError};
 
@@ -187,7 +187,7 @@ pub(crate) fn parse(
                 .iter()
                 .flat_map(|g| g.iter().map(|p| p.name))
                 .chain(PERTURBATION.iter().map(|p| p.name));
-            let what = if keys::is_known(name) {
+            let what = if super::registry::is_known(name) {
                 "is not a parameter of this scenario's vehicle model"
             } else {
                 "is neither a [perturbation] key nor a [vehicle] parameter"

@@ -16,6 +16,10 @@ use super::{LoadError, ScenarioError};
 pub(crate) struct Source<'a> {
     pub text: &'a str,
     pub file: Option<&'a str>,
+    /// Whether a name is a key of any table, model or controller kind (the schema's
+    /// `registry::is_known`, handed in so that the reader does not depend on the kinds that
+    /// read through it): tells a misspelt key from a key of another table.
+    pub known: fn(&str) -> bool,
 }
 
 impl Source<'_> {
@@ -128,6 +132,7 @@ pub(crate) fn read_source(path: &Path, shown: &str) -> Result<String, LoadError>
         let src = Source {
             text: valid,
             file: Some(shown),
+            known: |_| false,
         };
         let mut err = src.error(
             &(offset..offset),
@@ -295,7 +300,7 @@ impl<'a, 'i> Table<'a, 'i> {
         let typo = self.map.into_iter().flat_map(|m| m.iter()).find(|(k, _)| {
             let name: &str = k.get_ref().as_ref();
             !self.used.iter().any(|u| u == name)
-                && !super::keys::is_known(name)
+                && !(self.src.known)(name)
                 && nearest(name, [key.name]).is_some()
         });
         if let Some((k, _)) = typo {

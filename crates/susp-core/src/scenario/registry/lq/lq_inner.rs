@@ -3,7 +3,9 @@
 //! Zhang feedback-linearising loop on `quarter-car-force-actuator`, the Alleyne–Hedrick sliding
 //! force tracking on `quarter-car-hydraulic`).
 
-use super::{CTRL_FORCE_TRACKING, Default, Key, join, named, pos, two_loop};
+use super::super::alleyne_hedrick::CTRL_FORCE_TRACKING;
+use super::super::two_loop::keys as two_loop;
+use crate::scenario::keys::{Default, Key, join, named, pos};
 
 /// The LQ law's sample rate over an inner loop, Hz.
 pub const OUTER_RATE: Key = pos(

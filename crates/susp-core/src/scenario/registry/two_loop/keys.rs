@@ -1,7 +1,7 @@
 //! Keys of the two-loop controllers of Zhang et al. 2007: the inner
 //! feedback-linearising force loop shared by every kind, and each outer law's own.
 
-use super::{Default, Key, join, pos, real};
+use crate::scenario::keys::{Default, Key, join, pos, real};
 
 /// Inner force loop λ_t, 1/s.
 pub const LAMBDA_T: Key = pos(
@@ -149,7 +149,7 @@ pub const ROAD_NOISE: Key = pos(
 pub const NOISE_SEED: Key = Key {
     name: "noise_seed",
     unit: "",
-    kind: super::Kind::Int {
+    kind: crate::scenario::keys::Kind::Int {
         min: 0,
         max: i64::MAX,
     },

@@ -1,0 +1,195 @@
+//! What a controller kind gets to run itself (std only): the scenario, its plant and its road,
+//! and the place its metrics and signals go. The registry (`scenario/registry/`) builds each
+//! kind's law and hands it to [`QuarterRun::simulate`] or [`CornerRun::simulate`]; these build
+//! the road and call [`simulate`] monomorphised for the plant and the law, so the hot loop is
+//! the same whichever kind asked for it.
+
+use super::multi_corner::Footprint;
+use super::{Error, Hooks, Recorder, RoadValues, build_road, simulate};
+use crate::SimError;
+use crate::control::Controller;
+use crate::metrics::MetricSet;
+use crate::plant::{
+    ForceActuatorQuarterCar, HydraulicQuarterCar, MultiCorner, Plant, QuarterCar, RoadSample,
+};
+use crate::scenario::{Model, Scenario};
+use crate::signal::InputVector;
+
+/// The kind cannot drive the model: only a scenario assembled by hand, not by the parser (whose
+/// registry lists the models of every kind), gets here.
+fn unsupported(kind: &'static str, model: Model) -> Error {
+    Error::Unsupported {
+        kind,
+        model: model.name(),
+    }
+}
+
+/// A run of a one-corner (quarter-car) model.
+pub struct QuarterRun<'a, 'r, 'h> {
+    /// The validated scenario.
+    pub scn: &'a Scenario,
+    recorders: &'a mut [&'r mut dyn Recorder],
+    hooks: &'a mut Hooks<'h>,
+}
+
+impl<'a, 'r, 'h> QuarterRun<'a, 'r, 'h> {
+    pub(super) fn new(
+        scn: &'a Scenario,
+        recorders: &'a mut [&'r mut dyn Recorder],
+        hooks: &'a mut Hooks<'h>,
+    ) -> Self {
+        Self {
+            scn,
+            recorders,
+            hooks,
+        }
+    }
+
+    /// The simulated model.
+    pub fn model(&self) -> Model {
+        self.scn.vehicle.model
+    }
+
+    /// The simulated vehicle as the linear quarter car (an ideal force actuator).
+    pub fn quarter_car(&self) -> QuarterCar {
+        QuarterCar {
+            p: self.scn.vehicle.car,
+        }
+    }
+
+    /// The simulated vehicle with its electro-hydraulic actuator.
+    pub fn hydraulic(&self) -> HydraulicQuarterCar {
+        hydraulic(self.scn)
+    }
+
+    /// The simulated vehicle with its fast-valve force actuator.
+    pub fn force_actuator(&self) -> ForceActuatorQuarterCar {
+        let v = &self.scn.vehicle;
+        ForceActuatorQuarterCar {
+            car: v.car,
+            hyd: v.hyd,
+        }
+    }
+
+    /// The error for a kind that cannot drive this model.
+    pub fn unsupported(&self, kind: &'static str) -> Error {
+        unsupported(kind, self.model())
+    }
+
+    /// Runs `law` on `plant` over the scenario's road.
+    pub fn simulate<const N: usize, P, C>(self, plant: &P, law: &mut C) -> Result<MetricSet, Error>
+    where
+        P: Plant<N, Road = RoadSample>,
+        C: Controller<N, P>,
+    {
+        let mut road = build_road(&self.scn.road);
+        let road = |t: f64| road.sample(t);
+        simulate(
+            &self.scn.config,
+            plant,
+            law,
+            road,
+            self.recorders,
+            self.hooks,
+        )
+    }
+}
+
+/// The hydraulic quarter car of `scn`'s simulated vehicle.
+pub(crate) fn hydraulic(scn: &Scenario) -> HydraulicQuarterCar {
+    let v = &scn.vehicle;
+    HydraulicQuarterCar {
+        car: v.car,
+        hyd: v.hyd,
+    }
+}
+
+/// The controller's nominal hydraulic quarter car of `scn` (its model of the plant).
+pub(crate) fn nominal_hydraulic(scn: &Scenario) -> HydraulicQuarterCar {
+    let n = &scn.controller.nominal;
+    HydraulicQuarterCar {
+        car: n.car,
+        hyd: n.hyd,
+    }
+}
+
+/// A run of a multi-corner model `P` (N states, C corners) behind the scenario's corner
+/// actuators.
+pub struct CornerRun<'a, 'r, 'h, const N: usize, const C: usize, P> {
+    /// The validated scenario.
+    pub scn: &'a Scenario,
+    /// The simulated plant.
+    pub plant: &'a P,
+    /// The controller's model of the plant (nominal body, the same actuators).
+    nominal: P,
+    /// Where the wheels run (a preview sensor builds its own road from it).
+    pub(crate) feet: &'a Footprint<C>,
+    recorders: &'a mut [&'r mut dyn Recorder],
+    hooks: &'a mut Hooks<'h>,
+}
+
+impl<'a, 'r, 'h, const N: usize, const C: usize, P> CornerRun<'a, 'r, 'h, N, C, P>
+where
+    P: MultiCorner<N, C>,
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default + RoadValues,
+{
+    pub(super) fn new(
+        scn: &'a Scenario,
+        (plant, nominal): (&'a P, P),
+        feet: &'a Footprint<C>,
+        recorders: &'a mut [&'r mut dyn Recorder],
+        hooks: &'a mut Hooks<'h>,
+    ) -> Self {
+        Self {
+            scn,
+            plant,
+            nominal,
+            feet,
+            recorders,
+            hooks,
+        }
+    }
+
+    /// The error for a kind that cannot drive this model.
+    pub fn unsupported(&self, kind: &'static str) -> Error {
+        unsupported(kind, self.scn.vehicle.model)
+    }
+
+    /// Runs `law` on the plant over the scenario's road.
+    pub fn simulate<L: Controller<N, P>>(self, law: &mut L) -> Result<MetricSet, Error> {
+        let road = self.feet.road(&self.scn.road);
+        let cfg = &self.scn.config;
+        simulate(cfg, self.plant, law, road, self.recorders, self.hooks)
+    }
+
+    /// Runs the law that `build` makes from the controller's model of the plant.
+    pub fn simulate_with<L: Controller<N, P>>(
+        self,
+        build: impl FnOnce(P) -> L,
+    ) -> Result<MetricSet, Error> {
+        let Self {
+            scn,
+            plant,
+            nominal,
+            feet,
+            recorders,
+            hooks,
+        } = self;
+        let road = feet.road(&scn.road);
+        simulate(
+            &scn.config,
+            plant,
+            &mut build(nominal),
+            road,
+            recorders,
+            hooks,
+        )
+    }
+}
+
+/// A design that failed although the parser designed it first (so this is not reached from a
+/// validated scenario).
+pub(crate) fn design_failed(what: &'static str) -> Error {
+    Error::Simulation(SimError::Controller { time: 0.0, what })
+}

@@ -1,0 +1,58 @@
+//! `kind = "passive"`: no actuator force, on every model.
+
+use super::{Law, ParseCx};
+use crate::control::Passive;
+use crate::engine::lanes::{self, LANES, LaneResults};
+use crate::engine::{CornerRun, Error, Hooks, QuarterRun, RoadValues};
+use crate::metrics::MetricSet;
+use crate::plant::{MultiCorner, QuarterCar, RoadSample};
+use crate::scenario::keys::{ControllerInfo, MODEL_NAMES};
+use crate::scenario::reader::Table;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::signal::InputVector;
+
+/// `kind = "passive"` (no keys).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassiveSpec;
+
+impl Law for PassiveSpec {
+    const KINDS: &'static [ControllerInfo] = &[ControllerInfo {
+        name: "passive",
+        doc: "no actuator force (on the hydraulic model the actuator is removed)",
+        models: MODEL_NAMES,
+        keys: &[],
+        nominal: false,
+    }];
+
+    fn parse(_: &str, _: &mut Table<'_, '_>, _: &ParseCx<'_>) -> Result<Self, ScenarioError> {
+        Ok(Self)
+    }
+
+    /// Spring and damper only: a hydraulic cylinder with a closed valve would still be a stiff
+    /// spring, so every quarter-car model runs as the linear car without its actuator.
+    fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
+        let car = run.quarter_car();
+        run.simulate(&car, &mut Passive)
+    }
+
+    fn corners<const N: usize, const C: usize, P>(
+        &self,
+        run: CornerRun<'_, '_, '_, N, C, P>,
+    ) -> Result<MetricSet, Error>
+    where
+        P: MultiCorner<N, C>,
+        [f64; C]: InputVector,
+        [RoadSample; C]: Default + RoadValues,
+    {
+        run.simulate(&mut Passive)
+    }
+
+    fn lanes(&self, scns: &[Scenario; LANES], hooks: &mut Hooks<'_>) -> Option<LaneResults> {
+        lanes::group(
+            scns,
+            |s| QuarterCar { p: s.vehicle.car },
+            |_| Some(Passive),
+            hooks,
+        )
+    }
+}
