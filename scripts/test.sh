@@ -5,7 +5,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-step() { printf '\n==> %s\n' "$*"; }
+# Each step prints the seconds since the start, so a slow step shows in CI's log.
+step() { printf '\n==> [%4ds] %s\n' "$SECONDS" "$*"; }
+trap 'printf "\n==> [%4ds] done\n" "$SECONDS"' EXIT
 
 step "toolchain: rustfmt, clippy, thumbv7em-none-eabihf"
 rustup component add rustfmt clippy >/dev/null
@@ -19,8 +21,9 @@ cargo clippy --workspace --all-targets -- -D warnings
 # The release-only test file (see below) is empty to the debug pass above.
 cargo clippy --release -p susp-core --test mpc_corners -- -D warnings
 
-step "cargo test --workspace"
-cargo test --workspace
+# susp-py has no Rust tests (pytest covers it): building its test harness would only cost time.
+step "cargo test --workspace --exclude susp-py"
+cargo test --workspace --exclude susp-py
 
 step "Riccati solvers and the multi-corner MPC in release (optimised numerics differ from debug; the full-car QPs take minutes unoptimised)"
 cargo test --release -p susp-core --test riccati --test mpc_corners
@@ -40,4 +43,4 @@ cargo build --release -p susp-core --example custom_controller
 "$VENV/bin/python" -m pip install --quiet "./crates/susp-py[test]"
 
 step "pytest"
-SUSP_BIN="${CARGO_TARGET_DIR:-$PWD/target}/release/susp" "$VENV/bin/python" -m pytest tests/python -q
+SUSP_BIN="${CARGO_TARGET_DIR:-$PWD/target}/release/susp" "$VENV/bin/python" -m pytest tests/python -q -n auto

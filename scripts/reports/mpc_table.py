@@ -10,7 +10,9 @@ Runs the release CLI (`target/release/susp`, or $SUSP_BIN) with `run --json --no
 shipped MPC scenario and rewrites the blocks between the table markers of docs/mpc.md.
 `--check` exits 1 instead when a committed table differs from a fresh run (solve times are
 machine dependent, so they are reported but excluded from the check); `--doc PATH` works on
-another copy of the document. Stdlib only.
+another copy of the document; `--metrics FIXTURE` checks against the metrics of
+`tests/fixtures/metrics.json` (`scripts/metrics_fixture.py`, whose test compares them with a
+fresh run) instead of running the scenarios again. Stdlib only.
 """
 import json
 import os
@@ -52,6 +54,9 @@ TABLES = [
 
 
 def run(files):
+    if "--metrics" in sys.argv:
+        fixture = json.loads(pathlib.Path(sys.argv[sys.argv.index("--metrics") + 1]).read_text())
+        return [fixture[f.relative_to(ROOT / "scenarios").as_posix()] for f in files]
     exe = os.environ.get("SUSP_BIN", str(ROOT / "target" / "release" / "susp"))
     out = subprocess.run([exe, "run", "--json", "--no-log", *map(str, files)],
                          check=True, capture_output=True, text=True).stdout

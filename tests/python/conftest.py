@@ -52,7 +52,7 @@ CliJson = Callable[[Path], "subprocess.CompletedProcess[str]"]
 @pytest.fixture(scope="session")
 def cli_json(cli: Cli) -> CliJson:
     """`susp run --json --no-log PATH`, run once per scenario and shared by every test that
-    compares against it (the parity and the metrics-fixture tests)."""
+    compares against it."""
     done: dict[Path, subprocess.CompletedProcess[str]] = {}
 
     def call(path: Path) -> subprocess.CompletedProcess[str]:

@@ -1,5 +1,6 @@
 """The bindings run the CLI's engine: same metrics, bit for bit, for every shipped scenario,
-whatever form the scenario is given in."""
+whatever form the scenario is given in. The one Python run of each shipped scenario also has its
+signals checked (signal_checks.py): some take seconds."""
 
 from __future__ import annotations
 
@@ -13,9 +14,12 @@ from typing import Any
 import numpy as np
 import pytest
 
+import signal_checks
 import susp
-from conftest import Cli, CliJson
-from support import SCENARIOS, is_timing, run_or_error, scenario_id, tomllib
+from conftest import Cli
+from support import ROOT, SCENARIOS, is_timing, run_or_error, scenario_id, tomllib
+
+FIXTURE: dict[str, Any] = json.loads((ROOT / "tests" / "fixtures" / "metrics.json").read_text())
 
 
 def bits(x: float) -> bytes:
@@ -59,23 +63,28 @@ def test_every_scenario_is_covered() -> None:
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=scenario_id)
-def test_metrics_match_cli_bit_for_bit(path: Path, cli_json: CliJson) -> None:
-    proc = cli_json(path)
+def test_metrics_match_cli_bit_for_bit(path: Path) -> None:
     r = run_or_error(path)
+    signal_checks.check_lengths_dtype_and_units(r)
+    signal_checks.check_road_matches_the_run(r)
+    # What the CLI gives: tests/fixtures/metrics.json, which test_metrics_fixture.py compares
+    # with a fresh CLI run of every scenario (so the CLI is not run a second time here).
+    want = FIXTURE[scenario_id(path)]
     if isinstance(r, susp.SimulationError):
         # A run that stops: the CLI exits 1 naming the same error.
-        assert proc.returncode == 1 and str(r) in proc.stderr, proc.stderr
+        assert want["exit"] == 1 and str(r) in want["error"], want
         return
-    assert proc.returncode == 0, proc.stderr
-    doc = json.loads(proc.stdout)
-    assert isinstance(r, susp.Result) and r.name == doc["name"]
-    if "statistics" in doc:
+    assert want["exit"] == 0, want
+    assert isinstance(r, susp.Result)
+    if "statistics" in want:
         # A perturbation study: susp.run runs its nominal scenario, the CLI the whole sweep.
-        nominal = {k: v["nominal"] for k, v in doc["statistics"].items()}
+        nominal = {k: v["nominal"] for k, v in want["statistics"].items()}
         # The statistics hold every metric as a number (true = 1.0).
         assert_metrics_identical({k: float(r.metrics[k]) for k in nominal}, nominal)
     else:
-        assert_metrics_identical(r.metrics, doc["metrics"])
+        # The fixture leaves out the solve timings, which no two runs share.
+        got = {k: v for k, v in r.metrics.items() if not is_timing(k)}
+        assert_metrics_identical(got, want["metrics"])
 
 
 def forms(path: Path) -> list[object]:

@@ -1,6 +1,8 @@
 """docs/mpc.md cannot drift from the shipped MPC scenarios: its comparison table is what
-scripts/reports/mpc_table.py computes from scenarios/mpc/ (solve-time columns excluded), and the
-figure script runs on them. Needs the release CLI (`$SUSP_BIN`, see conftest)."""
+scripts/reports/mpc_table.py computes from the metrics of scenarios/mpc/ (solve-time columns
+excluded) — those of tests/fixtures/metrics.json, which test_metrics_fixture.py compares with a
+fresh CLI run of every scenario, so they are not run a second time here — and the figure script
+runs on them. Needs the release CLI (`$SUSP_BIN`, see conftest)."""
 
 from __future__ import annotations
 
@@ -13,11 +15,12 @@ from support import ROOT
 
 TABLE = ROOT / "scripts" / "reports" / "mpc_table.py"
 DOC = ROOT / "docs" / "mpc.md"
+FIXTURE = ROOT / "tests" / "fixtures" / "metrics.json"
 
 
 def check(susp_bin: Path, doc: Path) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, str(TABLE), "--check", "--doc", str(doc)],
+        [sys.executable, str(TABLE), "--check", "--doc", str(doc), "--metrics", str(FIXTURE)],
         capture_output=True,
         text=True,
         env={**os.environ, "SUSP_BIN": str(susp_bin)},

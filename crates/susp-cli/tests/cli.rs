@@ -570,17 +570,24 @@ fn list_mentions_every_model_preset_controller_road_metric_and_key() {
 }
 
 /// `scenarios/README.md` documents every key, model, preset, controller, road and metric of the
-/// catalogue, so the documentation cannot drift from what the parser accepts.
+/// catalogue, so the documentation cannot drift from what the parser accepts. A controller
+/// kind's keys may instead be documented only in `docs/controllers.md`, which
+/// `scripts/reports/controller_keys.py` generates from the registry (a pytest keeps it current).
 #[test]
 fn scenario_readme_documents_every_key() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/README.md");
-    let doc = std::fs::read_to_string(&path).expect("scenarios/README.md");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let doc =
+        std::fs::read_to_string(root.join("scenarios/README.md")).expect("scenarios/README.md");
+    let kinds_doc =
+        std::fs::read_to_string(root.join("docs/controllers.md")).expect("docs/controllers.md");
     let c = list_json();
+    let kinds = names(&c["controllers"]);
     let mut missing = Vec::new();
     for (owner, k) in catalogue_keys(&c) {
         // Keys appear as the first cell of a table row: | `name` | unit | ...
         let row = |l: &str| l.trim_start().starts_with(&format!("| `{k}` |"));
-        if !doc.lines().any(row) {
+        let generated = kinds.contains(&owner) && kinds_doc.lines().any(row);
+        if !generated && !doc.lines().any(row) {
             missing.push(format!("{owner}.{k}"));
         }
     }
