@@ -8,6 +8,11 @@ Carlo of `--samples` samples over m_s (±30 %) and k_t (±40 %), no logs.
     python3 bench/sweep_throughput.py                 # 1 000 samples of 10 s, --jobs 1 and 2
     python3 bench/sweep_throughput.py --memory        # peak RSS, 1 000 vs 10 000 samples
 
+After the flat-road figures, the same study (a fifth of the samples, --jobs 1) on a sine road
+(1.27 cm, 2 Hz) and on a harmonic ISO 8608 road (class A at 20 m/s: rougher classes drive this
+open-loop valve past the supply pressure), side by side: the ISO road's target is ≤ 1.2× the
+sine road's ns per sample-step.
+
 Throughput is simulated RK4 steps per wall-clock second (samples × duration / dt / wall time);
 parallel efficiency is T(1 job) / (2 T(2 jobs)). Peak memory is the maximum resident set size
 reported by /usr/bin/time -v; the memory runs use 0.05 s samples, since a sample's duration does
@@ -30,8 +35,18 @@ BASE = ROOT / "scenarios" / "examples" / "hydraulic-open-loop-valve.toml"
 DT = 1e-4
 
 
-def study(samples: int, duration: float) -> str:
+ROADS = {
+    "sine": 'kind = "sine"\namplitude = 0.0127\nfrequency = 2.0',
+    "iso8608": 'kind = "iso8608"\nclass = "A"\nspeed = 20.0',
+}
+
+
+def study(samples: int, duration: float, road: str | None = None) -> str:
     text = BASE.read_text()
+    if road is not None:
+        flat = '[road]\nkind = "flat"'
+        assert flat in text, "the base scenario's road is flat"
+        text = text.replace(flat, "[road]\n" + ROADS[road])
     text = re.sub(r"(?m)^duration = .*$", f"duration = {duration}", text)
     text = text.replace('name = "hydraulic-open-loop-valve"', 'name = "bench-sweep"')
     return text + (
@@ -85,6 +100,15 @@ def main() -> int:
         print(f"parallel efficiency (2 jobs): {walls[1] / (2 * walls[2]) * 100:.1f} %")
         per_sample_2 = walls[2] / a.samples
         print(f"projected 10 000 samples on 2 cores: {per_sample_2 * 10000:.1f} s (target 30 s)")
+        n_roads = max(a.samples // 5, 4)
+        per_step = {}
+        for road in ROADS:
+            f.write_text(study(n_roads, a.duration, road))
+            wall, _ = run(a.susp, f, 1, timed=False)
+            per_step[road] = wall / (n_roads * round(a.duration / DT)) * 1e9
+            print(f"{road} road, --jobs 1: {n_roads} samples in {wall:.2f} s, {per_step[road]:.1f} ns per sample-step")
+        ratio = per_step["iso8608"] / per_step["sine"]
+        print(f"ISO 8608 / sine road: {ratio:.2f}x (target <= 1.2x)")
     return 0
 
 

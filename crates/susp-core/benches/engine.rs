@@ -1,6 +1,8 @@
 //! ns per RK4 step of the hydraulic quarter car (sine road, sine valve command): the whole
 //! engine (scenario → `engine::run`, logging off, metrics on) next to a hand-written loop of the
-//! same model in the same run, so the two are compared on the same machine state.
+//! same model in the same run, so the two are compared on the same machine state; and the
+//! engine on an ISO 8608 road (harmonic, class A at 20 m/s: classes B and C drive this open-loop valve
+//! past the supply pressure), whose target is ≤ 1.2× the sine road.
 //!
 //! Run: `cargo bench -p susp-core --bench engine`.
 
@@ -29,6 +31,10 @@ waveform = "sine"
 amplitude = 5e-4
 frequency = 2.0
 "#;
+
+/// The `[road]` of [`SCENARIO`] and its ISO 8608 replacement.
+const SINE_ROAD: &str = "kind = \"sine\"\namplitude = 0.0127\nfrequency = 2.0\n";
+const ISO_ROAD: &str = "kind = \"iso8608\"\nclass = \"A\"\nspeed = 20.0\n";
 
 /// The model written out by hand with plain arrays: what a user would code without susp. Road
 /// and valve waveforms take their parameters at run time, as the engine's do, so the compiler
@@ -108,6 +114,14 @@ fn bench(c: &mut Criterion) {
     };
     g.bench_function("hand_written", |b| {
         b.iter(|| hand::run(black_box(&inputs), black_box(steps), black_box(scn.sim.dt)))
+    });
+    let iso = Scenario::parse(&SCENARIO.replace(SINE_ROAD, ISO_ROAD), None)
+        .expect("ISO benchmark scenario is valid");
+    assert_ne!(iso.road, scn.road, "the ISO case replaces the sine road");
+    g.bench_function("engine_iso8608", |b| {
+        b.iter(|| {
+            engine::run(black_box(&iso), &mut [], &mut Hooks::default()).expect("run succeeds")
+        })
     });
     g.finish();
 }

@@ -1,10 +1,10 @@
 //! ISO 8608 random roads against the standard's PSD: Welch estimates of octave-band power,
 //! variances, class values, determinism and velocity consistency.
 
-use susp_core::road::Road;
 use susp_core::road::iso8608::{
     ClassLevel, FilteredNoiseRoad, HarmonicRoad, Iso8608, N0, RoadClass,
 };
+use susp_core::road::{HarmonicSpline, Road};
 
 const SPEED: f64 = 20.0;
 const N1: f64 = 0.011;
@@ -168,7 +168,19 @@ fn harmonic_road_octave_band_power_matches_iso_psd() {
     let x: Vec<f64> = (0..n)
         .map(|i| road_gen.eval(i as f64 / fs).height)
         .collect();
-    let (psd, df) = welch(&x, fs, nseg);
+    octave_powers_match(&spec, &x, fs, nseg, "harmonic");
+    // The engine's generator, the spline of the same sum, has the same statistics.
+    let mut spline = HarmonicSpline::<256>::new(&spec, 7);
+    let y: Vec<f64> = (0..n)
+        .map(|i| spline.sample(i as f64 / fs).height)
+        .collect();
+    octave_powers_match(&spec, &y, fs, nseg, "harmonic spline");
+}
+
+/// Welch's per-octave band powers of `x` (sampled at `fs`) against ∫ G_d dn, within 15 %, and
+/// the total within 2 %.
+fn octave_powers_match(spec: &Iso8608, x: &[f64], fs: f64, nseg: usize, what: &str) {
+    let (psd, df) = welch(x, fs, nseg);
     let gd = spec.gd_n0;
     let mut worst = 0.0f64;
     for (a, b) in octaves() {
@@ -176,13 +188,13 @@ fn harmonic_road_octave_band_power_matches_iso_psd() {
         let truth = iso_band(gd, a, b);
         let rel = est / truth - 1.0;
         eprintln!(
-            "harmonic: band [{a:.4}, {b:.4}] c/m: Welch {est:.4e} m², ∫G_d dn {truth:.4e} m², {:+.2} %",
+            "{what}: band [{a:.4}, {b:.4}] c/m: Welch {est:.4e} m², ∫G_d dn {truth:.4e} m², {:+.2} %",
             100.0 * rel
         );
         worst = worst.max(rel.abs());
         assert!(rel.abs() < 0.15, "band [{a}, {b}]: {est} vs {truth}");
     }
-    eprintln!("harmonic: worst octave deviation {:.2} %", 100.0 * worst);
+    eprintln!("{what}: worst octave deviation {:.2} %", 100.0 * worst);
     // The total across the band: ∫_{n1}^{n2} G_d dn, also against the crate's own formula.
     let total = band(&psd, df, N1 * SPEED * 0.9, N2 * SPEED * 1.02);
     let sigma2 = iso_band(gd, N1, N2);

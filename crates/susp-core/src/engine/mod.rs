@@ -37,7 +37,7 @@ use crate::control::{AdaptiveForceTracking, AdaptiveRegional, SkyhookForceTracki
 use crate::control::{Lyapunov, OpenLoop, Passive, PidReference, Skyhook, SlidingTwoSurface};
 use crate::metrics::MetricSet;
 use crate::plant::{HydraulicQuarterCar, QuarterCar};
-use crate::road::{FilteredNoiseRoad, Flat, HarmonicRoad, Road};
+use crate::road::{FilteredNoiseRoad, Flat, HarmonicSpline, Road};
 use crate::scenario::{ControllerKind, ForceTrackingSpec, IsoMethod, Model, RoadSpec, Scenario};
 
 /// Why a run failed.
@@ -79,7 +79,9 @@ pub fn build_road(spec: &RoadSpec) -> Box<dyn Road + Send> {
             method: IsoMethod::Harmonic,
             seed,
             ..
-        } => Box::new(HarmonicRoad::<HARMONICS>::new(spec, *seed)),
+        // The spline of the harmonic sum (to 1e-10 of each line): a polynomial per time
+        // instead of 256 sines.
+        } => Box::new(HarmonicSpline::<HARMONICS>::new(spec, *seed)),
         RoadSpec::Iso8608 {
             spec,
             method: IsoMethod::FilteredNoise,

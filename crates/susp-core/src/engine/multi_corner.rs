@@ -9,7 +9,7 @@
 //! - Left and right tracks (full car, `[road] tracks`): identical (full coherence), independent
 //!   (the right track from ChaCha8 stream 1 of the seed), or correlated by the isotropic
 //!   coherence γ(n) of [`crate::road::parallel_track`] for the track width c + d (harmonic
-//!   method: [`HarmonicRoad::parallel`]).
+//!   method: [`crate::road::HarmonicRoad::parallel`]).
 //! - Every corner's actuator has the scenario's [`CornerActuator`](crate::plant::CornerActuator)
 //!   dynamics (ideal by default).
 
@@ -20,7 +20,7 @@ use crate::control::{Backstepping, BacksteppingGains, CornerSkyhook, OpenLoop, P
 use crate::metrics::MetricSet;
 use crate::plant::{Actuated, FullCar, HalfCar, MultiCorner, RoadSample};
 use crate::road::parallel_track::isotropic_coherence;
-use crate::road::{Bump, FilteredNoiseRoad, HarmonicRoad, Road};
+use crate::road::{Bump, FilteredNoiseRoad, HarmonicSpline, Road};
 use crate::scenario::{
     AxleBumps, BodyParams, ControllerKind, IsoMethod, RoadSpec, Scenario, Tracks,
 };
@@ -98,10 +98,10 @@ fn right_track(spec: &RoadSpec, track_width: f64) -> Box<dyn Road + Send> {
                 Box::new(FilteredNoiseRoad::on_stream(&iso, dx, seed, 1))
             }
             (Tracks::Independent, IsoMethod::Harmonic) => {
-                Box::new(HarmonicRoad::<HARMONICS>::parallel(&iso, seed, |_| 0.0))
+                Box::new(HarmonicSpline::<HARMONICS>::parallel(&iso, seed, |_| 0.0))
             }
             (Tracks::Isotropic, _) => {
-                Box::new(HarmonicRoad::<HARMONICS>::parallel(&iso, seed, |n| {
+                Box::new(HarmonicSpline::<HARMONICS>::parallel(&iso, seed, |n| {
                     isotropic_coherence(iso.waviness, track_width, n)
                 }))
             }

@@ -195,6 +195,11 @@ impl<const K: usize> HarmonicRoad<K> {
         (amplitude, omega)
     }
 
+    /// Amplitudes A_k (m), angular frequencies ω_k (rad/s) and phases φ_k (rad) of the lines.
+    pub(crate) fn lines_parts(&self) -> (&[f64; K], &[f64; K], &[f64; K]) {
+        (&self.amplitude, &self.omega, &self.phase)
+    }
+
     /// The profile at time `t`.
     pub fn eval(&self, t: f64) -> RoadSample {
         let (mut z, mut v) = (0.0, 0.0);

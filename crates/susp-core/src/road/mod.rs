@@ -6,11 +6,13 @@
 pub use crate::plant::RoadSample;
 
 pub mod bump;
+pub mod harmonic_spline;
 pub mod iso8608;
 pub mod parallel_track;
 pub mod sine;
 
 pub use bump::Bump;
+pub use harmonic_spline::HarmonicSpline;
 pub use iso8608::{FilteredNoiseRoad, HarmonicRoad, Iso8608, RoadClass};
 pub use sine::Sine;
 
