@@ -36,7 +36,7 @@ def run(susp):
     ]
     res = {}
     for f in files:
-        # One run per file: a run that stops (|P_L| reaching P_s) is a result, not a crash.
+        # One run per file: a run that stops (a diverging loop) is a result, not a crash.
         p = subprocess.run(
             [str(susp), "run", str(f), "--json", "--no-log"], capture_output=True, text=True
         )
@@ -78,7 +78,10 @@ def render(res):
         " step. Roads (the paper shows them but gives no shapes; our choice): a 1 − cos bump"
         " 5 cm high, 5 m long at 10 m/s (0.5 s, from t = 0.25 s), and an ISO 8608 class C road"
         " at 20 m/s (seed 2014). Robustness: the simulated plant has m_s = 190 kg and"
-        " k_t = 114 000 N/m, the controllers keep the nominal 290 kg and 190 000 N/m.",
+        " k_t = 114 000 N/m, the controllers keep the nominal 290 kg and 190 000 N/m; those runs"
+        " give the spool a ±3 mm stroke (`spool_max`, the paper gives none; the nominal runs never"
+        " reach it). Past the supply pressure the orifice flow reverses (`plant/valve.rs`), so a"
+        " law that drives |P_L| to P_s is measured (`supply_pressure_time`), not stopped.",
         "",
         "Laws (see the module docs in `crates/susp-core/src/control/`): the reference model is"
         " the linear quarter car with sky-hook C_sky = 1000 N s/m plus the LQR force for"
@@ -89,15 +92,21 @@ def render(res):
         "## Measured",
         "",
         "| scenario | accel RMS (m/s²) | accel peak (m/s²) | travel peak (m) | > ±8 cm |"
-        " ref. tracking RMS (m/s²) | ∫F² dt (N² s) | force peak (N) |",
-        "|---|---|---|---|---|---|---|---|",
+        " ref. tracking RMS (m/s²) | ∫F² dt (N² s) | force peak (N) | \\|P_L\\| ≥ P_s (s) |"
+        " spool at stroke (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
+    def limit(stem, name):
+        # Passive runs centre the valve and report no valve metrics.
+        v = res[stem].get(name)
+        return "–" if v is None else g(value(v))
+
     for c in CONTROLLERS:
         for r in ROADS:
             for suffix in ("", "-robust"):
                 s = f"{c}-{r}{suffix}"
                 if "error" in res[s]:
-                    lines.append(f"| {s} | stopped: {res[s]['error'].replace('|', chr(92) + '|')} | | | | | | |")
+                    lines.append(f"| {s} | stopped: {res[s]['error'].replace('|', chr(92) + '|')} | | | | | | | | |")
                     continue
                 tr = res[s].get("reference_tracking_rms")
                 lines.append(
@@ -106,6 +115,7 @@ def render(res):
                     f" {'yes' if m(s, 'travel_limit_exceeded') else 'no'} |"
                     f" {g(value(tr)) if tr is not None else '–'} |"
                     f" {g(m(s, 'control_energy'))} | {g(m(s, 'actuator_force_peak'))} |"
+                    f" {limit(s, 'supply_pressure_time')} | {limit(s, 'spool_saturation_time')} |"
                 )
 
     claims = []

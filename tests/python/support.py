@@ -23,8 +23,8 @@ def is_timing(metric: str) -> bool:
 
 
 def run_or_error(scenario: object) -> "object":
-    """`susp.run(scenario)`, or the `SimulationError` of a scenario that stops by design (the
-    robustness variants whose controllers drive the load pressure to the supply pressure)."""
+    """`susp.run(scenario)`, or the `SimulationError` of a scenario that stops (a diverging
+    loop); every shipped scenario finishes today."""
     import susp
 
     try:

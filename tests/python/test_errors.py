@@ -31,14 +31,14 @@ GOOD: dict[str, Any] = {
     "road": {"kind": "sine", "amplitude": 0.01, "frequency": 1.0},
 }
 
-# The electro-hydraulic actuator driven by a 1 cm valve step: the load pressure reaches the
-# supply pressure, which the plant reports as a violated invariant.
+# The Lyapunov law of Hashemipour et al. 2014 on a body 100 kg lighter and a tyre 40 % softer
+# than its model, unlimited spool: the loop is unstable and the state grows past f64 (t ≈ 0.95 s).
 DIVERGING: dict[str, Any] = {
-    "name": "pressure-saturates",
-    "sim": {"duration": 2.0, "dt": 1e-4},
-    "vehicle": {"model": "quarter-car-hydraulic"},
-    "road": {"kind": "flat"},
-    "controller": {"kind": "open-loop", "waveform": "step", "amplitude": 0.01},
+    "name": "diverges",
+    "sim": {"duration": 1.0, "dt": 1e-4},
+    "vehicle": {"model": "quarter-car-hydraulic", "preset": "hashemipour-2014", "ms": 190.0, "kt": 114000.0},
+    "road": {"kind": "bump", "height": 0.05, "length": 5.0, "speed": 10.0, "start": 0.25},
+    "controller": {"kind": "lyapunov"},
 }
 
 
@@ -125,8 +125,8 @@ def test_simulation_error_attributes() -> None:
     with pytest.raises(susp.SimulationError) as info:
         susp.run(DIVERGING)
     e = info.value
-    assert e.kind == "invariant"
-    assert e.state == "p_l"
+    assert e.kind == "non-finite"
+    assert e.state == "z_s"
     assert isinstance(e.time, float) and 0.0 < e.time < 2.0
     assert f"t = {e.time:.6f} s" in str(e)
 

@@ -37,6 +37,8 @@ ms = { rel = 0.3 }
 kt = { dist = "normal", rel_std = 0.1 }
 """
 
+# The Lyapunov law on a lighter body with a softer tyre than its model, unlimited spool:
+# unstable for the softer tyres, stable on the nominal one.
 DIVERGING = """
 name = "py-div"
 [sim]
@@ -44,17 +46,20 @@ duration = 1.0
 dt = 1e-4
 [vehicle]
 model = "quarter-car-hydraulic"
-preset = "alleyne-hedrick"
+preset = "hashemipour-2014"
+ms = 190.0
 [road]
-kind = "flat"
+kind = "bump"
+height = 0.05
+length = 5.0
+speed = 10.0
+start = 0.25
 [controller]
-kind = "open-loop"
-waveform = "constant"
-offset = 1e-3
+kind = "lyapunov"
 [perturbation]
 sampling = "grid"
 levels = 4
-ps = { min = 1.0e5, max = 1.0e7 }
+kt = { min = 114000.0, max = 190000.0 }
 """
 
 
@@ -116,7 +121,7 @@ def test_cli_and_python_agree_bit_for_bit(
 def test_a_diverging_sample_is_reported_and_the_others_returned() -> None:
     r = susp.sweep(DIVERGING)
     assert r.completed == 4 and 0 < r.failed < 4
-    assert list(r.status[:1]) == ["failed"] and r.errors[0] and "invariant" in r.errors[0]
+    assert list(r.status[:1]) == ["failed"] and r.errors[0] and "not finite" in r.errors[0]
     assert math.isnan(r.metrics["sprung_accel_rms"][0])
     assert np.all(np.isfinite(r.metrics["sprung_accel_rms"][r.ok]))
     assert r.statistics["sprung_accel_rms"]["count"] == 4 - r.failed

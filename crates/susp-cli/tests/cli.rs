@@ -121,7 +121,9 @@ travel = 0.08
     )
 }
 
-/// Violates |P_L| < P_s: a 10 mm valve step at 0.1 s against a 1 kPa supply.
+/// Diverges: the Lyapunov law of Hashemipour et al. 2014 on a plant whose body is 100 kg lighter
+/// and whose tyre is 40 % softer than the law's model, with an unlimited spool: the model-
+/// acceleration feedback makes the loop unstable and the state grows past f64 at t ≈ 0.95 s.
 const BLOWUP: &str = r#"name = "blowup"
 [sim]
 duration = 1.0
@@ -129,14 +131,17 @@ dt = 1e-4
 log_rate = 1000.0
 [vehicle]
 model = "quarter-car-hydraulic"
-ps = 1e3
+preset = "hashemipour-2014"
+ms = 190.0
+kt = 114000.0
 [road]
-kind = "flat"
+kind = "bump"
+height = 0.05
+length = 5.0
+speed = 10.0
+start = 0.25
 [controller]
-kind = "open-loop"
-waveform = "step"
-amplitude = 0.01
-start = 0.1
+kind = "lyapunov"
 "#;
 
 #[test]
@@ -364,8 +369,8 @@ fn simulation_failure_exits_1_with_time_state_and_a_partial_log() {
     code(&o, 1);
     let err = text(&o.stderr);
     assert!(err.contains("blowup.toml"), "{err}");
-    assert!(err.contains("invariant violated at t = 0.1"), "{err}");
-    assert!(err.contains("|p_l|") && err.contains("Pa"), "{err}");
+    assert!(err.contains("simulation stopped at t = 0.9"), "{err}");
+    assert!(err.contains("`z_s` = inf is not finite"), "{err}");
     assert!(err.contains("partial log: blowup.mcap"), "{err}");
     assert!(o.stdout.is_empty(), "no table for a failed run");
     let o = susp(&d, &["run", "--json", "--no-log", "blowup.toml"]);
@@ -398,15 +403,15 @@ fn simulation_failure_exits_1_with_time_state_and_a_partial_log() {
     assert_eq!(errors.len(), 1, "one ERROR message");
     let (t, v) = &errors[0];
     let msg = v["message"].as_str().unwrap();
-    assert!(msg.contains("p_l") && msg.contains("t = 0.1"), "{msg}");
+    assert!(msg.contains("z_s") && msg.contains("t = 0.9"), "{msg}");
     assert!(
-        (100_000_000..=200_000_000).contains(t),
+        (900_000_000..=1_000_000_000).contains(t),
         "error logged at its sim time: {t}"
     );
     assert_eq!(v["timestamp"]["sec"], 0);
     assert_eq!(v["timestamp"]["nsec"].as_u64(), Some(*t));
     assert!(
-        plant > 100 && plant < 1001,
+        plant > 900 && plant < 1001,
         "partial: {plant} /plant messages"
     );
     assert_eq!(metrics, 0, "no metrics for a failed run");

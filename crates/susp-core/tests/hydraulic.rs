@@ -1,5 +1,5 @@
-//! Electro-hydraulic quarter car: the pressure law against hand computation, and the |P_L| < P_s
-//! invariant / non-finite checks.
+//! Electro-hydraulic quarter car: the pressure law against hand computation, the load pressure
+//! at and past the supply (physics, not a stop), and the non-finite checks.
 
 use nalgebra::SVector;
 use susp_core::SimError;
@@ -79,8 +79,12 @@ fn pressure_and_valve_derivatives_match_hand_computation() {
 /// Runs the plant with the mechanics locked (wheel and body held: their derivatives are zeroed)
 /// and a constant valve command, checking after every step. Returns the last state and the
 /// check's verdict.
-fn locked_run(u: f64, dt: f64, t_end: f64) -> (V6, Result<(), SimError>, f64, usize) {
-    let pl = plant();
+fn locked_run(
+    pl: HydraulicQuarterCar,
+    u: f64,
+    dt: f64,
+    t_end: f64,
+) -> (V6, Result<(), SimError>, f64, usize) {
     let road = RoadSample::default();
     let mut x = pl.equilibrium(&road);
     let mut f = |_t: f64, x: &V6| {
@@ -112,43 +116,53 @@ fn locked_run(u: f64, dt: f64, t_end: f64) -> (V6, Result<(), SimError>, f64, us
 }
 
 #[test]
-fn large_valve_command_on_locked_wheel_trips_the_invariant_not_nan() {
-    // The exact solution never crosses P_s (P_L' → −β P_L as P_L → P_s). But near P_s the
-    // linearised pressure dynamics are stiff (γ x_v / (2 √(P_s − P_L)) grows without bound), so
-    // a fixed-step integrator overshoots past P_s. The orifice root is floored so nothing
-    // turns NaN, and Plant::check must stop the run with an Invariant naming p_l.
-    let ps = plant().hyd.ps;
+fn large_valve_command_on_locked_wheel_settles_at_the_supply_pressure_without_stopping() {
+    // The exact solution creeps up to the static balance β P* = γ x_v g(P_s − P*), inside the
+    // orifice's laminar band (P_s − P* ≈ β P_s / (γ x_v g'(0)) with g'(0) = 5 / (4 √Δp_t)). RK4
+    // at 10 µs resolves the band's bounded stiffness γ x_v g'(0) ≈ 3e4 1/s; the run continues
+    // (no invariant stop) and P_L never passes P_s by more than the integrator's overshoot.
+    let h = plant().hyd;
     for &u in &[5e-3, -5e-3] {
-        // dt = 1 ms, a common engine step: the pressure rises at γ x_v √P_s ≈ 2.5e10 Pa/s at first.
-        let (x, r, _, steps) = locked_run(u, 1e-3, 1.0);
-        match r {
-            Err(SimError::Invariant {
-                state,
-                value,
-                bound,
-                time,
-                unit,
-                ..
-            }) => {
-                eprintln!(
-                    "u = {u}: invariant after {steps} steps (t = {time}), P_L = {value:.6e}, bound {bound:.6e}"
-                );
-                assert_eq!(state, "p_l");
-                assert_eq!(unit, "Pa");
-                assert_eq!(bound, ps);
-                assert!(value.is_finite() && value.abs() >= ps);
-                assert_eq!(
-                    value.signum(),
-                    u.signum(),
-                    "pressure pushed the way the valve opens"
-                );
-                assert!(time < 0.5);
-            }
-            other => panic!(
-                "u = {u}: expected Invariant on p_l, got {other:?} with P_L = {}",
-                x[4]
-            ),
-        }
+        let (x, r, max_p, _) = locked_run(plant(), u, 1e-5, 0.3);
+        assert!(r.is_ok(), "u = {u}: {r:?}");
+        let g0 = 5.0 / (4.0 * h.valve.transition.sqrt());
+        let gap = h.beta * h.ps / (h.gamma * u.abs() * g0);
+        eprintln!("u = {u}: P_L = {:.9e}, P_s − P* ≈ {gap:.3e} Pa", x[4]);
+        assert_eq!(x[4].signum(), u.signum());
+        assert!(
+            (h.ps - x[4].abs() - gap).abs() < 1e-3 * gap.max(1.0),
+            "P_L = {}",
+            x[4]
+        );
+        assert!(max_p < h.ps + 1.0, "max |P_L| = {max_p}");
+    }
+}
+
+#[test]
+fn load_pressure_past_the_supply_is_pushed_back_by_the_reversed_flow() {
+    // Start at |P_L| = 1.2 P_s with the spool open the same way: the old law had no real root
+    // there (and stopped the run); the reversing orifice drives P_L back below P_s, flowing
+    // −γ x_v √(|P_L| − P_s) at first.
+    let pl = plant();
+    let h = pl.hyd;
+    let road = RoadSample::default();
+    for s in [1.0, -1.0] {
+        let x_v = s * 1e-4;
+        let x = V6::from([0.0, 0.0, 0.0, 0.0, s * 1.2 * h.ps, x_v]);
+        let d = pl.derivative(&x, &x_v, &road);
+        let expected = -h.beta * x[4] - h.gamma * x_v * (0.2 * h.ps).sqrt();
+        assert!(
+            (d[4] - expected).abs() <= 1e-12 * expected.abs(),
+            "{} vs {expected}",
+            d[4]
+        );
+        assert_eq!(d[4].signum(), -s, "pushed back towards P_s");
+        assert_eq!(pl.check(0.5, &x), Ok(()), "|P_L| > P_s is not an error");
+        let y = pl.outputs(&x, &x_v, &road);
+        assert!(
+            y.valve
+                .is_some_and(|v| v.supply_exceeded && !v.spool_saturated)
+        );
     }
 }
 
@@ -156,11 +170,15 @@ fn large_valve_command_on_locked_wheel_trips_the_invariant_not_nan() {
 fn moderate_valve_command_approaches_supply_pressure_without_tripping() {
     // Exact solution: P_L → P* < P_s monotonically (static balance β P* = γ x_v √(P_s − P*)).
     // With a small step RK4 follows it, |P_L| creeps toward P_s and the check stays quiet.
-    let h = plant().hyd;
+    // The balance lies 50 kPa below P_s: outside a 10 kPa laminar band, where the orifice is
+    // the papers' square root and P* has the closed form below.
+    let mut pl = plant();
+    pl.hyd.valve.transition = 1e4;
+    let h = pl.hyd;
     for &u in &[3e-5, -3e-5] {
         // P_s − P* ≈ (P_s β / (γ x_v))² ≈ 50 kPa; the spool lag (τ = 33 ms) and the approach
         // rate near P* (≈ 100 1/s) are both settled after 0.6 s. RK4 at 0.1 ms: h λ ≈ 0.01.
-        let (x, r, max_p, _) = locked_run(u, 1e-4, 0.6);
+        let (x, r, max_p, _) = locked_run(pl, u, 1e-4, 0.6);
         assert!(r.is_ok(), "u = {u}: {r:?}");
         let c = (h.gamma * u.abs() / h.beta).powi(2);
         let p_star = (-c + (c * c + 4.0 * c * h.ps).sqrt()) / 2.0;
@@ -184,27 +202,14 @@ fn moderate_valve_command_approaches_supply_pressure_without_tripping() {
 }
 
 #[test]
-fn check_reports_invariant_and_non_finite_by_state_name() {
+fn check_reports_non_finite_states_by_name() {
     let pl = plant();
     let ps = pl.hyd.ps;
     let ok = V6::from([0.01, 0.0, 0.0, 0.0, 0.999 * ps, 1e-3]);
     assert_eq!(pl.check(0.0, &ok), Ok(()));
     for &p in &[ps, -ps, 1.2 * ps, -3.0 * ps] {
         let x = V6::from([0.0, 0.0, 0.0, 0.0, p, 1e-3]);
-        match pl.check(1.5, &x) {
-            Err(e @ SimError::Invariant { .. }) => {
-                assert_eq!(e.state(), Some("p_l"));
-                assert_eq!(e.time(), 1.5);
-                if let SimError::Invariant { value, bound, .. } = e {
-                    assert_eq!(value, p);
-                    assert_eq!(bound, ps);
-                }
-                // The message is printable (thiserror).
-                assert!(e.to_string().contains("p_l"));
-            }
-            other => panic!("P_L = {p}: expected Invariant, got {other:?}"),
-        }
-        // Past the invariant the derivative is still finite (the orifice root is floored).
+        assert_eq!(pl.check(1.5, &x), Ok(()), "P_L = {p}");
         let d = pl.derivative(&x, &1e-3, &RoadSample::default());
         assert!(d.iter().all(|v| v.is_finite()), "{d:?}");
     }
@@ -223,7 +228,7 @@ fn check_reports_invariant_and_non_finite_by_state_name() {
             }
         }
     }
-    // A NaN pressure is NonFinite, not an Invariant (NaN compares false with the bound).
+    // A NaN pressure is NonFinite.
     let mut x = ok;
     x[4] = f64::NAN;
     assert!(matches!(

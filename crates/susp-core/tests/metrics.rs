@@ -24,6 +24,7 @@ fn outputs(accel: f64, travel: f64, force: f64) -> Outputs {
         roll_accel: 0.0,
         n_corners: 1,
         corners,
+        valve: None,
     }
 }
 

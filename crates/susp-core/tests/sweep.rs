@@ -207,8 +207,9 @@ fn statistics_match_a_direct_computation() {
 
 #[test]
 fn a_failing_sample_is_reported_and_the_others_still_run() {
-    // A valve held open on a low supply pressure drives |P_L| into P_s (an invariant stop);
-    // at 10 MPa it does not.
+    // The Lyapunov law of Hashemipour et al. 2014 on a lighter body with a softer tyre than its
+    // model, unlimited spool: unstable (the state or the command grows past f64) for the softer
+    // tyres, stable on the nominal one.
     let text = r#"
 name = "div"
 [sim]
@@ -216,17 +217,20 @@ duration = 1.0
 dt = 1e-4
 [vehicle]
 model = "quarter-car-hydraulic"
-preset = "alleyne-hedrick"
+preset = "hashemipour-2014"
+ms = 190.0
 [road]
-kind = "flat"
+kind = "bump"
+height = 0.05
+length = 5.0
+speed = 10.0
+start = 0.25
 [controller]
-kind = "open-loop"
-waveform = "constant"
-offset = 1e-3
+kind = "lyapunov"
 [perturbation]
 sampling = "grid"
 levels = 4
-ps = { min = 1.0e5, max = 1.0e7 }
+kt = { min = 114000.0, max = 190000.0 }
 "#;
     let s = Scenario::parse(text, None).unwrap();
     let nominal = nominal_metrics(&s).unwrap();
@@ -235,7 +239,7 @@ ps = { min = 1.0e5, max = 1.0e7 }
     assert!(!r.failures.is_empty() && r.failures.len() < 4);
     let f = &r.failures[0];
     assert_eq!(f.index, 0);
-    assert!(f.outcome.as_ref().unwrap_err().contains("invariant"));
+    assert!(f.outcome.as_ref().unwrap_err().contains("is not finite"));
     let rms = &r.stats[0];
     assert_eq!(rms.count as usize, 4 - r.failures.len());
 }

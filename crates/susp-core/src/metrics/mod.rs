@@ -142,6 +142,16 @@ pub const METRICS: &[MetricInfo] = &[
         "RMS of the Wk-weighted heave acceleration (multi-corner models)",
     ),
     info(
+        "supply_pressure_time",
+        "s",
+        "time with the load pressure at or past the supply, |P_L| ≥ P_s, over the whole run (hydraulic models; the orifice flow reverses there)",
+    ),
+    info(
+        "spool_saturation_time",
+        "s",
+        "time with the spool at its stroke limit spool_max, over the whole run (hydraulic models)",
+    ),
+    info(
         "qp_solve_time_median",
         "s",
         "median wall time of one QP update and solve (mpc)",
@@ -376,6 +386,15 @@ pub struct Accumulator {
     force_err: Stat,
     force_des: Stat,
     n_force: u64,
+    valve: Option<ValveCounts>,
+}
+
+/// Grid samples at the valve's limits (counted over the whole run: a limit reached during the
+/// transient before the window is still a limit the run reached).
+#[derive(Debug, Clone, Copy, Default)]
+struct ValveCounts {
+    supply: u64,
+    saturated: u64,
 }
 
 const CORNER_TRAVEL_PEAK: [&str; MAX_CORNERS] = [
@@ -417,6 +436,7 @@ impl Accumulator {
             force_err: Stat::default(),
             force_des: Stat::default(),
             n_force: 0,
+            valve: None,
         }
     }
 
@@ -424,6 +444,11 @@ impl Accumulator {
     #[inline(always)]
     pub fn push(&mut self, t: f64, y: &Outputs, c: &ControlSample) {
         let aw = self.wk.process(y.sprung_accel);
+        if let Some(v) = y.valve {
+            let c = self.valve.get_or_insert_with(ValveCounts::default);
+            c.supply += v.supply_exceeded as u64;
+            c.saturated += v.spool_saturated as u64;
+        }
         if t < self.cfg.window.0 || t > self.cfg.window.1 {
             return;
         }
@@ -522,6 +547,10 @@ impl Accumulator {
                 "force_tracking_rel",
                 Real(if des > 0.0 { err / des } else { 0.0 }),
             );
+        }
+        if let Some(v) = self.valve {
+            m.push("supply_pressure_time", Real(v.supply as f64 * dt));
+            m.push("spool_saturation_time", Real(v.saturated as f64 * dt));
         }
         if self.n_corners > 1 {
             m.push("heave_accel_rms", Real(self.accel.rms(n)));

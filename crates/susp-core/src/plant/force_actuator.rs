@@ -4,21 +4,25 @@
 //! [`super::hydraulic`] into a force equation:
 //!
 //! ```text
-//! F' = −b F − a A² (z_s' − z_u') + c A Q(F, u) u
-//! Q(F, u) = sgn(P_s − sgn(u) F/A) √|P_s − sgn(u) F/A|
+//! F' = −b F − a A² (z_s' − z_u') + c A g(P_s − sgn(x_o) F/A) x_o
+//! x_o = clamp(clamp(u, ±u_max), ±x_max)
 //! ```
+//!
+//! with g the orifice function of [`super::valve`]: sgn(Δp) √|Δp| (Zhang et al.'s Q) outside a
+//! laminar band |Δp| < Δp_t, and x_o the valve opening under the command limit `command_max`
+//! and the stroke `spool_max` (the spool is fast, so the stroke clamps the opening directly).
 //!
 //! with a = α, b = β, c = γ of the Alleyne–Hedrick set (Zhang et al. give no numbers of their own
 //! for them; the Alleyne–Hedrick set is the one the other papers use). States x = (z_s, z_s', z_u, z_u', F) in m, m/s, m, m/s,
-//! N; input u is the valve opening in m. |F| < P_s A is a physical invariant (the load pressure
-//! cannot exceed the supply): [`Plant::check`] stops the run when it is violated.
+//! N; input u is the valve opening in m. |F| ≥ P_s A (load pressure past the supply) is physics,
+//! not an error: the flow reverses there and the outputs report it for `supply_pressure_time`.
 
 use nalgebra::SVector;
 
 use super::quarter_car::{CAR_STATES, car_accels, car_outputs};
-use super::{HydraulicParams, Outputs, Plant, QuarterCarParams, RoadSample, check_finite};
-use crate::SimError;
-use crate::num::{sgn, sqrt};
+use super::valve::ValveOutputs;
+use super::{HydraulicParams, Outputs, Plant, QuarterCarParams, RoadSample};
+use crate::num::sgn;
 use crate::signal::SignalInfo;
 
 /// The quarter car with the fast-valve force actuator.
@@ -44,17 +48,26 @@ const VALVE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
     "valve opening u (the spool is taken as fast)",
 )];
 
-/// Q(F, u) = sgn(P_s − sgn(u) F/A) √|P_s − sgn(u) F/A|, √Pa.
-#[inline(always)]
-pub fn q_flow(ps: f64, area: f64, force: f64, u: f64) -> f64 {
-    let dp = ps - sgn(u) * force / area;
-    sgn(dp) * sqrt(dp.abs())
-}
-
 impl ForceActuatorQuarterCar {
-    /// Force limit P_s A, N.
+    /// Force at the supply pressure, P_s A, N.
     pub fn force_bound(&self) -> f64 {
         self.hyd.ps * self.hyd.area
+    }
+
+    /// The valve opening x_o under command `u`, m.
+    #[inline(always)]
+    fn opening(&self, u: f64) -> f64 {
+        let v = &self.hyd.valve;
+        v.opening(v.command(u))
+    }
+
+    /// Orifice term of the force rate, c A g(P_s − sgn(x_o) F/A) x_o, N/s.
+    #[inline(always)]
+    pub fn orifice(&self, force: f64, u: f64) -> f64 {
+        let h = &self.hyd;
+        let x_o = self.opening(u);
+        let dp = h.ps - sgn(x_o) * force / h.area;
+        h.gamma * h.area * h.valve.root(dp) * x_o
     }
 }
 
@@ -74,14 +87,18 @@ impl Plant<5> for ForceActuatorQuarterCar {
         let h = &self.hyd;
         let f = x[4];
         let (a_s, a_u) = car_accels(&self.car, x.as_slice(), f, road);
-        let f_dot = -h.beta * f - h.alpha * h.area * h.area * (x[1] - x[3])
-            + h.gamma * h.area * q_flow(h.ps, h.area, f, *u) * u;
+        let f_dot = -h.beta * f - h.alpha * h.area * h.area * (x[1] - x[3]) + self.orifice(f, *u);
         SVector::from([x[1], a_s, x[3], a_u, f_dot])
     }
 
     #[inline]
-    fn outputs(&self, x: &SVector<f64, 5>, _u: &f64, road: &RoadSample) -> Outputs {
-        car_outputs(&self.car, x.as_slice(), x[4], road)
+    fn outputs(&self, x: &SVector<f64, 5>, u: &f64, road: &RoadSample) -> Outputs {
+        let mut y = car_outputs(&self.car, x.as_slice(), x[4], road);
+        y.valve = Some(ValveOutputs {
+            supply_exceeded: x[4].abs() >= self.force_bound(),
+            spool_saturated: self.hyd.valve.saturated(self.hyd.valve.command(*u)),
+        });
+        y
     }
 
     fn input_feedthrough(&self) -> bool {
@@ -90,21 +107,6 @@ impl Plant<5> for ForceActuatorQuarterCar {
 
     fn equilibrium(&self, road: &RoadSample) -> SVector<f64, 5> {
         SVector::from([road.height, 0.0, road.height, 0.0, 0.0])
-    }
-
-    fn check(&self, time: f64, x: &SVector<f64, 5>) -> Result<(), SimError> {
-        check_finite(time, x, &STATES)?;
-        if x[4].abs() >= self.force_bound() {
-            return Err(SimError::Invariant {
-                time,
-                state: "force",
-                value: x[4],
-                bound: self.force_bound(),
-                unit: "N",
-                what: "actuator force must stay below P_s A (load pressure below supply)",
-            });
-        }
-        Ok(())
     }
 }
 
@@ -154,23 +156,18 @@ mod tests {
     }
 
     #[test]
-    fn q_changes_sign_past_the_supply_pressure() {
-        // Hand values: P_s = 100, A = 1: F = 36, u > 0 → √64 = 8; F = 164, u > 0 → −8.
-        assert_eq!(q_flow(100.0, 1.0, 36.0, 1.0), 8.0);
-        assert_eq!(q_flow(100.0, 1.0, 164.0, 1.0), -8.0);
-        assert_eq!(q_flow(100.0, 1.0, 36.0, -1.0), sqrt(136.0));
-    }
-
-    #[test]
-    fn check_rejects_force_at_the_bound() {
-        let p = plant();
-        let mut x = SVector::<f64, 5>::zeros();
-        x[4] = 0.999 * p.force_bound();
-        assert!(p.check(0.0, &x).is_ok());
-        x[4] = -p.force_bound();
-        assert!(matches!(
-            p.check(1.5, &x),
-            Err(SimError::Invariant { state: "force", .. })
-        ));
+    fn orifice_changes_sign_past_the_supply_pressure() {
+        // Hand values: P_s = 100 kPa, A = 1, c = 1: F = 36 kPa, u > 0 → √64e3; F = 164 kPa → −√64e3.
+        let mut p = plant();
+        (p.hyd.ps, p.hyd.area, p.hyd.gamma) = (1e5, 1.0, 1.0);
+        p.hyd.valve.transition = 1e3; // every Δp below is outside the laminar band
+        let r = 64e3_f64.sqrt();
+        assert_eq!(p.orifice(36e3, 1.0), r);
+        assert_eq!(p.orifice(164e3, 1.0), -r);
+        assert_eq!(p.orifice(36e3, -1.0), -(136e3_f64.sqrt()));
+        // With a stroke the opening stops at x_max: the limit flow.
+        p.hyd.valve.spool_max = 0.25;
+        assert_eq!(p.orifice(36e3, 1.0), r * 0.25);
+        assert_eq!(p.orifice(36e3, 0.1), r * 0.1);
     }
 }

@@ -290,6 +290,7 @@ impl Plant<14> for FullCar {
             roll_accel: body[2],
             n_corners: 4,
             corners: corner_outputs(&self.corners, &m, u, road, &self.static_load),
+            valve: None,
         }
     }
 

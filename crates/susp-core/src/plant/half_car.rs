@@ -177,6 +177,7 @@ impl Plant<8> for HalfCar {
             roll_accel: 0.0,
             n_corners: 2,
             corners: corner_outputs(&self.corners, &m, u, road, &self.static_load),
+            valve: None,
         }
     }
 

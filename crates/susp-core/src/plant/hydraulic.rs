@@ -4,10 +4,13 @@
 //!
 //! ```text
 //! F    = A P_L − F_f(z_s' − z_u')
-//! P_L' = −β P_L − α A (z_s' − z_u') + γ x_v √(P_s − sgn(x_v) P_L)
-//! x_v' = (u − x_v) / τ
+//! P_L' = −β P_L − α A (z_s' − z_u') + γ x_o g(P_s − sgn(x_o) P_L)
+//! x_v' = (clamp(u, ±u_max) − x_v) / τ        (0 outward at the stroke |x_v| = x_max)
 //! F_f(v) = F_c tanh(v / v_s) + b_f v
 //! ```
+//!
+//! with the opening x_o = clamp(x_v, ±x_max) and the orifice function g of [`super::valve`]
+//! (g(Δp) = √Δp for Δp ≥ Δp_t, the papers' model; reversing past the supply, laminar near 0).
 //!
 //! F_f is the piston seal friction of Alleyne & Hedrick (default zero), opposing the relative velocity:
 //! in extension (v > 0) it pulls the body down and the wheel up. (α, β, γ) are those of the
@@ -16,16 +19,17 @@
 //! region-dependent adaptation of Alleyne & Hedrick identifies.
 //!
 //! States x = (z_s, z_s', z_u, z_u', P_L, x_v) in m, m/s, m, m/s, Pa, m; input u is the valve
-//! command in m (the steady-state spool position). |P_L| < P_s is a physical invariant (the
-//! orifice cannot push the load pressure past supply): [`Plant::check`] stops the run when it
-//! is violated.
+//! command in m (the steady-state spool position). |P_L| ≥ P_s is physics, not an error: the
+//! orifice flow reverses there and pulls the pressure back (a fixed-step integrator can step past
+//! P_s when the valve is driven hard), and the outputs report it ([`ValveOutputs`]) for the
+//! metrics `supply_pressure_time` and `spool_saturation_time`.
 
 use nalgebra::SVector;
 
 use super::params::SealFriction;
 use super::quarter_car::{CAR_STATES, car_accels, car_outputs};
-use super::{HydraulicParams, Outputs, Plant, QuarterCarParams, RoadSample, check_finite};
-use crate::SimError;
+use super::valve::ValveOutputs;
+use super::{HydraulicParams, Outputs, Plant, QuarterCarParams, RoadSample};
 use crate::num::{exp, sgn, sqrt};
 use crate::signal::SignalInfo;
 
@@ -53,14 +57,15 @@ const VALVE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
     "servo-valve command (steady-state spool position)",
 )];
 
-/// √(P_s − sgn(x_v) P_L), √Pa: the pressure drop across the metering orifice of the spool
-/// direction of x_v.
+/// √(P_s − sgn(x_v) P_L), √Pa: the root of the pressure drop across the metering orifice of
+/// the spool direction of x_v in the papers' model, which the model-inverting laws divide by.
 ///
-/// The argument is floored at zero so that an intermediate integrator stage past the invariant
-/// yields a finite number; the end-of-step [`Plant::check`] reports the violation itself.
+/// The argument is floored at 10⁻⁹ P_s: past the supply pressure (which the plant now reaches,
+/// see the module doc) the papers' model has no real root, and a law dividing by zero would send
+/// an infinite command; the floor gives the largest finite opening instead.
 #[inline(always)]
 pub fn orifice_root(ps: f64, x_v: f64, p_l: f64) -> f64 {
-    sqrt((ps - sgn(x_v) * p_l).max(0.0))
+    sqrt((ps - sgn(x_v) * p_l).max(1e-9 * ps))
 }
 
 /// The hydraulic coefficients of one spool direction.
@@ -109,10 +114,12 @@ impl SealFriction {
 }
 
 impl HydraulicQuarterCar {
-    /// Orifice flow term γ x_v √(P_s − sgn(x_v) P_L), Pa/s, with the γ of x_v's region.
+    /// Orifice flow term γ x_o g(P_s − sgn(x_o) P_L), Pa/s, with the γ of x_v's region
+    /// ([`super::valve::Valve::flow`]).
     #[inline(always)]
     pub fn orifice(&self, x_v: f64, p_l: f64) -> f64 {
-        self.hyd.coefficients(x_v < 0.0).gamma * x_v * orifice_root(self.hyd.ps, x_v, p_l)
+        let gamma = self.hyd.coefficients(x_v < 0.0).gamma;
+        self.hyd.valve.flow(gamma, self.hyd.ps, x_v, p_l)
     }
 
     /// Force on the body A P_L − F_f(z_s' − z_u'), N.
@@ -144,12 +151,18 @@ impl Plant<6> for HydraulicQuarterCar {
     fn derivative(&self, x: &SVector<f64, 6>, u: &f64, road: &RoadSample) -> SVector<f64, 6> {
         let (a_s, a_u) = car_accels(&self.car, x.as_slice(), self.body_force(x), road);
         let p_dot = self.pressure_rate(x);
-        SVector::from([x[1], a_s, x[3], a_u, p_dot, (u - x[5]) / self.hyd.tau])
+        let x_v_dot = self.hyd.valve.spool_rate(*u, x[5], self.hyd.tau);
+        SVector::from([x[1], a_s, x[3], a_u, p_dot, x_v_dot])
     }
 
     #[inline]
     fn outputs(&self, x: &SVector<f64, 6>, _u: &f64, road: &RoadSample) -> Outputs {
-        car_outputs(&self.car, x.as_slice(), self.body_force(x), road)
+        let mut y = car_outputs(&self.car, x.as_slice(), self.body_force(x), road);
+        y.valve = Some(ValveOutputs {
+            supply_exceeded: x[4].abs() >= self.hyd.ps,
+            spool_saturated: self.hyd.valve.saturated(x[5]),
+        });
+        y
     }
 
     fn input_feedthrough(&self) -> bool {
@@ -158,20 +171,5 @@ impl Plant<6> for HydraulicQuarterCar {
 
     fn equilibrium(&self, road: &RoadSample) -> SVector<f64, 6> {
         SVector::from([road.height, 0.0, road.height, 0.0, 0.0, 0.0])
-    }
-
-    fn check(&self, time: f64, x: &SVector<f64, 6>) -> Result<(), SimError> {
-        check_finite(time, x, &STATES)?;
-        if x[4].abs() >= self.hyd.ps {
-            return Err(SimError::Invariant {
-                time,
-                state: "p_l",
-                value: x[4],
-                bound: self.hyd.ps,
-                unit: "Pa",
-                what: "load pressure must stay below the supply pressure P_s",
-            });
-        }
-        Ok(())
     }
 }

@@ -18,6 +18,7 @@ pub mod half_car;
 pub mod hydraulic;
 pub mod params;
 pub mod quarter_car;
+pub mod valve;
 
 pub use corner::{CornerParams, MultiCorner};
 pub use corner_actuator::{Actuated, CornerActuator};
@@ -27,6 +28,7 @@ pub use half_car::{HalfCar, HalfCarParams};
 pub use hydraulic::HydraulicQuarterCar;
 pub use params::{HydraulicParams, QuarterCarParams};
 pub use quarter_car::QuarterCar;
+pub use valve::Valve;
 
 /// Road height and vertical velocity under one wheel.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -72,6 +74,8 @@ pub struct Outputs {
     pub n_corners: usize,
     /// Per-corner outputs; entries past `n_corners` are zero.
     pub corners: [CornerOutputs; MAX_CORNERS],
+    /// Limits of a hydraulic actuator's valve at this instant (None: no valve).
+    pub valve: Option<valve::ValveOutputs>,
 }
 
 impl Outputs {

@@ -1,5 +1,7 @@
 //! Physical parameters of the quarter-car plants and the named presets of the source papers.
 
+use super::valve::Valve;
+
 /// Linear quarter-car parameters (the notation of Hashemipour et al. 2014, Table 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QuarterCarParams {
@@ -40,6 +42,8 @@ pub struct HydraulicParams {
     pub gamma_neg: f64,
     /// Piston seal friction (Alleyne & Hedrick: the force on the body is A P_L − F_f).
     pub friction: SealFriction,
+    /// Stroke and command limits and the orifice's laminar transition (`plant/valve.rs`).
+    pub valve: Valve,
 }
 
 impl HydraulicParams {
@@ -63,6 +67,7 @@ impl HydraulicParams {
             beta_neg: beta,
             gamma_neg: gamma,
             friction: SealFriction::NONE,
+            valve: Valve::UNLIMITED,
         }
     }
 }

@@ -64,6 +64,7 @@ pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSa
         roll_accel: 0.0,
         n_corners: 1,
         corners,
+        valve: None,
     }
 }
 

@@ -22,6 +22,7 @@
 //! [`model_params`], so adding a kind or a model adds its keys everywhere at once.
 
 pub mod lq_inner;
+pub mod physics;
 pub mod two_loop;
 pub use two_loop::{CTRL_DSMC, CTRL_LQG, CTRL_SMC};
 
@@ -454,8 +455,8 @@ pub const MODELS: &[(&str, &str)] = &[
 pub fn model_params(name: &str) -> &'static [&'static [Key]] {
     match name {
         "quarter-car" => &[CAR_PARAMS],
-        "quarter-car-force-actuator" => &[CAR_PARAMS, FORCE_ACTUATOR_PARAMS],
-        "quarter-car-hydraulic" => &[CAR_PARAMS, HYD_PARAMS, HYD_PLANT],
+        "quarter-car-force-actuator" => &[CAR_PARAMS, FORCE_ACTUATOR_PARAMS, physics::VALVE],
+        "quarter-car-hydraulic" => &[CAR_PARAMS, HYD_PARAMS, HYD_PLANT, physics::VALVE],
         "full-car" => &[FULL_CAR_PARAMS, CORNER_ACTUATOR],
         "half-car" => &[HALF_CAR_PARAMS, CORNER_ACTUATOR],
         _ => &[],
@@ -464,7 +465,7 @@ pub fn model_params(name: &str) -> &'static [&'static [Key]] {
 
 /// Parameter groups of the simulated plant only: a controller's nominal model is ideal (no seal
 /// friction, a symmetric valve, ideal corner actuators), so these are not among its keys.
-pub const PLANT_ONLY: &[&[Key]] = &[HYD_PLANT, CORNER_ACTUATOR];
+pub const PLANT_ONLY: &[&[Key]] = &[HYD_PLANT, CORNER_ACTUATOR, physics::VALVE];
 
 /// Model names.
 pub const MODEL_NAMES: &[&str] = &[

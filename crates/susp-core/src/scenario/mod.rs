@@ -14,6 +14,7 @@ mod mpc;
 pub(crate) mod multi_corner;
 pub mod numerics;
 mod perturbation;
+mod physics;
 mod reader;
 mod two_loop;
 
@@ -693,6 +694,9 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
     let mut v = read_params(t, model, preset_name)?;
     if model == Model::Hydraulic {
         read_plant_actuator(t, &mut v.hyd)?;
+    }
+    if matches!(model, Model::Hydraulic | Model::ForceActuator) {
+        physics::read_valve(t, &mut v.hyd)?;
     }
     if v.body.is_some() {
         v.actuator = multi_corner::read_actuator(t)?;

@@ -1,0 +1,30 @@
+//! `[vehicle]` keys of the physical limits of the plants (`plant/valve.rs`, …): the simulated
+//! plant's only, never a controller's nominal model, which stays the papers' smooth model.
+
+use super::{Default, Key, pos};
+
+/// Valve limits and orifice transition of the hydraulic models (`quarter-car-hydraulic`,
+/// `quarter-car-force-actuator`).
+pub const VALVE: &[Key] = &[
+    pos(
+        "spool_max",
+        "m",
+        1.0,
+        Default::Optional,
+        "spool stroke x_max: the spool stops at |x_v| = x_max and the orifice opening is clamped to it (default: none); the fast-valve model clamps its opening u",
+    ),
+    pos(
+        "command_max",
+        "m",
+        1.0,
+        Default::Optional,
+        "valve command limit u_max: the valve driver passes clamp(u, ±u_max) (default: none)",
+    ),
+    pos(
+        "orifice_transition",
+        "Pa",
+        1e8,
+        Default::Real(crate::plant::Valve::DEFAULT_TRANSITION),
+        "half-width Δp_t of the orifice's laminar band: flow ∝ √|Δp| sgn Δp for |Δp| ≥ Δp_t (reversing past the supply pressure), a C¹ cubic inside (Merritt 1967)",
+    ),
+];
