@@ -36,7 +36,7 @@ GOOD: dict[str, Any] = {
 DIVERGING: dict[str, Any] = {
     "name": "diverges",
     "sim": {"duration": 1.0, "dt": 1e-4},
-    "vehicle": {"model": "quarter-car-hydraulic", "preset": "hashemipour-2014", "ms": 190.0, "kt": 114000.0},
+    "vehicle": {"model": "quarter-car-hydraulic", "preset": "hashemipour-2014", "tyre_contact": "bilateral", "ms": 190.0, "kt": 114000.0},
     "road": {"kind": "bump", "height": 0.05, "length": 5.0, "speed": 10.0, "start": 0.25},
     "controller": {"kind": "lyapunov"},
 }

@@ -47,6 +47,7 @@ dt = 1e-4
 [vehicle]
 model = "quarter-car-hydraulic"
 preset = "hashemipour-2014"
+tyre_contact = "bilateral"
 ms = 190.0
 [road]
 kind = "bump"

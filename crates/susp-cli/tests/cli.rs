@@ -123,7 +123,8 @@ travel = 0.08
 
 /// Diverges: the Lyapunov law of Hashemipour et al. 2014 on a plant whose body is 100 kg lighter
 /// and whose tyre is 40 % softer than the law's model, with an unlimited spool: the model-
-/// acceleration feedback makes the loop unstable and the state grows past f64 at t ≈ 0.95 s.
+/// acceleration feedback makes the loop unstable and the state grows past f64 at t ≈ 0.95 s
+/// (with the paper's bilateral tyre).
 const BLOWUP: &str = r#"name = "blowup"
 [sim]
 duration = 1.0
@@ -132,6 +133,7 @@ log_rate = 1000.0
 [vehicle]
 model = "quarter-car-hydraulic"
 preset = "hashemipour-2014"
+tyre_contact = "bilateral"
 ms = 190.0
 kt = 114000.0
 [road]

@@ -18,6 +18,7 @@ fn params() -> QuarterCarParams {
         bs: 1_000.0,
         kt: 190_000.0,
         bt: 500.0,
+        suspension: susp_core::plant::Suspension::LINEAR,
     }
 }
 

@@ -4,6 +4,7 @@
 //! the window `[t0, t1]`; integrals are rectangle sums Σ x² dt. The W_k filter runs over the whole
 //! run (so it is settled when the window opens) and only its windowed output is accumulated.
 
+mod limits;
 pub mod wk;
 
 use crate::num::{powf, sqrt};
@@ -142,6 +143,21 @@ pub const METRICS: &[MetricInfo] = &[
         "RMS of the Wk-weighted heave acceleration (multi-corner models)",
     ),
     info(
+        "tyre_load_min",
+        "N",
+        "smallest total tyre load W − F_t over the whole run (worst corner; negative: a bilateral tyre pulling)",
+    ),
+    info(
+        "liftoff_time",
+        "s",
+        "time with a tyre carrying no load (W − F_t ≤ 0) over the whole run (worst corner)",
+    ),
+    info(
+        "liftoff_count",
+        "",
+        "number of lift-offs (contact to no load) over the whole run (worst corner)",
+    ),
+    info(
         "supply_pressure_time",
         "s",
         "time with the load pressure at or past the supply, |P_L| ≥ P_s, over the whole run (hydraulic models; the orifice flow reverses there)",
@@ -170,7 +186,7 @@ pub const METRICS: &[MetricInfo] = &[
 ];
 
 /// Most metrics one report holds.
-pub const MAX_METRICS: usize = 48;
+pub const MAX_METRICS: usize = 72;
 
 /// One reported metric.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -386,15 +402,7 @@ pub struct Accumulator {
     force_err: Stat,
     force_des: Stat,
     n_force: u64,
-    valve: Option<ValveCounts>,
-}
-
-/// Grid samples at the valve's limits (counted over the whole run: a limit reached during the
-/// transient before the window is still a limit the run reached).
-#[derive(Debug, Clone, Copy, Default)]
-struct ValveCounts {
-    supply: u64,
-    saturated: u64,
+    limits: limits::Limits,
 }
 
 const CORNER_TRAVEL_PEAK: [&str; MAX_CORNERS] = [
@@ -436,7 +444,7 @@ impl Accumulator {
             force_err: Stat::default(),
             force_des: Stat::default(),
             n_force: 0,
-            valve: None,
+            limits: limits::Limits::default(),
         }
     }
 
@@ -444,11 +452,7 @@ impl Accumulator {
     #[inline(always)]
     pub fn push(&mut self, t: f64, y: &Outputs, c: &ControlSample) {
         let aw = self.wk.process(y.sprung_accel);
-        if let Some(v) = y.valve {
-            let c = self.valve.get_or_insert_with(ValveCounts::default);
-            c.supply += v.supply_exceeded as u64;
-            c.saturated += v.spool_saturated as u64;
-        }
+        self.limits.push(y);
         if t < self.cfg.window.0 || t > self.cfg.window.1 {
             return;
         }
@@ -548,10 +552,7 @@ impl Accumulator {
                 Real(if des > 0.0 { err / des } else { 0.0 }),
             );
         }
-        if let Some(v) = self.valve {
-            m.push("supply_pressure_time", Real(v.supply as f64 * dt));
-            m.push("spool_saturation_time", Real(v.saturated as f64 * dt));
-        }
+        self.limits.finish(&mut m, dt);
         if self.n_corners > 1 {
             m.push("heave_accel_rms", Real(self.accel.rms(n)));
             m.push("heave_accel_peak", Real(self.accel.peak));

@@ -10,11 +10,15 @@
 //! m_ui z_ui'' = P_i − f_i − k_ti (z_ui − z_ri)          wheel
 //! ```
 //!
-//! with f_i the actuator force (up on the body, down on the wheel). Tyres are linear springs
-//! without damping, as in the paper.
+//! with f_i the actuator force (up on the body, down on the wheel). Tyres are springs without
+//! damping, as in the paper; their contact law (bilateral in the paper, unilateral by default in
+//! a scenario) and the other nonlinear elements are those of every model
+//! ([`super::suspension::Suspension`], called here as in the quarter car).
+//! The tyre term k_ti (z_ui − z_ri) above is then F_ti of [`super::tyre`].
 
 use nalgebra::SVector;
 
+use super::suspension::Suspension;
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, RoadSample};
 use crate::signal::{InputVector, SignalInfo};
 
@@ -29,6 +33,8 @@ pub struct CornerParams {
     pub bs: f64,
     /// Tyre stiffness k_t, N/m.
     pub kt: f64,
+    /// Nonlinear corner elements (the paper's model: [`Suspension::LINEAR`]).
+    pub suspension: Suspension,
 }
 
 impl CornerParams {
@@ -68,6 +74,7 @@ pub(crate) fn corner_forces<const C: usize>(
     m: &CornerMotion<C>,
     f: &[f64; C],
     road: &[RoadSample; C],
+    static_load: &[f64; C],
 ) -> CornerForces<C> {
     let mut out = CornerForces {
         body: [0.0; C],
@@ -77,9 +84,22 @@ pub(crate) fn corner_forces<const C: usize>(
         let p = &corners[i];
         let susp = p.susp_force(m.zs[i], m.vs[i], m.zu[i], m.vu[i]);
         out.body[i] = f[i] - susp;
-        out.wheel_accel[i] = (susp - f[i] - p.kt * (m.zu[i] - road[i].height)) / p.mu;
+        out.wheel_accel[i] = (susp - f[i] - tyre_force(p, m, road, static_load, i)) / p.mu;
     }
     out
+}
+
+/// Dynamic tyre force of corner `i`, N: k_t (z_u − z_r) under the corner's contact law.
+#[inline(always)]
+fn tyre_force<const C: usize>(
+    p: &CornerParams,
+    m: &CornerMotion<C>,
+    road: &[RoadSample; C],
+    static_load: &[f64; C],
+    i: usize,
+) -> f64 {
+    let defl = m.zu[i] - road[i].height;
+    p.suspension.tyre_force(p.kt * defl, static_load[i])
 }
 
 /// Per-corner outputs (travel, tyre deflection and force, static load, actuator force).
@@ -98,7 +118,7 @@ pub(crate) fn corner_outputs<const C: usize>(
             susp_travel: m.zs[i] - m.zu[i],
             susp_velocity: m.vs[i] - m.vu[i],
             tyre_deflection: defl,
-            tyre_force: corners[i].kt * defl,
+            tyre_force: tyre_force(&corners[i], m, road, static_load, i),
             static_load: static_load[i],
             actuator_force: f[i],
         };

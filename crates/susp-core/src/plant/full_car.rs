@@ -39,6 +39,7 @@ use super::corner::{
     write_derived,
 };
 use super::corner_actuator::with_force_states;
+use super::suspension::Suspension;
 use super::{Outputs, Plant, RoadSample};
 use crate::GRAVITY;
 use crate::num::sincos;
@@ -81,12 +82,14 @@ pub const IFAC_2008: FullCarParams = FullCarParams {
         ks: 35_000.0,
         bs: 1000.0,
         kt: 190_000.0,
+        suspension: Suspension::LINEAR,
     },
     rear: CornerParams {
         mu: 59.0,
         ks: 38_000.0,
         bs: 1100.0,
         kt: 190_000.0,
+        suspension: Suspension::LINEAR,
     },
     a: 1.4,
     b: 1.7,
@@ -164,7 +167,7 @@ impl FullCar {
         road: &[RoadSample; 4],
     ) -> (CornerMotion<4>, [f64; 3], [f64; 4]) {
         let (m, ct, cp) = self.kinematics(x);
-        let fc = corner_forces(&self.corners, &m, u, road);
+        let fc = corner_forces(&self.corners, &m, u, road, &self.static_load);
         let (mut heave, mut pitch, mut roll) = (0.0, 0.0, 0.0);
         for i in 0..4 {
             heave += fc.body[i];

@@ -107,7 +107,7 @@ impl HalfCar {
         road: &[RoadSample; 2],
     ) -> (CornerMotion<2>, [f64; 2], [f64; 2]) {
         let (m, ct) = self.kinematics(x);
-        let fc = corner_forces(&self.corners, &m, u, road);
+        let fc = corner_forces(&self.corners, &m, u, road, &self.static_load);
         let heave = (fc.body[0] + fc.body[1]) / self.p.ms;
         let pitch = ct * (self.x_arm[0] * fc.body[0] + self.x_arm[1] * fc.body[1]) / self.p.i_pitch;
         (m, [heave, pitch], fc.wheel_accel)

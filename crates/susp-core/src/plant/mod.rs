@@ -18,6 +18,8 @@ pub mod half_car;
 pub mod hydraulic;
 pub mod params;
 pub mod quarter_car;
+pub mod suspension;
+pub mod tyre;
 pub mod valve;
 
 pub use corner::{CornerParams, MultiCorner};
@@ -28,6 +30,8 @@ pub use half_car::{HalfCar, HalfCarParams};
 pub use hydraulic::HydraulicQuarterCar;
 pub use params::{HydraulicParams, QuarterCarParams};
 pub use quarter_car::QuarterCar;
+pub use suspension::Suspension;
+pub use tyre::TyreContact;
 pub use valve::Valve;
 
 /// Road height and vertical velocity under one wheel.

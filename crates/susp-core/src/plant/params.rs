@@ -1,5 +1,6 @@
 //! Physical parameters of the quarter-car plants and the named presets of the source papers.
 
+use super::suspension::Suspension;
 use super::valve::Valve;
 
 /// Linear quarter-car parameters (the notation of Hashemipour et al. 2014, Table 1).
@@ -17,6 +18,8 @@ pub struct QuarterCarParams {
     pub kt: f64,
     /// Tyre damping b_t, N s/m (0: none).
     pub bt: f64,
+    /// Nonlinear corner elements (tyre contact; the papers' model: [`Suspension::LINEAR`]).
+    pub suspension: Suspension,
 }
 
 /// Electro-hydraulic actuator parameters (Alleyne & Hedrick; Hashemipour et al. 2014).
@@ -118,6 +121,7 @@ pub const ALLEYNE_HEDRICK: Preset = Preset {
         bs: 1_000.0,
         kt: 190_000.0,
         bt: 0.0,
+        suspension: Suspension::LINEAR,
     },
     hydraulic: HydraulicParams::symmetric(
         3.35e-4,
@@ -141,6 +145,7 @@ pub const HASHEMIPOUR_2014: Preset = Preset {
         bs: 1_000.0,
         kt: 190_000.0,
         bt: 500.0,
+        suspension: Suspension::LINEAR,
     },
     hydraulic: HydraulicParams::symmetric(
         3.354e-4,

@@ -40,8 +40,21 @@ const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
 pub(crate) fn car_accels(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> (f64, f64) {
     let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
     let susp = p.ks * (zs - zu) + p.bs * (vs - vu);
-    let tyre = p.kt * (zu - road.height) + p.bt * (vu - road.velocity);
+    let tyre = tyre_force(p, x, road);
     ((f - susp) / p.ms, (susp - tyre - f) / p.mu)
+}
+
+/// Static tyre load of the quarter car, (m_s + m_u) g, N.
+#[inline(always)]
+fn static_load(p: &QuarterCarParams) -> f64 {
+    (p.ms + p.mu) * GRAVITY
+}
+
+/// Dynamic tyre force under the contact law of `p.suspension`, N.
+#[inline(always)]
+fn tyre_force(p: &QuarterCarParams, x: &[f64], road: &RoadSample) -> f64 {
+    let linear = p.kt * (x[2] - road.height) + p.bt * (x[3] - road.velocity);
+    p.suspension.tyre_force(linear, static_load(p))
 }
 
 /// Outputs of one quarter-car corner.
@@ -53,8 +66,8 @@ pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSa
         susp_travel: x[0] - x[2],
         susp_velocity: x[1] - x[3],
         tyre_deflection: x[2] - road.height,
-        tyre_force: p.kt * (x[2] - road.height) + p.bt * (x[3] - road.velocity),
-        static_load: (p.ms + p.mu) * GRAVITY,
+        tyre_force: tyre_force(p, x, road),
+        static_load: static_load(p),
         actuator_force: f,
     };
     Outputs {

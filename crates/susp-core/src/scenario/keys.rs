@@ -454,18 +454,34 @@ pub const MODELS: &[(&str, &str)] = &[
 /// scenario may override and `[perturbation]` may vary.
 pub fn model_params(name: &str) -> &'static [&'static [Key]] {
     match name {
-        "quarter-car" => &[CAR_PARAMS],
-        "quarter-car-force-actuator" => &[CAR_PARAMS, FORCE_ACTUATOR_PARAMS, physics::VALVE],
-        "quarter-car-hydraulic" => &[CAR_PARAMS, HYD_PARAMS, HYD_PLANT, physics::VALVE],
-        "full-car" => &[FULL_CAR_PARAMS, CORNER_ACTUATOR],
-        "half-car" => &[HALF_CAR_PARAMS, CORNER_ACTUATOR],
+        "quarter-car" => &[CAR_PARAMS, physics::SUSPENSION],
+        "quarter-car-force-actuator" => &[
+            CAR_PARAMS,
+            FORCE_ACTUATOR_PARAMS,
+            physics::VALVE,
+            physics::SUSPENSION,
+        ],
+        "quarter-car-hydraulic" => &[
+            CAR_PARAMS,
+            HYD_PARAMS,
+            HYD_PLANT,
+            physics::VALVE,
+            physics::SUSPENSION,
+        ],
+        "full-car" => &[FULL_CAR_PARAMS, CORNER_ACTUATOR, physics::SUSPENSION],
+        "half-car" => &[HALF_CAR_PARAMS, CORNER_ACTUATOR, physics::SUSPENSION],
         _ => &[],
     }
 }
 
 /// Parameter groups of the simulated plant only: a controller's nominal model is ideal (no seal
 /// friction, a symmetric valve, ideal corner actuators), so these are not among its keys.
-pub const PLANT_ONLY: &[&[Key]] = &[HYD_PLANT, CORNER_ACTUATOR, physics::VALVE];
+pub const PLANT_ONLY: &[&[Key]] = &[
+    HYD_PLANT,
+    CORNER_ACTUATOR,
+    physics::VALVE,
+    physics::SUSPENSION,
+];
 
 /// Model names.
 pub const MODEL_NAMES: &[&str] = &[

@@ -698,6 +698,7 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
     if matches!(model, Model::Hydraulic | Model::ForceActuator) {
         physics::read_valve(t, &mut v.hyd)?;
     }
+    physics::read_suspension(t, &mut v)?;
     if v.body.is_some() {
         v.actuator = multi_corner::read_actuator(t)?;
     }
@@ -767,6 +768,7 @@ fn read_params(
         bs: v[3],
         kt: v[4],
         bt: v[5],
+        suspension: crate::plant::Suspension::LINEAR,
     };
     let h = preset.hydraulic;
     let mut w = [h.area, h.ps, h.alpha, h.beta, h.gamma, h.tau];

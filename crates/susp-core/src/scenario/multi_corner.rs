@@ -68,7 +68,13 @@ impl BodyParams {
     }
 
     fn with_values(&self, v: &[f64]) -> Self {
-        let corner = |mu, ks, bs, kt| CornerParams { mu, ks, bs, kt };
+        let corner = |mu, ks, bs, kt| CornerParams {
+            mu,
+            ks,
+            bs,
+            kt,
+            suspension: crate::plant::Suspension::LINEAR,
+        };
         match self {
             BodyParams::Full(_) => BodyParams::Full(FullCarParams {
                 ms: v[0],

@@ -1,10 +1,11 @@
 //! Reading the physical-limit keys of `[vehicle]` ([`keys::physics`]) into the simulated
 //! plant's parameters.
 
-use super::ScenarioError;
 use super::keys::{self, key};
+use super::multi_corner::BodyParams;
 use super::reader::Table;
-use crate::plant::{HydraulicParams, Valve};
+use super::{ScenarioError, Vehicle};
+use crate::plant::{HydraulicParams, Suspension, TyreContact, Valve};
 
 /// The valve limits of a hydraulic model; absent limits are none (infinite).
 pub(crate) fn read_valve(
@@ -21,5 +22,21 @@ pub(crate) fn read_valve(
             .unwrap_or(none),
         transition: t.real_req(key!(keys::physics::VALVE, "orifice_transition"))?,
     };
+    Ok(())
+}
+
+/// The corner's nonlinear elements, the same at every corner of the simulated vehicle.
+pub(crate) fn read_suspension(t: &mut Table<'_, '_>, v: &mut Vehicle) -> Result<(), ScenarioError> {
+    let contact = match t.choice(key!(keys::physics::SUSPENSION, "tyre_contact"))? {
+        Some("bilateral") => TyreContact::Bilateral,
+        _ => TyreContact::Unilateral,
+    };
+    let s = Suspension { contact };
+    v.car.suspension = s;
+    match &mut v.body {
+        Some(BodyParams::Full(p)) => (p.front.suspension, p.rear.suspension) = (s, s),
+        Some(BodyParams::Half(p)) => (p.front.suspension, p.rear.suspension) = (s, s),
+        None => {}
+    }
     Ok(())
 }

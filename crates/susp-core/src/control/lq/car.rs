@@ -179,6 +179,7 @@ mod tests {
             bs: 1_000.0,
             kt: 190_000.0,
             bt: 500.0,
+            suspension: crate::plant::Suspension::LINEAR,
         }
     }
 

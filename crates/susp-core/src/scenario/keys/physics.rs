@@ -1,7 +1,7 @@
 //! `[vehicle]` keys of the physical limits of the plants (`plant/valve.rs`, …): the simulated
 //! plant's only, never a controller's nominal model, which stays the papers' smooth model.
 
-use super::{Default, Key, pos};
+use super::{Default, Key, choice, pos};
 
 /// Valve limits and orifice transition of the hydraulic models (`quarter-car-hydraulic`,
 /// `quarter-car-force-actuator`).
@@ -28,3 +28,14 @@ pub const VALVE: &[Key] = &[
         "half-width Δp_t of the orifice's laminar band: flow ∝ √|Δp| sgn Δp for |Δp| ≥ Δp_t (reversing past the supply pressure), a C¹ cubic inside (Merritt 1967)",
     ),
 ];
+
+/// Tyre contact names.
+pub const TYRE_CONTACTS: &[&str] = &["unilateral", "bilateral"];
+
+/// The corner's nonlinear elements (every model; `plant/suspension.rs`).
+pub const SUSPENSION: &[Key] = &[choice(
+    "tyre_contact",
+    TYRE_CONTACTS,
+    Default::Str("unilateral"),
+    "tyre contact law (unilateral: the tyre only pushes, the wheel leaves the road at zero load and lands again; bilateral: the papers' linear tyre, which can pull)",
+)];
