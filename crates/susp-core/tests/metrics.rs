@@ -16,6 +16,7 @@ fn outputs(accel: f64, travel: f64, force: f64) -> Outputs {
         tyre_force: 0.0,
         static_load: 3000.0,
         actuator_force: force,
+        stop_force: 0.0,
     };
     Outputs {
         sprung_accel: accel,

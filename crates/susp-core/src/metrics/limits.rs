@@ -1,5 +1,5 @@
 //! Metrics of the plant's physical limits: the valve (load pressure at the supply, spool at its
-//! stroke), the tyres (load, lift-off) — counted over the whole run, not only the metric window:
+//! stroke), the tyres (load, lift-off), the strut's end stops — counted over the whole run, not only the metric window:
 //! a limit reached during the transient before the window is still a limit the run reached, and
 //! these metrics replace what used to stop a run.
 
@@ -7,9 +7,9 @@ use super::{MetricSet, MetricValue};
 use crate::plant::tyre::lifted;
 use crate::plant::{MAX_CORNERS, Outputs};
 
-/// Tyre-load statistics of one corner.
+/// Tyre-load and stop statistics of one corner.
 #[derive(Debug, Clone, Copy)]
-struct TyreStats {
+struct CornerLimits {
     /// Smallest total load W − F_t seen, N.
     load_min: f64,
     /// Grid samples with the tyre carrying no load.
@@ -18,15 +18,21 @@ struct TyreStats {
     liftoffs: u64,
     /// Whether the previous sample was lifted.
     was_lifted: bool,
+    /// Grid samples with a bump or rebound stop engaged.
+    stop: u64,
+    /// Largest |stop force|, N.
+    stop_peak: f64,
 }
 
-impl Default for TyreStats {
+impl Default for CornerLimits {
     fn default() -> Self {
         Self {
             load_min: f64::INFINITY,
             lifted: 0,
             liftoffs: 0,
             was_lifted: false,
+            stop: 0,
+            stop_peak: 0.0,
         }
     }
 }
@@ -42,7 +48,7 @@ struct ValveCounts {
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct Limits {
     n_corners: usize,
-    tyres: [TyreStats; MAX_CORNERS],
+    corners: [CornerLimits; MAX_CORNERS],
     valve: Option<ValveCounts>,
 }
 
@@ -70,7 +76,7 @@ impl Limits {
     #[inline(always)]
     pub(super) fn push(&mut self, y: &Outputs) {
         self.n_corners = y.n_corners;
-        for (s, o) in self.tyres.iter_mut().zip(y.corners()) {
+        for (s, o) in self.corners.iter_mut().zip(y.corners()) {
             let load = o.static_load - o.tyre_force;
             if load < s.load_min {
                 s.load_min = load;
@@ -79,6 +85,8 @@ impl Limits {
             s.lifted += now as u64;
             s.liftoffs += (now && !s.was_lifted) as u64;
             s.was_lifted = now;
+            s.stop += (o.stop_force != 0.0) as u64;
+            s.stop_peak = s.stop_peak.max(o.stop_force.abs());
         }
         if let Some(v) = y.valve {
             let c = self.valve.get_or_insert_with(ValveCounts::default);
@@ -91,20 +99,24 @@ impl Limits {
     /// multi-corner models, then the valve's (hydraulic models).
     pub(super) fn finish(&self, m: &mut MetricSet, dt: f64) {
         use MetricValue::{Count, Real};
-        let tyres = &self.tyres[..self.n_corners];
-        if !tyres.is_empty() {
-            let min = tyres
+        let corners = &self.corners[..self.n_corners];
+        if !corners.is_empty() {
+            let min = corners
                 .iter()
                 .map(|t| t.load_min)
                 .fold(f64::INFINITY, f64::min);
             m.push("tyre_load_min", Real(min));
-            let lifted = tyres.iter().map(|t| t.lifted).max().unwrap_or(0);
+            let lifted = corners.iter().map(|t| t.lifted).max().unwrap_or(0);
             m.push("liftoff_time", Real(lifted as f64 * dt));
-            let count = tyres.iter().map(|t| t.liftoffs).max().unwrap_or(0);
+            let count = corners.iter().map(|t| t.liftoffs).max().unwrap_or(0);
             m.push("liftoff_count", Count(count));
+            let stop = corners.iter().map(|t| t.stop).max().unwrap_or(0);
+            m.push("bump_stop_time", Real(stop as f64 * dt));
+            let peak = corners.iter().map(|t| t.stop_peak).fold(0.0, f64::max);
+            m.push("bump_stop_force_peak", Real(peak));
         }
         if self.n_corners > 1 {
-            for (i, t) in tyres.iter().enumerate() {
+            for (i, t) in corners.iter().enumerate() {
                 m.push_named(LOAD_MIN[i], "N", Real(t.load_min));
                 m.push_named(LIFTOFF_TIME[i], "s", Real(t.lifted as f64 * dt));
                 m.push_named(LIFTOFF_COUNT[i], "", Count(t.liftoffs));

@@ -158,6 +158,16 @@ pub const METRICS: &[MetricInfo] = &[
         "number of lift-offs (contact to no load) over the whole run (worst corner)",
     ),
     info(
+        "bump_stop_time",
+        "s",
+        "time with a bump or rebound stop engaged over the whole run (worst corner)",
+    ),
+    info(
+        "bump_stop_force_peak",
+        "N",
+        "largest |bump or rebound stop force| over the whole run (over corners)",
+    ),
+    info(
         "supply_pressure_time",
         "s",
         "time with the load pressure at or past the supply, |P_L| ≥ P_s, over the whole run (hydraulic models; the orifice flow reverses there)",

@@ -38,10 +38,12 @@ pub struct CornerParams {
 }
 
 impl CornerParams {
-    /// Suspension force P = k_s (z_s − z_u) + b_s (z_s' − z_u'), N (extension positive).
+    /// Suspension force P = k_s (z_s − z_u) + b_s (z_s' − z_u') + P_stop, N (extension
+    /// positive; [`Suspension::strut_force`]).
     #[inline(always)]
     pub fn susp_force(&self, zs: f64, vs: f64, zu: f64, vu: f64) -> f64 {
-        self.ks * (zs - zu) + self.bs * (vs - vu)
+        self.suspension
+            .strut_force(self.ks * (zs - zu) + self.bs * (vs - vu), zs - zu)
     }
 }
 
@@ -121,6 +123,7 @@ pub(crate) fn corner_outputs<const C: usize>(
             tyre_force: tyre_force(&corners[i], m, road, static_load, i),
             static_load: static_load[i],
             actuator_force: f[i],
+            stop_force: corners[i].suspension.stops.force(m.zs[i] - m.zu[i]),
         };
     }
     out

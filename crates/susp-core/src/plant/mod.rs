@@ -18,6 +18,7 @@ pub mod half_car;
 pub mod hydraulic;
 pub mod params;
 pub mod quarter_car;
+pub mod stops;
 pub mod suspension;
 pub mod tyre;
 pub mod valve;
@@ -30,6 +31,7 @@ pub use half_car::{HalfCar, HalfCarParams};
 pub use hydraulic::HydraulicQuarterCar;
 pub use params::{HydraulicParams, QuarterCarParams};
 pub use quarter_car::QuarterCar;
+pub use stops::Stops;
 pub use suspension::Suspension;
 pub use tyre::TyreContact;
 pub use valve::Valve;
@@ -61,6 +63,8 @@ pub struct CornerOutputs {
     pub static_load: f64,
     /// Actuator force on the body at this corner, N.
     pub actuator_force: f64,
+    /// Bump/rebound stop force in the strut, N (0: no stop engaged).
+    pub stop_force: f64,
 }
 
 /// Body and corner outputs of a plant at one instant.

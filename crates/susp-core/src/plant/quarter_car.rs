@@ -39,7 +39,9 @@ const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
 #[inline(always)]
 pub(crate) fn car_accels(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> (f64, f64) {
     let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
-    let susp = p.ks * (zs - zu) + p.bs * (vs - vu);
+    let susp = p
+        .suspension
+        .strut_force(p.ks * (zs - zu) + p.bs * (vs - vu), zs - zu);
     let tyre = tyre_force(p, x, road);
     ((f - susp) / p.ms, (susp - tyre - f) / p.mu)
 }
@@ -69,6 +71,7 @@ pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSa
         tyre_force: tyre_force(p, x, road),
         static_load: static_load(p),
         actuator_force: f,
+        stop_force: p.suspension.stops.force(x[0] - x[2]),
     };
     Outputs {
         sprung_accel: a_s,

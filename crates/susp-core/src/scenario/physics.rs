@@ -5,7 +5,7 @@ use super::keys::{self, key};
 use super::multi_corner::BodyParams;
 use super::reader::Table;
 use super::{ScenarioError, Vehicle};
-use crate::plant::{HydraulicParams, Suspension, TyreContact, Valve};
+use crate::plant::{HydraulicParams, Stops, Suspension, TyreContact, Valve};
 
 /// The valve limits of a hydraulic model; absent limits are none (infinite).
 pub(crate) fn read_valve(
@@ -31,7 +31,19 @@ pub(crate) fn read_suspension(t: &mut Table<'_, '_>, v: &mut Vehicle) -> Result<
         Some("bilateral") => TyreContact::Bilateral,
         _ => TyreContact::Unilateral,
     };
-    let s = Suspension { contact };
+    const K: &[keys::Key] = keys::physics::SUSPENSION;
+    let none = f64::INFINITY;
+    let stops = Stops {
+        bump_clearance: t
+            .real(key!(K, "bump_stop_clearance"), None)?
+            .unwrap_or(none),
+        rebound_clearance: t
+            .real(key!(K, "rebound_stop_clearance"), None)?
+            .unwrap_or(none),
+        stiffness: t.real_req(key!(K, "bump_stop_stiffness"))?,
+        cubic: t.real_req(key!(K, "bump_stop_cubic"))?,
+    };
+    let s = Suspension { contact, stops };
     v.car.suspension = s;
     match &mut v.body {
         Some(BodyParams::Full(p)) => (p.front.suspension, p.rear.suspension) = (s, s),

@@ -1,7 +1,7 @@
 //! `[vehicle]` keys of the physical limits of the plants (`plant/valve.rs`, …): the simulated
 //! plant's only, never a controller's nominal model, which stays the papers' smooth model.
 
-use super::{Default, Key, choice, pos};
+use super::{Default, Key, choice, pos, real};
 
 /// Valve limits and orifice transition of the hydraulic models (`quarter-car-hydraulic`,
 /// `quarter-car-force-actuator`).
@@ -33,9 +33,40 @@ pub const VALVE: &[Key] = &[
 pub const TYRE_CONTACTS: &[&str] = &["unilateral", "bilateral"];
 
 /// The corner's nonlinear elements (every model; `plant/suspension.rs`).
-pub const SUSPENSION: &[Key] = &[choice(
-    "tyre_contact",
-    TYRE_CONTACTS,
-    Default::Str("unilateral"),
-    "tyre contact law (unilateral: the tyre only pushes, the wheel leaves the road at zero load and lands again; bilateral: the papers' linear tyre, which can pull)",
-)];
+pub const SUSPENSION: &[Key] = &[
+    choice(
+        "tyre_contact",
+        TYRE_CONTACTS,
+        Default::Str("unilateral"),
+        "tyre contact law (unilateral: the tyre only pushes, the wheel leaves the road at zero load and lands again; bilateral: the papers' linear tyre, which can pull)",
+    ),
+    pos(
+        "bump_stop_clearance",
+        "m",
+        10.0,
+        Default::Optional,
+        "compression travel c_b from static equilibrium at which the bump stop engages (default: none)",
+    ),
+    pos(
+        "rebound_stop_clearance",
+        "m",
+        10.0,
+        Default::Optional,
+        "extension travel c_r from static equilibrium at which the rebound stop engages (default: none)",
+    ),
+    pos(
+        "bump_stop_stiffness",
+        "N/m",
+        1e9,
+        Default::Real(1e5),
+        "linear stiffness k of both stops, P_stop = k e + k₃ e³ for a penetration e",
+    ),
+    real(
+        "bump_stop_cubic",
+        "N/m^3",
+        0.0,
+        1e15,
+        Default::Real(0.0),
+        "progressive (cubic) coefficient k₃ of both stops",
+    ),
+];
