@@ -4,6 +4,7 @@
 //! the window `[t0, t1]`; integrals are rectangle sums Σ x² dt. The W_k filter runs over the whole
 //! run (so it is settled when the window opens) and only its windowed output is accumulated.
 
+mod limits;
 pub mod wk;
 
 use crate::num::{powf, sqrt};
@@ -142,6 +143,41 @@ pub const METRICS: &[MetricInfo] = &[
         "RMS of the Wk-weighted heave acceleration (multi-corner models)",
     ),
     info(
+        "tyre_load_min",
+        "N",
+        "smallest total tyre load W − F_t over the whole run (worst corner; negative: a bilateral tyre pulling)",
+    ),
+    info(
+        "liftoff_time",
+        "s",
+        "time with a tyre carrying no load (W − F_t ≤ 0) over the whole run (worst corner)",
+    ),
+    info(
+        "liftoff_count",
+        "",
+        "number of lift-offs (contact to no load) over the whole run (worst corner)",
+    ),
+    info(
+        "bump_stop_time",
+        "s",
+        "time with a bump or rebound stop engaged over the whole run (worst corner)",
+    ),
+    info(
+        "bump_stop_force_peak",
+        "N",
+        "largest |bump or rebound stop force| over the whole run (over corners)",
+    ),
+    info(
+        "supply_pressure_time",
+        "s",
+        "time with the load pressure at or past the supply, |P_L| ≥ P_s, over the whole run (hydraulic models; the orifice flow reverses there)",
+    ),
+    info(
+        "spool_saturation_time",
+        "s",
+        "time with the spool at its stroke limit spool_max, over the whole run (hydraulic models)",
+    ),
+    info(
         "qp_solve_time_median",
         "s",
         "median wall time of one QP update and solve (mpc)",
@@ -160,7 +196,7 @@ pub const METRICS: &[MetricInfo] = &[
 ];
 
 /// Most metrics one report holds.
-pub const MAX_METRICS: usize = 48;
+pub const MAX_METRICS: usize = 72;
 
 /// One reported metric.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -376,6 +412,7 @@ pub struct Accumulator {
     force_err: Stat,
     force_des: Stat,
     n_force: u64,
+    limits: limits::Limits,
 }
 
 const CORNER_TRAVEL_PEAK: [&str; MAX_CORNERS] = [
@@ -417,6 +454,7 @@ impl Accumulator {
             force_err: Stat::default(),
             force_des: Stat::default(),
             n_force: 0,
+            limits: limits::Limits::default(),
         }
     }
 
@@ -424,6 +462,7 @@ impl Accumulator {
     #[inline(always)]
     pub fn push(&mut self, t: f64, y: &Outputs, c: &ControlSample) {
         let aw = self.wk.process(y.sprung_accel);
+        self.limits.push(y);
         if t < self.cfg.window.0 || t > self.cfg.window.1 {
             return;
         }
@@ -523,6 +562,7 @@ impl Accumulator {
                 Real(if des > 0.0 { err / des } else { 0.0 }),
             );
         }
+        self.limits.finish(&mut m, dt);
         if self.n_corners > 1 {
             m.push("heave_accel_rms", Real(self.accel.rms(n)));
             m.push("heave_accel_peak", Real(self.accel.peak));

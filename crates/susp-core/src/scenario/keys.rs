@@ -23,6 +23,7 @@
 
 // Each controller kind's keys live with its parser in `scenario/registry/`, which also derives
 // the `[controller]` table and the known-key set from them.
+pub mod physics;
 
 /// The key called `name` in `table`, checked at compile time: `key!(keys::SIM, "dt")`.
 macro_rules! key {
@@ -452,18 +453,34 @@ pub const MODELS: &[(&str, &str)] = &[
 /// scenario may override and `[perturbation]` may vary.
 pub fn model_params(name: &str) -> &'static [&'static [Key]] {
     match name {
-        "quarter-car" => &[CAR_PARAMS],
-        "quarter-car-force-actuator" => &[CAR_PARAMS, FORCE_ACTUATOR_PARAMS],
-        "quarter-car-hydraulic" => &[CAR_PARAMS, HYD_PARAMS, HYD_PLANT],
-        "full-car" => &[FULL_CAR_PARAMS, CORNER_ACTUATOR],
-        "half-car" => &[HALF_CAR_PARAMS, CORNER_ACTUATOR],
+        "quarter-car" => &[CAR_PARAMS, physics::SUSPENSION],
+        "quarter-car-force-actuator" => &[
+            CAR_PARAMS,
+            FORCE_ACTUATOR_PARAMS,
+            physics::VALVE,
+            physics::SUSPENSION,
+        ],
+        "quarter-car-hydraulic" => &[
+            CAR_PARAMS,
+            HYD_PARAMS,
+            HYD_PLANT,
+            physics::VALVE,
+            physics::SUSPENSION,
+        ],
+        "full-car" => &[FULL_CAR_PARAMS, CORNER_ACTUATOR, physics::SUSPENSION],
+        "half-car" => &[HALF_CAR_PARAMS, CORNER_ACTUATOR, physics::SUSPENSION],
         _ => &[],
     }
 }
 
 /// Parameter groups of the simulated plant only: a controller's nominal model is ideal (no seal
 /// friction, a symmetric valve, ideal corner actuators), so these are not among its keys.
-pub const PLANT_ONLY: &[&[Key]] = &[HYD_PLANT, CORNER_ACTUATOR];
+pub const PLANT_ONLY: &[&[Key]] = &[
+    HYD_PLANT,
+    CORNER_ACTUATOR,
+    physics::VALVE,
+    physics::SUSPENSION,
+];
 
 /// Model names.
 pub const MODEL_NAMES: &[&str] = &[
