@@ -29,6 +29,8 @@ pub mod signal;
 #[cfg(feature = "std")]
 pub mod engine;
 #[cfg(feature = "std")]
+pub mod linear;
+#[cfg(feature = "std")]
 pub mod scenario;
 
 pub use error::SimError;

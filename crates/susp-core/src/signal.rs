@@ -22,6 +22,8 @@ impl SignalInfo {
 pub trait InputVector: Copy + Default + core::fmt::Debug {
     /// The components.
     fn as_slice(&self) -> &[f64];
+    /// The components, writable (the linearisation perturbs one at a time).
+    fn as_mut_slice(&mut self) -> &mut [f64];
     /// Every component set to `v`.
     fn splat(v: f64) -> Self;
 }
@@ -29,6 +31,9 @@ pub trait InputVector: Copy + Default + core::fmt::Debug {
 impl InputVector for f64 {
     fn as_slice(&self) -> &[f64] {
         core::slice::from_ref(self)
+    }
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        core::slice::from_mut(self)
     }
     fn splat(v: f64) -> Self {
         v
@@ -40,6 +45,9 @@ where
     [f64; M]: Default,
 {
     fn as_slice(&self) -> &[f64] {
+        self
+    }
+    fn as_mut_slice(&mut self) -> &mut [f64] {
         self
     }
     fn splat(v: f64) -> Self {

@@ -19,7 +19,6 @@ mod two_loop;
 
 use std::path::Path;
 
-use nalgebra::{SMatrix, SVector};
 use toml::de::DeTable;
 
 pub use alleyne_hedrick::ForceTrackingSpec;
@@ -1069,24 +1068,12 @@ fn parse_controller(
     })
 }
 
-/// Largest eigenvalue modulus of the plant linearised at rest, rad/s (central differences).
+/// Largest eigenvalue modulus of the plant linearised at rest, rad/s ([`crate::linear`]).
 fn fastest_mode<const N: usize, P: Plant<N>>(plant: &P) -> f64
 where
-    P::Input: Default,
+    P::Road: crate::linear::Wheels,
 {
-    let x0 = plant.equilibrium(&P::Road::default());
-    let u = P::Input::default();
-    let road = P::Road::default();
-    let mut jac = SMatrix::<f64, N, N>::zeros();
-    for j in 0..N {
-        // Perturb each state relative to a scale that suits metres and pascals alike.
-        let h = 1e-6 * (1.0 + x0[j].abs()) * if j == 4 { 1e4 } else { 1.0 };
-        let mut e = SVector::<f64, N>::zeros();
-        e[j] = h;
-        let d = (plant.derivative(&(x0 + e), &u, &road) - plant.derivative(&(x0 - e), &u, &road))
-            / (2.0 * h);
-        jac.set_column(j, &d);
-    }
+    let jac = crate::linear::linearise(plant).a;
     // Dynamic storage: a const-generic Schur would need DimSub bounds on every caller.
     let dynamic = nalgebra::DMatrix::from_iterator(N, N, jac.iter().copied());
     match nalgebra::linalg::Schur::try_new(dynamic, 1e-12, 10_000) {

@@ -2,9 +2,10 @@
 //!
 //! # Prediction model
 //!
-//! The controller's model `P` ([`MultiCorner`]) is linearised at rest by central differences
-//! (exact up to rounding: it is linear in the forces and road heights, and the sin θ / sin φ
-//! kinematics are flat to second order): x' = A x + B f + G r with the C corner forces f (N)
+//! The controller's model `P` ([`MultiCorner`]) is linearised at rest by the shared central
+//! differences of [`crate::linear`] (exact up to rounding: it is linear in the forces and road
+//! heights, and the sin θ / sin φ kinematics are flat to second order): x' = A x + B f + G r
+//! with the C corner forces f (N)
 //! and road heights r (m). Its state is taken relative to the static equilibrium on the
 //! current road, x̃ = x − M r with M = −A⁻¹ G (the rest state for road heights r), so that a
 //! road that stands still costs nothing and the road enters through its velocity w = r':
@@ -51,6 +52,7 @@ use crate::SimError;
 use crate::control::lq::car::LqWeights;
 use crate::control::{Context, Controller};
 use crate::linalg::{RiccatiError, dlqr};
+use crate::linear::jacobian::{jacobian, linearise, state_step};
 use crate::metrics::MetricSet;
 use crate::plant::RoadSample;
 use crate::plant::corner::MultiCorner;
@@ -89,18 +91,6 @@ pub struct CornerLq<const N: usize, const C: usize> {
     pub s: SMatrix<f64, N, N>,
 }
 
-/// Central-difference Jacobian columns of `f` (a vector function of one argument index).
-fn jacobian<const R: usize, const K: usize>(
-    h: f64,
-    mut f: impl FnMut(usize, f64) -> SVector<f64, R>,
-) -> SMatrix<f64, R, K> {
-    let mut j = SMatrix::<f64, R, K>::zeros();
-    for c in 0..K {
-        j.set_column(c, &((f(c, h) - f(c, -h)) / (2.0 * h)));
-    }
-    j
-}
-
 impl<const N: usize, const C: usize> CornerLq<N, C>
 where
     [f64; C]: InputVector,
@@ -117,23 +107,13 @@ where
         period: f64,
     ) -> Result<Self, RiccatiError> {
         let flat = <[RoadSample; C]>::default();
-        let x0 = plant.equilibrium(&flat);
         let zero = [0.0; C];
-        let a = jacobian::<N, N>(1e-6, |j, h| {
-            let mut x = x0;
-            x[j] += h;
-            plant.derivative(&x, &zero, &flat)
-        });
-        let b = jacobian::<N, C>(1.0, |i, h| {
-            let mut u = zero;
-            u[i] = h;
-            plant.derivative(&x0, &u, &flat)
-        });
-        let g = jacobian::<N, C>(1e-3, |i, h| {
-            let mut r = flat;
-            r[i].height = h;
-            plant.derivative(&x0, &zero, &r)
-        });
+        // The shared linearisation; the road enters through the heights (even columns).
+        let lin = linearise(plant);
+        let x0 = lin.x0;
+        let a = lin.a;
+        let b = SMatrix::<f64, N, C>::from_fn(|i, j| lin.b_u[(i, j)]);
+        let g = SMatrix::<f64, N, C>::from_fn(|i, j| lin.b_r[(i, 2 * j)]);
         // Dynamic storage: a const-generic LU would need DimMin bounds on every caller.
         let dyn_a = DMatrix::from_fn(N, N, |i, j| a[(i, j)]);
         let dyn_g = DMatrix::from_fn(N, C, |i, j| g[(i, j)]);
@@ -163,11 +143,14 @@ where
         // Corner kinematics as linear maps of x (exact at rest to second order).
         let motion = |x: &SVector<f64, N>| plant.motion(x);
         let rows = |pick: &dyn Fn(&SVector<f64, N>) -> SVector<f64, C>| {
-            jacobian::<C, N>(1e-6, |j, h| {
-                let mut x = x0;
-                x[j] += h;
-                pick(&x)
-            })
+            jacobian::<C, N>(
+                |j| state_step(x0[j], ""),
+                |j, h| {
+                    let mut x = x0;
+                    x[j] += h;
+                    pick(&x)
+                },
+            )
         };
         let travel = rows(&|x| {
             let m = motion(x);
