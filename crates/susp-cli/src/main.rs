@@ -26,6 +26,7 @@ use susp_core::scenario::Scenario;
 #[macro_use]
 mod stdio;
 mod guard;
+mod linear;
 mod list;
 mod numfmt;
 mod output;
@@ -91,6 +92,11 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Linearise scenarios at rest on a flat road: A, B, C, D with named states, inputs and
+    /// outputs, of the closed loop when the law is linear (passive, skyhook, lqr, open-loop).
+    Linearize(linear::LinearizeArgs),
+    /// Frequency responses (gain, phase, W_k-weighted gain) of scenarios' linear models.
+    Frf(linear::FrfArgs),
     /// List models, presets, controllers, roads and metrics with their keys and units.
     List {
         /// Print as JSON.
@@ -473,6 +479,8 @@ fn dispatch() -> ExitCode {
             }
             Err(code) => code,
         },
+        Command::Linearize(a) => linear::cmd_linearize(&a),
+        Command::Frf(a) => linear::cmd_frf(&a),
         Command::List { json } => {
             list::print(json);
             ExitCode::SUCCESS

@@ -111,8 +111,11 @@ impl Input {
     fn parse(model: &LinearModel, name: &str) -> Result<(Self, Channel), LinearError> {
         let unknown = || {
             let mut allowed = vec!["road_height".to_string(), "road_velocity".to_string()];
-            allowed.extend(model.inputs.iter().map(|c| c.name.clone()));
-            allowed.dedup();
+            for c in &model.inputs {
+                if !allowed.contains(&c.name) {
+                    allowed.push(c.name.clone());
+                }
+            }
             LinearError::UnknownInput {
                 name: name.into(),
                 allowed,

@@ -26,7 +26,7 @@ pub mod jacobian;
 pub mod law;
 pub mod scenario;
 
-use nalgebra::DMatrix;
+pub use nalgebra::{Complex, DMatrix};
 
 pub use frf::{Frf, freq_grid, frequency_response};
 pub use jacobian::{PlantJacobians, Wheels, linearise, output_signals};
