@@ -25,6 +25,7 @@ use susp_core::scenario::{self, LoadError, Scenario};
 
 mod convert;
 mod linalg;
+mod linear;
 mod os_error;
 mod sweep;
 mod warn;
@@ -564,6 +565,7 @@ fn _susp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(metrics, m)?)?;
     m.add_function(wrap_pyfunction!(road, m)?)?;
     linalg::register(m)?;
+    linear::register(m)?;
     sweep::register(m)?;
     // Class-level defaults, so instances raised from Python code have every attribute too.
     let se = py.get_type::<exc::ScenarioError>();

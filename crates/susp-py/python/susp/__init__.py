@@ -11,9 +11,14 @@ Units are SI everywhere (m, s, kg, N, Pa); ``Result.units`` gives the unit of ev
 ``Result.metric_units`` that of every metric. See ``_susp.pyi`` (or ``help(susp.run)``) for the
 full API. ``susp.lqr``, ``dlqr``, ``lqe``, ``care`` and ``dare`` design LQR regulators and
 Kalman estimators (the Riccati solvers of the engine's model-based controllers) on numpy arrays.
+``susp.linearize`` and ``susp.frequency_response`` give a scenario's state-space model at rest and
+its Bode data.
 """
 
 from ._susp import (
+    FrequencyResponse,
+    LinearError,
+    LinearModel,
     Result,
     RiccatiError,
     RiccatiSolution,
@@ -26,6 +31,8 @@ from ._susp import (
     controllers,
     dare,
     dlqr,
+    frequency_response,
+    linearize,
     list,
     lqe,
     lqr,
@@ -39,6 +46,9 @@ from ._susp import (
 from ._sweep import SweepResult, sweep
 
 __all__ = [
+    "FrequencyResponse",
+    "LinearError",
+    "LinearModel",
     "Result",
     "RiccatiError",
     "RiccatiSolution",
@@ -52,6 +62,8 @@ __all__ = [
     "controllers",
     "dare",
     "dlqr",
+    "frequency_response",
+    "linearize",
     "list",
     "lqe",
     "lqr",

@@ -11,6 +11,9 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "FrequencyResponse",
+    "LinearError",
+    "LinearModel",
     "Result",
     "RiccatiError",
     "RiccatiSolution",
@@ -27,6 +30,8 @@ __all__ = [
     "controllers",
     "dare",
     "dlqr",
+    "frequency_response",
+    "linearize",
     "list",
     "lqe",
     "lqr",
@@ -356,6 +361,136 @@ def dare(a: npt.ArrayLike, b: npt.ArrayLike, q: npt.ArrayLike, r: npt.ArrayLike,
 
     The same S as ``scipy.linalg.solve_discrete_are(a, b, q, r)``; arguments, sizes and errors
     as :func:`dlqr`.
+    """
+
+# Linear analysis (susp_core::linear): the same models as `susp linearize` and `susp frf`.
+
+class LinearError(SuspError):
+    """No linear model or frequency response.
+
+    ``reason`` says why:
+
+    * ``"not_linear"``: the scenario's law is not a static linear feedback (the closed loop is
+      linearised for passive, skyhook, lqr and open-loop; ``open_loop=True`` gives the plant);
+    * ``"unknown_input"`` / ``"unknown_output"``: a name the model does not have (the message
+      lists the allowed ones);
+    * ``"frequency"``: a frequency that is not finite and positive;
+    * ``"pole"``: a pole of the model on the imaginary axis at a requested frequency;
+    * ``"law"``: the law failed at rest; ``"design"``: a stored design of the wrong size.
+    """
+
+    reason: str
+
+@final
+class LinearModel:
+    """A scenario linearised at rest on a flat road: x' = A x + B u, y = C x + D u.
+
+    x is the deviation of the plant state from rest; u is every wheel's road height (m) and
+    velocity (m/s), then the actuator command (added to the law's); y the plant's logged
+    signals and the dynamic tyre force (N). Central differences of the plant's own equations:
+    exact to rounding for the linear models.
+    """
+
+    @property
+    def a(self) -> _FloatArray:
+        """State matrix A, n×n."""
+    @property
+    def b(self) -> _FloatArray:
+        """Input matrix B, n×m (columns in ``inputs`` order)."""
+    @property
+    def c(self) -> _FloatArray:
+        """Output matrix C, p×n (rows in ``outputs`` order)."""
+    @property
+    def d(self) -> _FloatArray:
+        """Feedthrough D, p×m."""
+    @property
+    def x0(self) -> _FloatArray:
+        """The rest state (zero for heights from equilibrium), in the states' units."""
+    @property
+    def states(self) -> builtins.list[str]:
+        """State names (``z_s``, ``z_s_dot``, …)."""
+    @property
+    def inputs(self) -> builtins.list[str]:
+        """Input names: ``road_height``, ``road_velocity`` (``_i`` per wheel of a multi-corner
+        model), then the actuator command (``force``, ``force_i``, ``valve_command``)."""
+    @property
+    def outputs(self) -> builtins.list[str]:
+        """Output names (``sprung_accel``, ``susp_travel``, …, ``tyre_force``)."""
+    @property
+    def units(self) -> dict[str, builtins.list[str]]:
+        """SI units: ``{"states": [...], "inputs": [...], "outputs": [...]}``."""
+    @property
+    def model(self) -> str:
+        """The vehicle model (``"quarter-car"``, ``"full-car"``, …)."""
+    @property
+    def law(self) -> str | None:
+        """The law closing the loop, or None for the plant alone."""
+    def to_control(self) -> Any:
+        """The model as a python-control ``StateSpace`` (``control.ss``) with the state, input
+        and output names. Raises ImportError when python-control is not installed."""
+
+def linearize(scenario: _Scenario, *, open_loop: bool = False) -> LinearModel:
+    """Linearises a scenario (the inputs of :func:`run`) at rest on a flat road.
+
+    The closed loop when the law is linear: passive, skyhook and lqr (the law's gains read off
+    its own update, its sampling neglected: the continuous loop), or open-loop (the plant with
+    its command as an input). ``open_loop=True`` gives the ``[vehicle]`` plant alone for any law.
+
+    Raises ``LinearError`` (``reason`` ``"not_linear"`` for another law), and
+    ``ScenarioError``, ``OSError``, ``TypeError`` as :func:`run` does.
+    """
+
+@final
+class FrequencyResponse:
+    """The frequency response returned by :func:`frequency_response`."""
+
+    @property
+    def freqs(self) -> _FloatArray:
+        """Frequencies, Hz."""
+    @property
+    def input(self) -> str:
+        """The input's name."""
+    @property
+    def input_unit(self) -> str:
+        """The input's unit (m for ``road_height``, m/s for ``road_velocity``)."""
+    @property
+    def outputs(self) -> builtins.list[str]:
+        """Output names: the rows of the arrays."""
+    @property
+    def units(self) -> builtins.list[str]:
+        """Output units."""
+    @property
+    def response(self) -> _ComplexArray:
+        """Complex gain G(j2πf), outputs × freqs, output unit per input unit."""
+    @property
+    def gain(self) -> _FloatArray:
+        """|G|, outputs × freqs."""
+    @property
+    def phase_deg(self) -> _FloatArray:
+        """arg G in degrees, in (−180, 180] (``np.unwrap`` it for a Bode plot)."""
+    @property
+    def wk_weighted_gain(self) -> dict[str, _FloatArray]:
+        """Output name -> |W_k(j2πf)| |G| (ISO 2631-1 comfort weighting), for the acceleration
+        outputs (m/s²) only."""
+
+def frequency_response(
+    scenario: _Scenario | LinearModel,
+    freqs: npt.ArrayLike,
+    *,
+    input: str = "road_height",
+    outputs: builtins.list[str] | None = None,
+    open_loop: bool = False,
+) -> FrequencyResponse:
+    """G(jω) = C (jωI − A)⁻¹ B + D of a scenario's linear model (or of a :class:`LinearModel`)
+    at ``freqs`` Hz, as ``susp frf``.
+
+    ``input``: ``"road_height"`` (per m of a road profile, whose velocity is jω times its
+    height; every wheel in phase), ``"road_velocity"`` (per m/s of it), ``"road_height_i"`` /
+    ``"road_velocity_i"`` (wheel i of a multi-corner model alone), or an actuator command input
+    (``"force"``). ``outputs``: names (default all). ``open_loop`` as :func:`linearize`.
+
+    Raises ``LinearError`` (``"unknown_input"``, ``"unknown_output"``, ``"frequency"``,
+    ``"pole"``, ``"not_linear"``), and for a scenario the errors of :func:`linearize`.
     """
 
 # Parameter studies: the Rust side of susp.sweep (python/susp/_sweep.py); private.

@@ -1,0 +1,273 @@
+//! `susp.linearize` and `susp.frequency_response`: the linear model of a scenario at rest and
+//! its frequency response ([`susp_core::linear`]) on numpy arrays. No numerical code here.
+
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, Complex64, IntoPyArray, PyArray1, PyArray2, PyArrayLike1};
+use pyo3::exceptions::PyImportError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use susp_core::linear::{self, DMatrix, LinearError};
+
+use crate::guard;
+
+/// The Python exception class `susp.LinearError`.
+mod exc {
+    pyo3::create_exception!(
+        susp,
+        LinearError,
+        crate::exc::SuspError,
+        "No linear model or frequency response: .reason (\"not_linear\", \"unknown_input\", \"unknown_output\", \"frequency\", \"pole\", \"law\", \"design\")."
+    );
+}
+
+fn reason(e: &LinearError) -> &'static str {
+    match e {
+        LinearError::NotLinear { .. } => "not_linear",
+        LinearError::UnknownInput { .. } => "unknown_input",
+        LinearError::UnknownOutput { .. } => "unknown_output",
+        LinearError::Frequency(_) => "frequency",
+        LinearError::Pole(_) => "pole",
+        LinearError::Law(_) => "law",
+        LinearError::Design(_) => "design",
+    }
+}
+
+fn linear_err(py: Python<'_>, e: &LinearError) -> PyErr {
+    let err = PyErr::new::<exc::LinearError, _>(e.to_string());
+    // Setting an attribute on a fresh exception instance cannot fail in practice; if it did,
+    // the error itself is still the right one to raise.
+    let _ = err.value(py).setattr("reason", reason(e));
+    err
+}
+
+fn array<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py)
+}
+
+/// A scenario's linear model at rest: x' = A x + B u, y = C x + D u.
+#[pyclass(name = "LinearModel", module = "susp", frozen)]
+pub(crate) struct LinearModel {
+    inner: linear::LinearModel,
+}
+
+fn names(v: &[linear::Channel]) -> Vec<String> {
+    v.iter().map(|c| c.name.clone()).collect()
+}
+
+fn units(v: &[linear::Channel]) -> Vec<String> {
+    v.iter().map(|c| c.unit.clone()).collect()
+}
+
+#[pymethods]
+impl LinearModel {
+    /// State matrix A (n×n float64 array).
+    #[getter]
+    fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        array(py, &self.inner.a)
+    }
+    /// Input matrix B (n×m).
+    #[getter]
+    fn b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        array(py, &self.inner.b)
+    }
+    /// Output matrix C (p×n).
+    #[getter]
+    fn c<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        array(py, &self.inner.c)
+    }
+    /// Feedthrough D (p×m).
+    #[getter]
+    fn d<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        array(py, &self.inner.d)
+    }
+    /// Rest state (float64 array, the states' units).
+    #[getter]
+    fn x0<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.x0)
+    }
+    /// State names.
+    #[getter]
+    fn states(&self) -> Vec<String> {
+        names(&self.inner.states)
+    }
+    /// Input names: road height and velocity per wheel, then the actuator command.
+    #[getter]
+    fn inputs(&self) -> Vec<String> {
+        names(&self.inner.inputs)
+    }
+    /// Output names.
+    #[getter]
+    fn outputs(&self) -> Vec<String> {
+        names(&self.inner.outputs)
+    }
+    /// Units of the states, inputs and outputs: {"states": [...], "inputs": [...], "outputs": [...]}.
+    #[getter]
+    fn units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("states", units(&self.inner.states))?;
+        d.set_item("inputs", units(&self.inner.inputs))?;
+        d.set_item("outputs", units(&self.inner.outputs))?;
+        Ok(d)
+    }
+    /// The vehicle model's scenario name.
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.inner.model
+    }
+    /// The law closing the loop, or None for the plant alone.
+    #[getter]
+    fn law(&self) -> Option<&'static str> {
+        self.inner.law
+    }
+    /// The model as a python-control `StateSpace` with the state, input and output names.
+    /// Raises ImportError when python-control is not installed.
+    fn to_control<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let control = py.import("control").map_err(|e| {
+            PyImportError::new_err(format!(
+                "LinearModel.to_control needs python-control (pip install control): {e}"
+            ))
+        })?;
+        let kw = PyDict::new(py);
+        kw.set_item("states", self.states())?;
+        kw.set_item("inputs", self.inputs())?;
+        kw.set_item("outputs", self.outputs())?;
+        control
+            .getattr("ss")?
+            .call((self.a(py), self.b(py), self.c(py), self.d(py)), Some(&kw))
+    }
+    fn __repr__(&self) -> String {
+        let m = &self.inner;
+        format!(
+            "susp.LinearModel(model={:?}, law={}, {} states, {} inputs, {} outputs)",
+            m.model,
+            m.law.map_or("None".into(), |l| format!("{l:?}")),
+            m.states.len(),
+            m.inputs.len(),
+            m.outputs.len()
+        )
+    }
+}
+
+/// Linearises a scenario (the same inputs as `run`) at rest on a flat road.
+///
+/// The closed loop when the law is linear (passive, skyhook, lqr, open-loop); with
+/// `open_loop=True` the `[vehicle]` plant alone for any law. Raises LinearError (reason
+/// "not_linear" for another law), ScenarioError, OSError, TypeError as `run` does.
+#[pyfunction]
+#[pyo3(signature = (scenario, *, open_loop = false))]
+fn linearize(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    open_loop: bool,
+) -> PyResult<LinearModel> {
+    let scn = crate::load(py, scenario)?;
+    let inner = guard(|| linear::linearize(&scn, open_loop))?.map_err(|e| linear_err(py, &e))?;
+    Ok(LinearModel { inner })
+}
+
+/// A frequency response: complex gain per output and frequency.
+#[pyclass(name = "FrequencyResponse", module = "susp", frozen)]
+struct FrequencyResponse {
+    /// Frequencies, Hz (float64 array).
+    #[pyo3(get)]
+    freqs: Py<PyArray1<f64>>,
+    /// The input's name.
+    #[pyo3(get)]
+    input: String,
+    /// The input's unit.
+    #[pyo3(get)]
+    input_unit: String,
+    /// Output names (rows of `response`).
+    #[pyo3(get)]
+    outputs: Py<PyList>,
+    /// Output units.
+    #[pyo3(get)]
+    units: Py<PyList>,
+    /// Complex gain, outputs × freqs (complex128 array), output unit per input unit.
+    #[pyo3(get)]
+    response: Py<PyArray2<Complex64>>,
+    /// |response| (float64, outputs × freqs).
+    #[pyo3(get)]
+    gain: Py<PyArray2<f64>>,
+    /// arg response in degrees, in (−180, 180] (float64, outputs × freqs).
+    #[pyo3(get)]
+    phase_deg: Py<PyArray2<f64>>,
+    /// Output name -> |W_k| |G| (ISO 2631-1 comfort weighting), for the accelerations only.
+    #[pyo3(get)]
+    wk_weighted_gain: Py<PyDict>,
+}
+
+#[pymethods]
+impl FrequencyResponse {
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "susp.FrequencyResponse(input={:?}, {} outputs x {} frequencies)",
+            self.input,
+            self.outputs.bind(py).len(),
+            self.freqs.bind(py).len()?
+        ))
+    }
+}
+
+/// The frequency response of a scenario's linear model (or of a `LinearModel`) at `freqs` Hz.
+///
+/// `input`: "road_height" (per m of a road profile, every wheel in phase), "road_velocity"
+/// (per m/s of it), "road_height_i" / "road_velocity_i" (wheel i of a multi-corner model), or
+/// an actuator command input. `outputs`: names (default all). Raises LinearError (reasons
+/// "unknown_input", "unknown_output", "frequency", "pole", "not_linear"), and the errors of
+/// `linearize` for a scenario.
+#[pyfunction]
+#[pyo3(signature = (scenario, freqs, *, input = "road_height", outputs = None, open_loop = false))]
+fn frequency_response(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    freqs: PyArrayLike1<'_, f64, AllowTypeChange>,
+    input: &str,
+    outputs: Option<Vec<String>>,
+    open_loop: bool,
+) -> PyResult<FrequencyResponse> {
+    let freqs = freqs.as_array().to_vec();
+    let model = match scenario.cast::<LinearModel>() {
+        Ok(m) => m.get().inner.clone(),
+        Err(_) => linearize(py, scenario, open_loop)?.inner,
+    };
+    let outputs = outputs.unwrap_or_default();
+    let picked: Vec<&str> = outputs.iter().map(String::as_str).collect();
+    let r = guard(|| linear::frequency_response(&model, input, &picked, &freqs))?
+        .map_err(|e| linear_err(py, &e))?;
+    let (p, n) = (r.outputs.len(), r.freqs.len());
+    let cell = |o: usize, k: usize| r.response[o][k];
+    let response = Array2::from_shape_fn((p, n), |(o, k)| {
+        Complex64::new(cell(o, k).re, cell(o, k).im)
+    });
+    let gain = Array2::from_shape_fn((p, n), |(o, k)| cell(o, k).norm());
+    let phase = Array2::from_shape_fn((p, n), |(o, k)| cell(o, k).arg().to_degrees());
+    let wk = PyDict::new(py);
+    for o in 0..p {
+        if let Some(w) = r.weighted_gain(o) {
+            wk.set_item(&r.outputs[o].name, PyArray1::from_vec(py, w))?;
+        }
+    }
+    Ok(FrequencyResponse {
+        freqs: PyArray1::from_vec(py, r.freqs.clone()).unbind(),
+        input: r.input.name.clone(),
+        input_unit: r.input.unit.clone(),
+        outputs: PyList::new(py, names(&r.outputs))?.unbind(),
+        units: PyList::new(py, units(&r.outputs))?.unbind(),
+        response: response.into_pyarray(py).unbind(),
+        gain: gain.into_pyarray(py).unbind(),
+        phase_deg: phase.into_pyarray(py).unbind(),
+        wk_weighted_gain: wk.unbind(),
+    })
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("LinearError", py.get_type::<exc::LinearError>())?;
+    py.get_type::<exc::LinearError>().setattr("reason", "")?;
+    m.add_class::<LinearModel>()?;
+    m.add_class::<FrequencyResponse>()?;
+    m.add_function(wrap_pyfunction!(linearize, m)?)?;
+    m.add_function(wrap_pyfunction!(frequency_response, m)?)?;
+    Ok(())
+}
