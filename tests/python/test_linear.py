@@ -109,3 +109,28 @@ def test_to_control_keeps_the_names_and_the_response() -> None:
     got = control.evalfr(sys, 1j * w)[:, k]
     want = susp.frequency_response(m, [3.0], input="force").response[:, 0]
     np.testing.assert_allclose(got, want, rtol=1e-10)
+
+
+def test_sine_sweep_of_a_nonlinear_law_meets_the_invariant_point() -> None:
+    """The hydraulic actuator under sliding force tracking is no linear law, but its force acts
+    between body and wheel: by sine sweep its body acceleration at √(k_t/m_u) is k_t/m_s too,
+    and on the passive car the sweep equals the analytic response (0.5 %, 1°)."""
+    hydraulic = SCENARIO_DIR / "alleyne-hedrick" / "skyhook-force-tracking-sine-1hz.toml"
+    with pytest.raises(susp.LinearError):
+        susp.linearize(hydraulic)
+    f0 = np.sqrt(KT / MU) / (2 * np.pi)
+    r = susp.frequency_response(hydraulic, [f0], outputs=["sprung_accel"], method="sine-sweep", amplitude=0.005)
+    np.testing.assert_allclose(r.gain[0, 0], KT / MS, rtol=5e-3)
+    f = np.array([0.7, 6.0])
+    sweep = susp.frequency_response(PASSIVE, f, method="sine-sweep", jobs=2)
+    analytic = susp.frequency_response(PASSIVE, f, outputs=sweep.outputs)
+    for i, name in enumerate(sweep.outputs):
+        if name == "actuator_force":
+            continue  # passive: zero
+        np.testing.assert_allclose(sweep.gain[i], analytic.gain[i], rtol=5e-3, err_msg=name)
+        np.testing.assert_allclose(sweep.phase_deg[i], analytic.phase_deg[i], atol=1.0, err_msg=name)
+    with pytest.raises(ValueError, match="method must be"):
+        susp.frequency_response(PASSIVE, f, method="bode")
+    with pytest.raises(susp.LinearError) as e:
+        susp.frequency_response(PASSIVE, [400.0], method="sine-sweep")
+    assert e.value.reason == "sweep"

@@ -94,9 +94,32 @@ pub struct FrfArgs {
     /// Print CSV: scenario,output,unit,input,input_unit,freq_hz,gain,phase_deg,wk_weighted_gain.
     #[arg(long)]
     csv: bool,
-    /// The `[vehicle]` plant alone, whatever the controller.
+    /// The `[vehicle]` plant alone, whatever the controller (analytic method).
     #[arg(long)]
     open_loop: bool,
+    /// `analytic` (from the linearisation; linear laws) or `sine-sweep` (any quarter-car
+    /// scenario: one simulation per frequency on a sine road, the first harmonic of each output
+    /// fitted after the transient; the outputs are the logged /plant fields).
+    #[arg(long, value_enum, default_value_t = Method::Analytic)]
+    method: Method,
+    /// Sine sweep: road height amplitude, m.
+    #[arg(long, value_name = "M", default_value_t = 0.01)]
+    amplitude: f64,
+    /// Sine sweep: time left for the transient before the fit, s (default max(5 s, 5 periods)).
+    #[arg(long, value_name = "S")]
+    settle: Option<f64>,
+    /// Sine sweep: worker threads (default: one per core). Results are identical for any number.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    jobs: usize,
+}
+
+/// How `susp frf` computes the response.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    /// G(jω) of the linearised loop.
+    Analytic,
+    /// First harmonic of simulations on sine roads.
+    SineSweep,
 }
 
 /// Exit status of a linearisation error: a model that cannot be evaluated is a failure while
@@ -104,7 +127,7 @@ pub struct FrfArgs {
 fn fail(file: &str, e: &LinearError) -> ExitCode {
     eprintln!("error: {file}: {e}");
     match e {
-        LinearError::Law(_) | LinearError::Pole(_) => ExitCode::from(1),
+        LinearError::Law(_) | LinearError::Pole(_) | LinearError::SweepRun(_) => ExitCode::from(1),
         _ => ExitCode::from(2),
     }
 }
@@ -152,10 +175,9 @@ fn print_json(items: Vec<Value>, files: usize) {
     );
 }
 
-/// `law` as text: the loop's law or "open loop".
-fn law_text(m: &LinearModel) -> String {
-    m.law
-        .map_or("the plant alone".into(), |l| format!("closed by {l}"))
+/// A model's law as text.
+fn law_text(law: Option<&str>) -> String {
+    law.map_or("the plant alone".into(), |l| format!("closed by {l}"))
 }
 
 /// A matrix with named rows and columns.
@@ -227,7 +249,7 @@ pub fn cmd_linearize(a: &LinearizeArgs) -> ExitCode {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        println!("{}: {} at rest, {}", s.name, m.model, law_text(m));
+        println!("{}: {} at rest, {}", s.name, m.model, law_text(m.law));
         println!("x' = A x + B u,  y = C x + D u");
         println!("states:  {}", unit(&m.states));
         println!("inputs:  {}", unit(&m.inputs));
@@ -240,10 +262,25 @@ pub fn cmd_linearize(a: &LinearizeArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-/// The frequency response of one scenario's model.
-fn frf_of(m: &LinearModel, a: &FrfArgs, freqs: &[f64]) -> Result<Frf, LinearError> {
+/// The frequency response of one scenario, with its model's and law's names.
+fn frf_of(
+    scn: &Scenario,
+    a: &FrfArgs,
+    freqs: &[f64],
+) -> Result<(&'static str, Option<&'static str>, Frf), LinearError> {
     let outputs: Vec<&str> = a.outputs.iter().map(String::as_str).collect();
-    linear::frequency_response(m, &a.input, &outputs, freqs)
+    if a.method == Method::SineSweep {
+        let opts = linear::SweepOptions {
+            amplitude: a.amplitude,
+            settle: a.settle,
+            jobs: a.jobs,
+        };
+        let r = linear::sine_sweep(scn, &a.input, &outputs, freqs, &opts)?;
+        return Ok((scn.vehicle.model.name(), Some(scn.controller.name()), r));
+    }
+    let m = linear::linearize(scn, a.open_loop)?;
+    let r = linear::frequency_response(&m, &a.input, &outputs, freqs)?;
+    Ok((m.model, m.law, r))
 }
 
 /// `susp frf`.
@@ -256,21 +293,29 @@ pub fn cmd_frf(a: &FrfArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let models = match models(&a.files, a.open_loop) {
-        Ok(m) => m,
+    if a.open_loop && a.method == Method::SineSweep {
+        eprintln!("error: --open-loop is for the analytic method: a sine sweep runs the scenario");
+        return ExitCode::from(2);
+    }
+    if let Err(e) = crate::guard::check_jobs(a.jobs) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    let scenarios = match crate::load_all(&a.files) {
+        Ok(s) => s,
         Err(code) => return code,
     };
-    let mut results = Vec::with_capacity(models.len());
-    for (s, m) in &models {
-        match frf_of(m, a, &freqs) {
-            Ok(r) => results.push((s, m, r)),
+    let mut results = Vec::with_capacity(scenarios.len());
+    for s in &scenarios {
+        match frf_of(s, a, &freqs) {
+            Ok((model, law, r)) => results.push((s, model, law, r)),
             Err(e) => return fail(s.file.as_deref().unwrap_or(""), &e),
         }
     }
     if a.json {
         let items = results
             .iter()
-            .map(|(s, m, r)| {
+            .map(|(s, model, law, r)| {
                 let outs: Vec<Value> = (0..r.outputs.len())
                     .map(|o| {
                         json!({
@@ -281,7 +326,7 @@ pub fn cmd_frf(a: &FrfArgs) -> ExitCode {
                     })
                     .collect();
                 json!({
-                    "name": s.name, "model": m.model, "law": m.law,
+                    "name": s.name, "model": model, "law": law,
                     "input": {"name": r.input.name, "unit": r.input.unit},
                     "freqs": r.freqs, "outputs": outs,
                 })
@@ -293,13 +338,13 @@ pub fn cmd_frf(a: &FrfArgs) -> ExitCode {
     if a.csv {
         println!("scenario,output,unit,input,input_unit,freq_hz,gain,phase_deg,wk_weighted_gain");
     }
-    for (s, m, r) in &results {
+    for (s, model, law, r) in &results {
         if !a.csv {
             println!(
                 "{}: {}, {}; per {} [{}]",
                 s.name,
-                m.model,
-                law_text(m),
+                model,
+                law_text(*law),
                 r.input.name,
                 r.input.unit
             );

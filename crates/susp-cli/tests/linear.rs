@@ -211,3 +211,68 @@ fn usage_errors_exit_2_and_name_the_problem() {
     let help = text(&susp(&["--help"]).stdout);
     assert!(help.contains("linearize") && help.contains("frf"), "{help}");
 }
+
+/// `--method sine-sweep` simulates the scenario on sine roads: on the passive car it agrees
+/// with the analytic response (0.5 %, 1°), for any number of jobs.
+#[test]
+fn sine_sweep_agrees_with_the_analytic_response() {
+    let file = shipped("alleyne-hedrick/passive-sine-1hz.toml");
+    let base = [
+        "frf",
+        file.as_str(),
+        "--freqs",
+        "0.5:12:3",
+        "--outputs",
+        "sprung_accel,susp_travel",
+        "--json",
+    ];
+    let analytic = json(&susp(&base));
+    let sweep = json(&susp(
+        &[
+            &base[..],
+            &[
+                "--method",
+                "sine-sweep",
+                "--amplitude",
+                "0.02",
+                "--jobs",
+                "2",
+            ],
+        ]
+        .concat(),
+    ));
+    assert_eq!(sweep["law"], "passive");
+    for o in 0..2 {
+        for k in 0..3 {
+            let g = |v: &Value, key: &str| v["outputs"][o][key][k].as_f64().unwrap();
+            let (ga, gs) = (g(&analytic, "gain"), g(&sweep, "gain"));
+            assert!(
+                (gs - ga).abs() < 5e-3 * ga,
+                "output {o} freq {k}: {gs} vs {ga}"
+            );
+            let dp = (g(&sweep, "phase_deg") - g(&analytic, "phase_deg") + 540.0) % 360.0 - 180.0;
+            assert!(dp.abs() < 1.0, "output {o} freq {k}: phase off by {dp}°");
+        }
+    }
+    let one = json(&susp(
+        &[
+            &base[..],
+            &[
+                "--method",
+                "sine-sweep",
+                "--amplitude",
+                "0.02",
+                "--jobs",
+                "1",
+            ],
+        ]
+        .concat(),
+    ));
+    assert_eq!(
+        one["outputs"], sweep["outputs"],
+        "identical for any number of jobs"
+    );
+    let o = susp(&[&base[..], &["--method", "sine-sweep", "--open-loop"]].concat());
+    code(&o, 2);
+    assert!(text(&o.stderr).contains("--open-loop is for the analytic method"));
+}

@@ -7,7 +7,9 @@
 use nalgebra::{Complex, DMatrix, SMatrix};
 use susp_core::control::{LqCar, LqWeights};
 use susp_core::linalg::expm;
-use susp_core::linear::{LinearError, LinearModel, freq_grid, frequency_response, linearize};
+use susp_core::linear::{
+    LinearError, LinearModel, SweepOptions, freq_grid, frequency_response, linearize, sine_sweep,
+};
 use susp_core::plant::{QuarterCar, QuarterCarParams};
 use susp_core::scenario::Scenario;
 
@@ -26,8 +28,13 @@ fn rel(got: &DMatrix<f64>, want: &DMatrix<f64>) -> f64 {
 
 /// A quarter-car scenario (alleyne-hedrick preset) with `extra` vehicle keys and controller.
 fn quarter(vehicle: &str, controller: &str) -> Scenario {
+    quarter_dt(1e-3, vehicle, controller)
+}
+
+/// [`quarter`] on the grid `dt` (s).
+fn quarter_dt(dt: f64, vehicle: &str, controller: &str) -> Scenario {
     let text = format!(
-        "name = \"t\"\n[sim]\nduration = 1.0\ndt = 1e-3\n[vehicle]\nmodel = \"quarter-car\"\n\
+        "name = \"t\"\n[sim]\nduration = 1.0\ndt = {dt:e}\n[vehicle]\nmodel = \"quarter-car\"\n\
          preset = \"alleyne-hedrick\"\n{vehicle}\n[road]\nkind = \"flat\"\n[controller]\n{controller}\n"
     );
     Scenario::parse(&text, None).unwrap()
@@ -377,4 +384,124 @@ fn bad_names_and_frequencies_are_reported() {
     assert_eq!(err, LinearError::Frequency(0.0));
     assert!(freq_grid(1.0, 0.5, 10, false).is_err());
     assert_eq!(freq_grid(1.0, 100.0, 3, true).unwrap(), [1.0, 10.0, 100.0]);
+}
+
+/// The sine sweep (simulation, first harmonic after the transient) of the linear loops equals
+/// the analytic response to 0.5 % in gain and 1° in phase. The sky-hook law is sampled and
+/// held over each step, which the continuous linearisation neglects: that costs the body
+/// acceleration 0.55 % at dt = 1 ms (first order in dt), so it runs at dt = 0.25 ms here.
+#[test]
+fn sine_sweep_equals_the_analytic_response_of_the_linear_loops() {
+    let freqs = [0.3, 1.0, 3.0, 9.0, 20.0];
+    let opts = SweepOptions {
+        amplitude: 0.01,
+        settle: None,
+        jobs: 2,
+    };
+    for (dt, law) in [
+        (1e-3, "kind = \"passive\""),
+        (2.5e-4, "kind = \"skyhook\"\nc_sky = 3000.0"),
+    ] {
+        let scn = quarter_dt(dt, "bt = 200.0", law);
+        let want = frequency_response(
+            &linearize(&scn, false).unwrap(),
+            "road_velocity",
+            &[],
+            &freqs,
+        )
+        .unwrap();
+        let names: Vec<&str> = want
+            .outputs
+            .iter()
+            .take(3)
+            .map(|c| c.name.as_str())
+            .collect();
+        let got = sine_sweep(&scn, "road_velocity", &names, &freqs, &opts).unwrap();
+        assert_eq!(
+            got.outputs
+                .iter()
+                .map(|c| c.name.as_str())
+                .collect::<Vec<_>>(),
+            names
+        );
+        for (o, name) in names.iter().enumerate() {
+            for (k, f) in freqs.iter().enumerate() {
+                let (g, w) = (got.response[o][k], want.response[o][k]);
+                let gain = (g.norm() - w.norm()).abs() / w.norm();
+                let phase = (g / w).arg().to_degrees().abs();
+                assert!(
+                    gain < 5e-3 && phase < 1.0,
+                    "{law} {name} at {f} Hz: {g} vs {w} ({gain:e}, {phase}°)"
+                );
+            }
+        }
+    }
+}
+
+/// The invariant point holds for any force between body and wheel, linear or not: the first
+/// harmonics obey the same summed equation. The hydraulic actuator under sliding force tracking
+/// (nonlinear valve, seal friction), by sine sweep.
+#[test]
+fn invariant_point_of_a_nonlinear_law_by_sine_sweep() {
+    let text =
+        include_str!("../../../scenarios/alleyne-hedrick/skyhook-force-tracking-sine-1hz.toml");
+    let scn = Scenario::parse(text, None).unwrap();
+    assert!(linearize(&scn, false).is_err(), "not a linear law");
+    let p = scn.vehicle.car;
+    assert_eq!(p.bt, 0.0);
+    let f_inv = (p.kt / p.mu).sqrt() / std::f64::consts::TAU;
+    let opts = SweepOptions {
+        amplitude: 0.005,
+        settle: None,
+        jobs: 2,
+    };
+    let r = sine_sweep(
+        &scn,
+        "road_height",
+        &["sprung_accel"],
+        &[f_inv, 0.7 * f_inv],
+        &opts,
+    )
+    .unwrap();
+    let want = p.kt / p.ms;
+    let g = r.gain(0);
+    assert!((g[0] - want).abs() < 5e-3 * want, "{} vs {want}", g[0]);
+    let passive = frequency_response(
+        &linearize(&quarter("", "kind = \"passive\""), false).unwrap(),
+        "road_height",
+        &["sprung_accel"],
+        &[0.7 * f_inv],
+    )
+    .unwrap();
+    assert!(
+        (g[1] - passive.gain(0)[0]).abs() > 0.01 * g[1],
+        "the law acts away from it"
+    );
+}
+
+#[test]
+fn sine_sweep_refuses_what_it_cannot_run() {
+    let scn = quarter("", "kind = \"passive\"");
+    let opts = SweepOptions {
+        amplitude: 0.01,
+        settle: Some(1.0),
+        jobs: 1,
+    };
+    let err = sine_sweep(&scn, "road_height", &[], &[200.0], &opts).unwrap_err();
+    assert!(err.to_string().contains("fewer than 10 steps"), "{err}");
+    let err = sine_sweep(&scn, "force", &[], &[1.0], &opts).unwrap_err();
+    assert!(matches!(err, LinearError::UnknownInput { .. }), "{err}");
+    let err = sine_sweep(&scn, "road_height", &["tyre_force"], &[1.0], &opts).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("unknown output `tyre_force`; allowed: z_s"),
+        "{err}"
+    );
+    let full = Scenario::parse(
+        include_str!("../../../scenarios/mpc/full-car-bump-passive.toml"),
+        None,
+    )
+    .unwrap();
+    let err = sine_sweep(&full, "road_height", &[], &[1.0], &opts).unwrap_err();
+    assert!(err.to_string().contains("quarter-car models"), "{err}");
 }

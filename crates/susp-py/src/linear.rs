@@ -3,7 +3,7 @@
 
 use numpy::ndarray::Array2;
 use numpy::{AllowTypeChange, Complex64, IntoPyArray, PyArray1, PyArray2, PyArrayLike1};
-use pyo3::exceptions::PyImportError;
+use pyo3::exceptions::{PyImportError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use susp_core::linear::{self, DMatrix, LinearError};
@@ -16,7 +16,7 @@ mod exc {
         susp,
         LinearError,
         crate::exc::SuspError,
-        "No linear model or frequency response: .reason (\"not_linear\", \"unknown_input\", \"unknown_output\", \"frequency\", \"pole\", \"law\", \"design\")."
+        "No linear model or frequency response: .reason (\"not_linear\", \"unknown_input\", \"unknown_output\", \"frequency\", \"pole\", \"law\", \"design\", \"sweep\", \"sweep_run\")."
     );
 }
 
@@ -29,6 +29,8 @@ fn reason(e: &LinearError) -> &'static str {
         LinearError::Pole(_) => "pole",
         LinearError::Law(_) => "law",
         LinearError::Design(_) => "design",
+        LinearError::Sweep(_) => "sweep",
+        LinearError::SweepRun(_) => "sweep_run",
     }
 }
 
@@ -213,11 +215,17 @@ impl FrequencyResponse {
 ///
 /// `input`: "road_height" (per m of a road profile, every wheel in phase), "road_velocity"
 /// (per m/s of it), "road_height_i" / "road_velocity_i" (wheel i of a multi-corner model), or
-/// an actuator command input. `outputs`: names (default all). Raises LinearError (reasons
-/// "unknown_input", "unknown_output", "frequency", "pole", "not_linear"), and the errors of
-/// `linearize` for a scenario.
+/// an actuator command input. `outputs`: names (default all). `method="sine-sweep"` simulates
+/// a quarter-car scenario on sine roads of `amplitude` m instead (any law; `settle` s before
+/// the fit, `jobs` threads). Raises LinearError (reasons "unknown_input", "unknown_output",
+/// "frequency", "pole", "not_linear", "sweep", "sweep_run"), ValueError (method), TypeError (a
+/// LinearModel for a sine sweep), and the errors of `linearize` for a scenario.
 #[pyfunction]
-#[pyo3(signature = (scenario, freqs, *, input = "road_height", outputs = None, open_loop = false))]
+#[pyo3(signature = (
+    scenario, freqs, *, input = "road_height", outputs = None, open_loop = false,
+    method = "analytic", amplitude = 0.01, settle = None, jobs = 0
+))]
+#[allow(clippy::too_many_arguments)]
 fn frequency_response(
     py: Python<'_>,
     scenario: &Bound<'_, PyAny>,
@@ -225,16 +233,43 @@ fn frequency_response(
     input: &str,
     outputs: Option<Vec<String>>,
     open_loop: bool,
+    method: &str,
+    amplitude: f64,
+    settle: Option<f64>,
+    jobs: usize,
 ) -> PyResult<FrequencyResponse> {
     let freqs = freqs.as_array().to_vec();
-    let model = match scenario.cast::<LinearModel>() {
-        Ok(m) => m.get().inner.clone(),
-        Err(_) => linearize(py, scenario, open_loop)?.inner,
-    };
     let outputs = outputs.unwrap_or_default();
     let picked: Vec<&str> = outputs.iter().map(String::as_str).collect();
-    let r = guard(|| linear::frequency_response(&model, input, &picked, &freqs))?
-        .map_err(|e| linear_err(py, &e))?;
+    let r = match method {
+        "analytic" => {
+            let model = match scenario.cast::<LinearModel>() {
+                Ok(m) => m.get().inner.clone(),
+                Err(_) => linearize(py, scenario, open_loop)?.inner,
+            };
+            guard(|| linear::frequency_response(&model, input, &picked, &freqs))?
+        }
+        "sine-sweep" => {
+            if scenario.cast::<LinearModel>().is_ok() || open_loop {
+                return Err(PyTypeError::new_err(
+                    "a sine sweep runs a scenario (not a LinearModel, no open_loop)",
+                ));
+            }
+            let scn = crate::load(py, scenario)?;
+            let opts = linear::SweepOptions {
+                amplitude,
+                settle,
+                jobs,
+            };
+            py.detach(|| guard(|| linear::sine_sweep(&scn, input, &picked, &freqs, &opts)))?
+        }
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "method must be \"analytic\" or \"sine-sweep\", not {other:?}"
+            )));
+        }
+    }
+    .map_err(|e| linear_err(py, &e))?;
     let (p, n) = (r.outputs.len(), r.freqs.len());
     let cell = |o: usize, k: usize| r.response[o][k];
     let response = Array2::from_shape_fn((p, n), |(o, k)| {

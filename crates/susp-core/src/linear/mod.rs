@@ -8,6 +8,8 @@
 //!   (`open_loop`) or closed by a linear law (passive, sky-hook, LQR).
 //! - [`frf`]: G(jω) = C (jωI − A)⁻¹ B + D over a frequency grid, with the ISO 2631-1 W_k
 //!   weighted gain of the accelerations.
+//! - [`sweep`]: the same response of any quarter-car scenario, linear or not, by simulation
+//!   (first harmonic on sine roads).
 //!
 //! The model is
 //!
@@ -25,6 +27,7 @@ pub mod frf;
 pub mod jacobian;
 pub mod law;
 pub mod scenario;
+pub mod sweep;
 
 pub use nalgebra::{Complex, DMatrix};
 
@@ -32,6 +35,7 @@ pub use frf::{Frf, freq_grid, frequency_response};
 pub use jacobian::{PlantJacobians, Wheels, linearise, output_signals};
 pub use law::{LawGains, law_gains};
 pub use scenario::linearize;
+pub use sweep::{SweepOptions, sine_sweep};
 
 use crate::SimError;
 use crate::plant::Plant;
@@ -96,6 +100,12 @@ pub enum LinearError {
     /// A frequency that is not finite and positive.
     #[error("frequency {0} Hz is not finite and positive")]
     Frequency(f64),
+    /// A sine sweep that cannot be run as asked (model, amplitude, frequency against dt).
+    #[error("sine sweep: {0}")]
+    Sweep(String),
+    /// A run of a sine sweep failed (the frequency and the engine's error).
+    #[error("sine sweep: {0}")]
+    SweepRun(String),
     /// jω is a pole of the model (a pole on the imaginary axis).
     #[error("the model has a pole at {0} Hz on the imaginary axis: its response there is infinite")]
     Pole(f64),

@@ -376,7 +376,10 @@ class LinearError(SuspError):
       lists the allowed ones);
     * ``"frequency"``: a frequency that is not finite and positive;
     * ``"pole"``: a pole of the model on the imaginary axis at a requested frequency;
-    * ``"law"``: the law failed at rest; ``"design"``: a stored design of the wrong size.
+    * ``"law"``: the law failed at rest; ``"design"``: a stored design of the wrong size;
+    * ``"sweep"``: a sine sweep that cannot run as asked (a multi-corner model, an amplitude
+      that is not positive, fewer than 10 steps per period); ``"sweep_run"``: one of its runs
+      failed (the message names the frequency).
     """
 
     reason: str
@@ -480,6 +483,10 @@ def frequency_response(
     input: str = "road_height",
     outputs: builtins.list[str] | None = None,
     open_loop: bool = False,
+    method: str = "analytic",
+    amplitude: float = 0.01,
+    settle: float | None = None,
+    jobs: int = 0,
 ) -> FrequencyResponse:
     """G(jω) = C (jωI − A)⁻¹ B + D of a scenario's linear model (or of a :class:`LinearModel`)
     at ``freqs`` Hz, as ``susp frf``.
@@ -489,8 +496,20 @@ def frequency_response(
     ``"road_velocity_i"`` (wheel i of a multi-corner model alone), or an actuator command input
     (``"force"``). ``outputs``: names (default all). ``open_loop`` as :func:`linearize`.
 
+    ``method="sine-sweep"`` estimates the response of any quarter-car scenario (any law:
+    hydraulic, semi-active, MPC) by simulation instead: one run per frequency on the sine road
+    of ``amplitude`` m, the first harmonic of each output fitted by least squares over whole
+    periods after ``settle`` s (default max(5 s, 5 periods)), ``jobs`` threads (0: one per
+    core; the result does not depend on it). Its inputs are ``road_height`` and
+    ``road_velocity``, its outputs the logged ``/plant`` fields (default ``sprung_accel``,
+    ``susp_travel``, ``tyre_deflection``, ``actuator_force``). A law sampled at the step lags
+    the continuous linearisation by about half a step (sky-hook: 0.55 % in body acceleration at
+    dt = 1 ms).
+
     Raises ``LinearError`` (``"unknown_input"``, ``"unknown_output"``, ``"frequency"``,
-    ``"pole"``, ``"not_linear"``), and for a scenario the errors of :func:`linearize`.
+    ``"pole"``, ``"not_linear"``, ``"sweep"``: cannot be run as asked, ``"sweep_run"``: a run
+    failed), ``ValueError`` (unknown ``method``), ``TypeError`` (a LinearModel or ``open_loop``
+    for a sine sweep), and for a scenario the errors of :func:`linearize`.
     """
 
 # Parameter studies: the Rust side of susp.sweep (python/susp/_sweep.py); private.
