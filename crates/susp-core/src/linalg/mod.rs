@@ -2,12 +2,14 @@
 //! [`solve`](self::solve) (Gauss–Jordan), least squares (Householder QR), symmetric (Jacobi) and
 //! general (Francis QR, [`eigenvalues`]) eigenvalues, [`expm`], the Riccati equations
 //! ([`care`], [`dare`], in `riccati/`) and the LQR/LQE designs built on them ([`lqr`], [`dlqr`],
-//! [`lqe`]).
+//! [`lqe`]); with `std`, H∞ synthesis by γ-iteration on two Riccati equations (`hinf`).
 
 mod eig;
 mod expm;
 mod gram;
 mod grid;
+#[cfg(feature = "std")]
+pub mod hinf;
 mod lqr;
 mod lstsq;
 mod riccati;
@@ -16,5 +18,7 @@ mod sym_eig;
 
 pub use eig::eigenvalues;
 pub use expm::expm;
+#[cfg(feature = "std")]
+pub use hinf::{HinfDesign, HinfError, hinfsyn};
 pub use lqr::{Lqe, Lqr, dlqr, lqe, lqr};
 pub use riccati::{Diagnostics, RiccatiError, RiccatiSolution, care, dare};

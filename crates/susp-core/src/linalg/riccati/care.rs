@@ -126,17 +126,17 @@ fn care_residual<const N: usize>(
     (res, rel)
 }
 
-/// CARE with the argument names used in errors; also returns K = R⁻¹BᵀS.
-pub(crate) fn care_named<const N: usize, const M: usize>(
+/// The solution X of Aᵀ X + X A − X G X + Q = 0 from the stable invariant subspace of the
+/// Hamiltonian [[A, −G], [−Q, −Aᵀ]] (G, Q symmetric, of any inertia: the H∞ equations have an
+/// indefinite G), Kleinman–Newton polished, with its statistics. Whether X is stabilising
+/// (A − G X Hurwitz) is for the caller to check.
+pub(super) fn hamiltonian_care<const N: usize>(
     a: &SMatrix<f64, N, N>,
-    b: &SMatrix<f64, N, M>,
+    g: &SMatrix<f64, N, N>,
     q: &SMatrix<f64, N, N>,
-    r: &SMatrix<f64, M, M>,
-    names: &Names,
-) -> Result<(RiccatiSolution<N>, SMatrix<f64, M, N>), RiccatiError> {
-    let p = prepare(a, b, q, r, names, false)?;
-    let sigma = balance_factor(p.q.norm(), p.g.norm(), a.norm());
-    let (w, iterations) = hamiltonian_sign(a, &(p.g * sigma), &(p.q / sigma))?;
+) -> Result<(SMatrix<f64, N, N>, Polish), RiccatiError> {
+    let sigma = balance_factor(q.norm(), g.norm(), a.norm());
+    let (w, iterations) = hamiltonian_sign(a, &(g * sigma), &(q / sigma))?;
 
     // The stable invariant subspace of H is span [I; S̃] and sign(H) = −I on it, so
     // (W + I)[I; S̃] = 0: 2N equations for the N columns of S̃.
@@ -162,18 +162,18 @@ pub(crate) fn care_named<const N: usize, const M: usize>(
     }
 
     // Kleinman–Newton in correction form: (A − GX)ᵀΔ + Δ(A − GX) + Res(X) = 0.
-    let (mut res, mut rel) = care_residual(a, &p.g, &p.q, &x);
+    let (mut res, mut rel) = care_residual(a, g, q, &x);
     let mut newton_steps = 0;
     for _ in 0..MAX_NEWTON {
         if rel <= f64::EPSILON {
             break;
         }
-        let ac = a - p.g * x;
+        let ac = a - g * x;
         let Some(delta) = lyapunov(&ac, &res) else {
             break;
         };
         let next = sym(&(x + delta));
-        let (next_res, next_rel) = care_residual(a, &p.g, &p.q, &next);
+        let (next_res, next_rel) = care_residual(a, g, q, &next);
         // NaN counts as no improvement.
         if next_rel.is_nan() || next_rel >= rel {
             break;
@@ -181,14 +181,36 @@ pub(crate) fn care_named<const N: usize, const M: usize>(
         (x, res, rel) = (next, next_res, next_rel);
         newton_steps += 1;
     }
-
-    let k = p.rinv_bt * x;
     let stats = Polish {
         residual: rel,
         symmetry_error,
         iterations,
         newton_steps,
     };
+    Ok((x, stats))
+}
+
+/// [`hamiltonian_care`] for the H∞ equations: X and its relative residual.
+#[cfg(feature = "std")]
+pub(crate) fn indefinite_care<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    g: &SMatrix<f64, N, N>,
+    q: &SMatrix<f64, N, N>,
+) -> Result<(SMatrix<f64, N, N>, f64), RiccatiError> {
+    hamiltonian_care(a, g, q).map(|(x, p)| (x, p.residual))
+}
+
+/// CARE with the argument names used in errors; also returns K = R⁻¹BᵀS.
+pub(crate) fn care_named<const N: usize, const M: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, M>,
+    q: &SMatrix<f64, N, N>,
+    r: &SMatrix<f64, M, M>,
+    names: &Names,
+) -> Result<(RiccatiSolution<N>, SMatrix<f64, M, N>), RiccatiError> {
+    let p = prepare(a, b, q, r, names, false)?;
+    let (x, stats) = hamiltonian_care(a, &p.g, &p.q)?;
+    let k = p.rinv_bt * x;
     solution(a, b, x, k, stats, false)
 }
 

@@ -76,6 +76,8 @@ mod dare;
 
 pub use care::care;
 pub(crate) use care::care_named;
+#[cfg(feature = "std")]
+pub(crate) use care::indefinite_care;
 pub use dare::dare;
 pub(crate) use dare::dare_named;
 
