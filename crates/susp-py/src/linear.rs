@@ -304,5 +304,115 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<FrequencyResponse>()?;
     m.add_function(wrap_pyfunction!(linearize, m)?)?;
     m.add_function(wrap_pyfunction!(frequency_response, m)?)?;
+    m.add("HinfError", py.get_type::<hinf_exc::HinfError>())?;
+    py.get_type::<hinf_exc::HinfError>().setattr("reason", "")?;
+    py.get_type::<hinf_exc::HinfError>()
+        .setattr("assumption", py.None())?;
+    m.add_function(wrap_pyfunction!(hinfsyn, m)?)?;
     Ok(())
+}
+
+/// The Python exception class `susp.HinfError`.
+mod hinf_exc {
+    pyo3::create_exception!(
+        susp,
+        HinfError,
+        crate::exc::SuspError,
+        "No H-infinity controller: .reason (\"shape\", \"assumption\", \"infeasible\"), .assumption (the DGKF assumption broken, or None)."
+    );
+}
+
+fn hinf_err(py: Python<'_>, e: &susp_core::linalg::HinfError) -> PyErr {
+    use susp_core::linalg::HinfError as E;
+    let err = PyErr::new::<hinf_exc::HinfError, _>(e.to_string());
+    let (reason, assumption) = match e {
+        E::Shape(_) => ("shape", None),
+        E::Assumption { assumption, .. } => ("assumption", Some(*assumption)),
+        E::Infeasible(_) => ("infeasible", None),
+    };
+    // Attributes of a fresh exception instance; the error itself is right either way.
+    let _ = err.value(py).setattr("reason", reason);
+    let _ = err.value(py).setattr("assumption", assumption);
+    err
+}
+
+/// A float64 matrix from any array-like (a scalar is 1×1, a vector a row).
+fn matrix(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
+    let np = py.import("numpy")?;
+    let kw = PyDict::new(py);
+    kw.set_item("dtype", np.getattr("float64")?)?;
+    let arr = np.getattr("asarray")?.call((obj,), Some(&kw))?;
+    let arr = np.getattr("atleast_2d")?.call1((arr,))?;
+    let arr: numpy::PyReadonlyArray2<'_, f64> = arr.extract()?;
+    let v = arr.as_array();
+    Ok(DMatrix::from_fn(v.nrows(), v.ncols(), |i, j| v[[i, j]]))
+}
+
+/// (A, B, C, D) of a python-control `StateSpace` (attributes A, B, C, D), a `LinearModel` or
+/// a sequence of four array-likes.
+fn plant_matrices(py: Python<'_>, p: &Bound<'_, PyAny>) -> PyResult<[DMatrix<f64>; 4]> {
+    if let Ok(m) = p.cast::<LinearModel>() {
+        let m = &m.get().inner;
+        return Ok([m.a.clone(), m.b.clone(), m.c.clone(), m.d.clone()]);
+    }
+    let parts: Vec<Bound<'_, PyAny>> = if p.hasattr("A")? && p.hasattr("D")? {
+        ["A", "B", "C", "D"]
+            .iter()
+            .map(|k| p.getattr(*k))
+            .collect::<PyResult<_>>()?
+    } else {
+        let v: Vec<Bound<'_, PyAny>> = p.extract().map_err(|_| {
+            PyTypeError::new_err(
+                "P must be a StateSpace (A, B, C, D attributes), a LinearModel or (A, B, C, D)",
+            )
+        })?;
+        if v.len() != 4 {
+            return Err(PyTypeError::new_err(format!(
+                "P as a sequence needs 4 matrices (A, B, C, D), got {}",
+                v.len()
+            )));
+        }
+        v
+    };
+    Ok([
+        matrix(py, &parts[0])?,
+        matrix(py, &parts[1])?,
+        matrix(py, &parts[2])?,
+        matrix(py, &parts[3])?,
+    ])
+}
+
+type Quad<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+);
+
+fn quad<'py>(py: Python<'py>, m: &[DMatrix<f64>; 4]) -> Quad<'py> {
+    (
+        array(py, &m[0]),
+        array(py, &m[1]),
+        array(py, &m[2]),
+        array(py, &m[3]),
+    )
+}
+
+/// H∞ output-feedback synthesis, as python-control's `hinfsyn(P, nmeas, ncon)`: the last
+/// `ncon` inputs of P are the controls, the last `nmeas` outputs the measurements. Returns
+/// (K, gamma, CL): the controller u = K y and the closed loop w -> z as (A, B, C, D) tuples of
+/// arrays, with ‖CL‖∞ < gamma, gamma optimal to 1e-4. Raises HinfError.
+#[pyfunction]
+#[pyo3(signature = (p, nmeas, ncon, /))]
+fn hinfsyn<'py>(
+    py: Python<'py>,
+    p: &Bound<'py, PyAny>,
+    nmeas: usize,
+    ncon: usize,
+) -> PyResult<(Quad<'py>, f64, Quad<'py>)> {
+    let [a, b, c, d] = plant_matrices(py, p)?;
+    let r = py
+        .detach(|| guard(|| susp_core::linalg::hinfsyn(&a, &b, &c, &d, nmeas, ncon)))?
+        .map_err(|e| hinf_err(py, &e))?;
+    Ok((quad(py, &r.k), r.gamma, quad(py, &r.closed_loop)))
 }

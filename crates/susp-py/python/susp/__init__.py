@@ -12,11 +12,12 @@ Units are SI everywhere (m, s, kg, N, Pa); ``Result.units`` gives the unit of ev
 full API. ``susp.lqr``, ``dlqr``, ``lqe``, ``care`` and ``dare`` design LQR regulators and
 Kalman estimators (the Riccati solvers of the engine's model-based controllers) on numpy arrays.
 ``susp.linearize`` and ``susp.frequency_response`` give a scenario's state-space model at rest and
-its Bode data.
+its Bode data; ``susp.hinfsyn`` designs H∞ controllers.
 """
 
 from ._susp import (
     FrequencyResponse,
+    HinfError,
     LinearError,
     LinearModel,
     Result,
@@ -32,6 +33,7 @@ from ._susp import (
     dare,
     dlqr,
     frequency_response,
+    hinfsyn,
     linearize,
     list,
     lqe,
@@ -47,6 +49,7 @@ from ._sweep import SweepResult, sweep
 
 __all__ = [
     "FrequencyResponse",
+    "HinfError",
     "LinearError",
     "LinearModel",
     "Result",
@@ -63,6 +66,7 @@ __all__ = [
     "dare",
     "dlqr",
     "frequency_response",
+    "hinfsyn",
     "linearize",
     "list",
     "lqe",

@@ -12,6 +12,7 @@ import numpy.typing as npt
 
 __all__ = [
     "FrequencyResponse",
+    "HinfError",
     "LinearError",
     "LinearModel",
     "Result",
@@ -31,6 +32,7 @@ __all__ = [
     "dare",
     "dlqr",
     "frequency_response",
+    "hinfsyn",
     "linearize",
     "list",
     "lqe",
@@ -510,6 +512,38 @@ def frequency_response(
     ``"pole"``, ``"not_linear"``, ``"sweep"``: cannot be run as asked, ``"sweep_run"``: a run
     failed), ``ValueError`` (unknown ``method``), ``TypeError`` (a LinearModel or ``open_loop``
     for a sine sweep), and for a scenario the errors of :func:`linearize`.
+    """
+
+class HinfError(SuspError):
+    """No H∞ controller from :func:`hinfsyn`.
+
+    ``reason``: ``"shape"`` (the matrices do not fit, ``nmeas``/``ncon`` out of range, more than
+    20 states), ``"assumption"`` (a DGKF assumption does not hold: ``assumption`` names it —
+    ``"D11 = 0"``, ``"D22 = 0"``, ``"D12 full column rank"``, ``"D21 full row rank"``, or the
+    stabilisability/detectability and imaginary-axis-zero conditions), ``"infeasible"`` (no γ
+    up to 1e12 times the plant's scale).
+    """
+
+    reason: str
+    assumption: str | None
+
+_StateSpace = tuple[_FloatArray, _FloatArray, _FloatArray, _FloatArray]
+
+def hinfsyn(p: Any, nmeas: int, ncon: int, /) -> tuple[_StateSpace, float, _StateSpace]:
+    """H∞ output-feedback synthesis without MATLAB or Slycot, as python-control's
+    ``hinfsyn(P, nmeas, ncon)``: γ-iteration on the two Riccati equations of Glover–Doyle /
+    DGKF, solved by the engine's CARE solver (Hamiltonian sign function).
+
+    ``p`` is a python-control ``StateSpace`` (anything with ``A``, ``B``, ``C``, ``D``), a
+    :class:`LinearModel` or a sequence ``(A, B, C, D)``: x' = A x + B [w; u],
+    [z; y] = C x + D [w; u], the last ``ncon`` inputs the controls u and the last ``nmeas``
+    outputs the measurements y (n = 1..=20 states). Needs D11 = 0, D22 = 0, D12 of full column
+    rank, D21 of full row rank, (A, B2) stabilisable, (C2, A) detectable and no invariant zeros
+    of (A, B2, C1, D12) or (A, B1, C2, D21) on the imaginary axis.
+
+    Returns ``(K, gamma, CL)``: the central controller u = K y and the closed loop w → z, each
+    as ``(A, B, C, D)`` arrays, with ‖CL‖∞ < gamma and gamma within 1e-4 of the optimum.
+    Raises ``HinfError``, ``TypeError`` (``p`` of another type).
     """
 
 # Parameter studies: the Rust side of susp.sweep (python/susp/_sweep.py); private.
