@@ -109,3 +109,42 @@ fn broken_assumptions_are_named() {
     let e = hinfsyn(&a, &b, &c, &d, 0, 1).unwrap_err();
     assert!(matches!(e, HinfError::Shape(_)), "{e}");
 }
+
+/// `kind = "hinf"` on the shipped bump: designed while validating, it halves the passive body
+/// acceleration from travel and acceleration measurements; a design without a penalised
+/// control (w_accel = w_force = 0) is a scenario error naming the broken assumption.
+#[test]
+fn hinf_controller_beats_passive_and_reports_broken_designs() {
+    use susp_core::engine::{Hooks, run};
+    use susp_core::scenario::{ControllerKind, Scenario};
+
+    let text = include_str!("../../../scenarios/examples/hinf-bump.toml");
+    let scn = Scenario::parse(text, None).unwrap();
+    let ControllerKind::Hinf(law) = &scn.controller.kind else {
+        panic!("an hinf scenario");
+    };
+    assert!(law.gamma.is_finite() && law.gamma > 0.0);
+    let rms = |s: &Scenario| {
+        run(s, &mut [], &mut Hooks::default())
+            .unwrap()
+            .get("sprung_accel_rms")
+            .unwrap()
+            .as_f64()
+    };
+    let passive = Scenario::parse(
+        include_str!("../../../scenarios/mpc/bump-passive.toml"),
+        None,
+    )
+    .unwrap();
+    let (h, p) = (rms(&scn), rms(&passive));
+    assert!(h < 0.6 * p, "hinf {h} vs passive {p}");
+    let bad = text.replace(
+        "kind = \"hinf\"",
+        "kind = \"hinf\"\nw_accel = 0.0\nw_force = 0.0",
+    );
+    let e = Scenario::parse(&bad, None).unwrap_err().to_string();
+    assert!(
+        e.contains("D12 full column rank") && e.contains("controller.w_force"),
+        "{e}"
+    );
+}

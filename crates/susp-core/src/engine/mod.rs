@@ -146,6 +146,10 @@ pub fn run(
         (ControllerKind::Backstepping(_), _) => {
             unreachable!("the registry restricts backstepping to multi-corner models")
         }
+        (ControllerKind::Hinf(law), _) => {
+            let mut c = crate::control::lq::hinf::Hinf::new(*law);
+            simulate(&scn.config, &car, &mut c, road, recorders, hooks)
+        }
         (ControllerKind::Skyhook { c_sky }, _) => simulate(
             &scn.config,
             &car,

@@ -859,6 +859,13 @@ pub const CONTROLLERS: &[ControllerInfo] = &[
         nominal: true,
     },
     ControllerInfo {
+        name: "hinf",
+        doc: "H∞ output feedback from travel and body acceleration, γ-optimal for the weighted body acceleration, travel, tyre deflection and force over road velocity and sensor noise (DGKF), sampled at the rate",
+        models: &["quarter-car"],
+        keys: CTRL_HINF,
+        nominal: true,
+    },
+    ControllerInfo {
         name: "backstepping",
         doc: "backstepping on the CG heave with a travel-dependent nonlinear filter (IFAC 2008); the corner forces cancel the wheel coupling and share the heave demand",
         models: MULTI_CORNER_MODELS,
@@ -940,6 +947,69 @@ pub const CTRL_SKYHOOK: &[Key] = &[real(
     Default::Real(3000.0),
     "sky-hook damping (F = −c_sky z_s')",
 )];
+/// `kind = "hinf"` (weights of the generalised plant, `control/lq/hinf.rs`).
+pub const CTRL_HINF: &[Key] = &[
+    real(
+        "w_accel",
+        "s^2/m",
+        0.0,
+        1e6,
+        Default::Real(1.0),
+        "body acceleration weight w_a",
+    ),
+    real(
+        "w_travel",
+        "1/m",
+        0.0,
+        1e6,
+        Default::Real(10.0),
+        "suspension travel weight w_t",
+    ),
+    real(
+        "w_tyre",
+        "1/m",
+        0.0,
+        1e6,
+        Default::Real(100.0),
+        "tyre deflection weight w_d",
+    ),
+    real(
+        "w_force",
+        "1/N",
+        0.0,
+        1.0,
+        Default::Real(1e-4),
+        "actuator force weight w_f",
+    ),
+    pos(
+        "road",
+        "m/s",
+        1e3,
+        Default::Real(1.0),
+        "road velocity scale of the disturbance",
+    ),
+    pos(
+        "noise_travel",
+        "m",
+        1.0,
+        Default::Real(1e-3),
+        "travel sensor noise scale",
+    ),
+    pos(
+        "noise_accel",
+        "m/s^2",
+        1e3,
+        Default::Real(0.1),
+        "body acceleration sensor noise scale",
+    ),
+    pos(
+        "force_max",
+        "N",
+        1e7,
+        Default::Real(1e4),
+        "force limit (clamp)",
+    ),
+];
 /// Open-loop waveforms.
 pub const WAVEFORMS: &[&str] = &["constant", "sine", "step"];
 /// `kind = "open-loop"`.

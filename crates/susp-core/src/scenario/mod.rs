@@ -9,6 +9,7 @@
 mod alleyne_hedrick;
 mod error;
 mod hashemipour;
+mod hinf;
 pub mod keys;
 mod mpc;
 pub(crate) mod multi_corner;
@@ -218,6 +219,8 @@ pub enum ControllerKind {
     },
     /// Backstepping with the nonlinear (or, with κ = 0, linear) filter (IFAC 2008).
     Backstepping(crate::control::BacksteppingGains<4>),
+    /// H∞ output feedback, designed and sampled while validating.
+    Hinf(crate::control::lq::hinf::HinfLaw),
 }
 
 /// `[controller]`.
@@ -252,6 +255,7 @@ impl ControllerSpec {
             ControllerKind::LqInner { law, .. } => law.name(),
             ControllerKind::TwoLoop { outer, .. } => outer.name(),
             ControllerKind::Backstepping(_) => "backstepping",
+            ControllerKind::Hinf(_) => "hinf",
         }
     }
 }
@@ -1024,6 +1028,13 @@ fn parse_controller(
         });
     }
     if let Some(kind) = two_loop::parse(kind, t, &nominal, rate.map_or(sim.dt, |r| 1.0 / r))? {
+        return Ok(ControllerSpec {
+            kind,
+            rate,
+            nominal,
+        });
+    }
+    if let Some(kind) = hinf::parse(kind, t, &nominal, rate.unwrap_or(1.0 / sim.dt))? {
         return Ok(ControllerSpec {
             kind,
             rate,
