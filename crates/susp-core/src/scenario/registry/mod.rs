@@ -12,6 +12,7 @@
 mod alleyne_hedrick;
 mod backstepping;
 mod hashemipour;
+mod hinf;
 mod lq;
 mod open_loop;
 mod passive;
@@ -21,6 +22,7 @@ mod two_loop;
 pub use alleyne_hedrick::ForceTrackingSpec;
 pub use backstepping::BacksteppingSpec;
 pub use hashemipour::HashemipourSpec;
+pub use hinf::HinfSpec;
 pub use lq::{ForceLoop, LqDesign, LqProblem, LqSpec};
 pub use open_loop::OpenLoopSpec;
 pub use passive::PassiveSpec;
@@ -210,6 +212,7 @@ registry! {
     Hashemipour(HashemipourSpec),
     ForceTracking(ForceTrackingSpec),
     Lq(LqSpec),
+    Hinf(HinfSpec),
     Backstepping(BacksteppingSpec),
     TwoLoop(TwoLoopSpec),
 }
