@@ -403,7 +403,8 @@ fn sine_sweep_equals_the_analytic_response_of_the_linear_loops() {
         (1e-3, "kind = \"passive\""),
         (2.5e-4, "kind = \"skyhook\"\nc_sky = 3000.0"),
     ] {
-        let scn = quarter_dt(dt, "bt = 200.0", law);
+        // The linear truth needs the linear tyre: at 9 Hz the sweep lifts a unilateral one off.
+        let scn = quarter_dt(dt, "bt = 200.0\ntyre_contact = \"bilateral\"", law);
         let want = frequency_response(
             &linearize(&scn, false).unwrap(),
             "road_velocity",
