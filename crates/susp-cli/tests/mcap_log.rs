@@ -105,7 +105,9 @@ fn same(a: &BTreeMap<String, MetricValue>, b: &BTreeMap<String, MetricValue>) ->
     a.len() == b.len()
         && a.iter().all(|(k, x)| match (x, &b[k]) {
             (MetricValue::Real(p), MetricValue::Real(q)) => p.to_bits() == q.to_bits(),
-            (MetricValue::Count(c), MetricValue::Real(q)) => *c as f64 == *q,
+            // JSON has one number type: a count reads back as a real.
+            (MetricValue::Count(c), MetricValue::Real(q))
+            | (MetricValue::Real(q), MetricValue::Count(c)) => *c as f64 == *q,
             (p, q) => p == q,
         })
 }
