@@ -10,16 +10,13 @@ use susp_core::linalg::expm;
 use susp_core::linear::{
     LinearError, LinearModel, SweepOptions, freq_grid, frequency_response, linearize, sine_sweep,
 };
-use susp_core::plant::{QuarterCar, QuarterCarParams};
+use susp_core::plant::{QuarterCar, QuarterCarParams, params};
 use susp_core::scenario::Scenario;
 
+/// Alleyne & Hedrick's car with a damped tyre (b_t = 500 N s/m), so every column is exercised.
 const P: QuarterCarParams = QuarterCarParams {
-    ms: 290.0,
-    mu: 59.0,
-    ks: 16_812.0,
-    bs: 1_000.0,
-    kt: 190_000.0,
     bt: 500.0,
+    ..params::ALLEYNE_HEDRICK.car
 };
 
 fn rel(got: &DMatrix<f64>, want: &DMatrix<f64>) -> f64 {
@@ -42,95 +39,35 @@ fn quarter_dt(dt: f64, vehicle: &str, controller: &str) -> Scenario {
 
 /// x = (z_s, z_s', z_u, z_u'); inputs (z_r, z_r', F); outputs (a_s, travel, tyre deflection,
 /// actuator force, tyre force) — Newton's laws of the two masses.
+#[rustfmt::skip]
 fn analytic(p: &QuarterCarParams) -> [DMatrix<f64>; 4] {
     let (ms, mu, ks, bs, kt, bt) = (p.ms, p.mu, p.ks, p.bs, p.kt, p.bt);
-    let a = DMatrix::from_row_slice(
-        4,
-        4,
-        &[
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            -ks / ms,
-            -bs / ms,
-            ks / ms,
-            bs / ms,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            ks / mu,
-            bs / mu,
-            -(ks + kt) / mu,
-            -(bs + bt) / mu,
-        ],
-    );
-    let b = DMatrix::from_row_slice(
-        4,
-        3,
-        &[
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            1.0 / ms,
-            0.0,
-            0.0,
-            0.0,
-            kt / mu,
-            bt / mu,
-            -1.0 / mu,
-        ],
-    );
-    let c = DMatrix::from_row_slice(
-        5,
-        4,
-        &[
-            -ks / ms,
-            -bs / ms,
-            ks / ms,
-            bs / ms,
-            1.0,
-            0.0,
-            -1.0,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            kt,
-            bt,
-        ],
-    );
-    let d = DMatrix::from_row_slice(
-        5,
-        3,
-        &[
-            0.0,
-            0.0,
-            1.0 / ms,
-            0.0,
-            0.0,
-            0.0,
-            -1.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            -kt,
-            -bt,
-            0.0,
-        ],
-    );
+    let a = DMatrix::from_row_slice(4, 4, &[
+        0.0,      1.0,      0.0,             0.0,
+        -ks / ms, -bs / ms, ks / ms,         bs / ms,
+        0.0,      0.0,      0.0,             1.0,
+        ks / mu,  bs / mu,  -(ks + kt) / mu, -(bs + bt) / mu,
+    ]);
+    let b = DMatrix::from_row_slice(4, 3, &[
+        0.0,     0.0,     0.0,
+        0.0,     0.0,     1.0 / ms,
+        0.0,     0.0,     0.0,
+        kt / mu, bt / mu, -1.0 / mu,
+    ]);
+    let c = DMatrix::from_row_slice(5, 4, &[
+        -ks / ms, -bs / ms, ks / ms, bs / ms,
+        1.0,      0.0,      -1.0,    0.0,
+        0.0,      0.0,      1.0,     0.0,
+        0.0,      0.0,      0.0,     0.0,
+        0.0,      0.0,      kt,      bt,
+    ]);
+    let d = DMatrix::from_row_slice(5, 3, &[
+        0.0,  0.0, 1.0 / ms,
+        0.0,  0.0, 0.0,
+        -1.0, 0.0, 0.0,
+        0.0,  0.0, 1.0,
+        -kt,  -bt, 0.0,
+    ]);
     [a, b, c, d]
 }
 

@@ -66,30 +66,15 @@ pub struct HinfLaw {
 
 /// The generalised plant of the module doc: (A, B, C, D) with inputs (w, n₁, n₂, F) and
 /// outputs (z₁..z₄, y₁, y₂), D22 left out (zero).
+#[rustfmt::skip]
 pub fn generalised_plant(p: &QuarterCarParams, w: &HinfWeights) -> [DMatrix<f64>; 4] {
     let (ms, mu) = (p.ms, p.mu);
-    let a = DMatrix::from_row_slice(
-        4,
-        4,
-        &[
-            0.0,
-            1.0,
-            0.0,
-            -1.0,
-            -p.ks / ms,
-            -p.bs / ms,
-            0.0,
-            p.bs / ms,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            p.ks / mu,
-            p.bs / mu,
-            -p.kt / mu,
-            -(p.bs + p.bt) / mu,
-        ],
-    );
+    let a = DMatrix::from_row_slice(4, 4, &[
+        0.0,        1.0,        0.0,        -1.0,
+        -p.ks / ms, -p.bs / ms, 0.0,        p.bs / ms,
+        0.0,        0.0,        0.0,        1.0,
+        p.ks / mu,  p.bs / mu,  -p.kt / mu, -(p.bs + p.bt) / mu,
+    ]);
     let mut b = DMatrix::zeros(4, 4);
     // Road velocity: ξ₃' gets −w, ξ₄' gets b_t w / m_u.
     b[(2, 0)] = -w.road;
