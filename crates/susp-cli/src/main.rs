@@ -93,7 +93,7 @@ enum Command {
         files: Vec<PathBuf>,
     },
     /// Linearise scenarios at rest on a flat road: A, B, C, D with named states, inputs and
-    /// outputs, of the closed loop when the law is linear (passive, skyhook, lqr, open-loop).
+    /// outputs, of the closed loop when the law is linear (passive, skyhook, lqr, hinf, open-loop).
     Linearize(linear::LinearizeArgs),
     /// Frequency responses (gain, phase, W_k-weighted gain) of scenarios' linear models.
     Frf(linear::FrfArgs),

@@ -148,3 +148,38 @@ fn hinf_controller_beats_passive_and_reports_broken_designs() {
         "{e}"
     );
 }
+
+/// The H∞ closed loop linearises (plant and controller states, the continuous design) and is
+/// stable; the sampled law, run every 0.25 ms step by sine sweep, follows it to 0.5 % and 1°
+/// (the sampling of the controller is all that separates them).
+#[test]
+fn hinf_closed_loop_linearises_and_matches_its_sine_sweep() {
+    use susp_core::linear::{SweepOptions, frequency_response, linearize, sine_sweep};
+    use susp_core::scenario::Scenario;
+
+    let text = include_str!("../../../scenarios/examples/hinf-bump.toml")
+        .replace("rate = 200.0\n", "")
+        .replace("dt = 1e-3", "dt = 2.5e-4");
+    let scn = Scenario::parse(&text, None).unwrap();
+    let model = linearize(&scn, false).unwrap();
+    assert_eq!(model.law, Some("hinf"));
+    assert_eq!(model.a.nrows(), 8);
+    assert!(model.a.complex_eigenvalues().iter().all(|l| l.re < 0.0));
+    let freqs = [0.5, 1.5, 4.0, 9.0];
+    let outs = ["sprung_accel", "susp_travel"];
+    let want = frequency_response(&model, "road_height", &outs, &freqs).unwrap();
+    let opts = SweepOptions {
+        amplitude: 0.005,
+        settle: None,
+        jobs: 2,
+    };
+    let got = sine_sweep(&scn, "road_height", &outs, &freqs, &opts).unwrap();
+    for (o, name) in outs.iter().enumerate() {
+        for (k, f) in freqs.iter().enumerate() {
+            let (g, w) = (got.response[o][k], want.response[o][k]);
+            let gain = (g.norm() - w.norm()).abs() / w.norm();
+            let phase = (g / w).arg().to_degrees().abs();
+            assert!(gain < 5e-3 && phase < 1.0, "{name} at {f} Hz: {g} vs {w}");
+        }
+    }
+}

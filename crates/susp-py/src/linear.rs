@@ -152,7 +152,7 @@ impl LinearModel {
 
 /// Linearises a scenario (the same inputs as `run`) at rest on a flat road.
 ///
-/// The closed loop when the law is linear (passive, skyhook, lqr, open-loop); with
+/// The closed loop when the law is linear (passive, skyhook, lqr, hinf, open-loop); with
 /// `open_loop=True` the `[vehicle]` plant alone for any law. Raises LinearError (reason
 /// "not_linear" for another law), ScenarioError, OSError, TypeError as `run` does.
 #[pyfunction]

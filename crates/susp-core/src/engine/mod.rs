@@ -147,7 +147,7 @@ pub fn run(
             unreachable!("the registry restricts backstepping to multi-corner models")
         }
         (ControllerKind::Hinf(law), _) => {
-            let mut c = crate::control::lq::hinf::Hinf::new(*law);
+            let mut c = crate::control::lq::hinf::Hinf::new(**law);
             simulate(&scn.config, &car, &mut c, road, recorders, hooks)
         }
         (ControllerKind::Skyhook { c_sky }, _) => simulate(

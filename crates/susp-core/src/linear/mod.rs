@@ -68,7 +68,7 @@ pub enum LinearError {
     /// The scenario's law is not a static linear feedback.
     #[error(
         "the `{law}` controller is not a linear law: the closed loop is linearised for passive, \
-         skyhook, lqr and open-loop only (the plant alone: --open-loop, open_loop=True; any law: \
+         skyhook, lqr, hinf and open-loop only (the plant alone: --open-loop, open_loop=True; any law: \
          the sine sweep)"
     )]
     NotLinear {
@@ -209,12 +209,74 @@ impl LinearModel {
         self
     }
 
+    /// The loop closed by a dynamic linear law with states ξ_K: u = C_K ξ_K + v,
+    /// ξ_K' = A_K ξ_K + B_K y_m, measuring y_m = C_m x + D_m r (no feedthrough of u: the law
+    /// removes its own command from what it measures). The states are extended by ξ_K:
+    /// A = [[A, B_u C_K], [B_K C_m, A_K]], B = [[B_r, B_u], [B_K D_m, 0]], C = [C, D_u C_K].
+    pub fn closed_dynamic(mut self, law: &'static str, k: &DynamicLaw) -> Self {
+        let (n, nk) = (self.a.nrows(), k.a.nrows());
+        let roads = 2 * self.wheels;
+        let m = self.b.ncols() - roads;
+        let b_u = self.b.columns(roads, m).into_owned();
+        let d_u = self.d.columns(roads, m).into_owned();
+        let mut a = DMatrix::zeros(n + nk, n + nk);
+        a.view_mut((0, 0), (n, n)).copy_from(&self.a);
+        a.view_mut((0, n), (n, nk)).copy_from(&(&b_u * &k.c));
+        a.view_mut((n, 0), (nk, n))
+            .copy_from(&(&k.b * &k.measure_c));
+        a.view_mut((n, n), (nk, nk)).copy_from(&k.a);
+        let mut b = DMatrix::zeros(n + nk, self.b.ncols());
+        b.view_mut((0, 0), (n, self.b.ncols())).copy_from(&self.b);
+        b.view_mut((n, 0), (nk, roads))
+            .copy_from(&(&k.b * &k.measure_d));
+        let mut c = DMatrix::zeros(self.c.nrows(), n + nk);
+        c.view_mut((0, 0), (self.c.nrows(), n)).copy_from(&self.c);
+        c.view_mut((0, n), (self.c.nrows(), nk))
+            .copy_from(&(&d_u * &k.c));
+        self.x0.extend(std::iter::repeat_n(0.0, nk));
+        self.states.extend((1..=nk).map(|i| Channel {
+            name: format!("{law}_{i}"),
+            unit: String::new(),
+            doc: format!("state {i} of the {law} controller"),
+        }));
+        (self.a, self.b, self.c) = (a, b, c);
+        self.law = Some(law);
+        self
+    }
+
+    /// Rows of C and of the road columns of D for the outputs `names` (a law's measurements).
+    pub fn measurement(&self, names: &[&str]) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+        let rows: Vec<usize> = names
+            .iter()
+            .map(|n| self.outputs.iter().position(|c| c.name == *n))
+            .collect::<Option<_>>()?;
+        let roads = 2 * self.wheels;
+        let c = DMatrix::from_fn(rows.len(), self.c.ncols(), |i, j| self.c[(rows[i], j)]);
+        let d = DMatrix::from_fn(rows.len(), roads, |i, j| self.d[(rows[i], j)]);
+        Some((c, d))
+    }
+
     /// The same model named as closed by `law` with no gain (passive: zero force; open loop:
     /// the command is the input).
     pub fn with_law(mut self, law: &'static str) -> Self {
         self.law = Some(law);
         self
     }
+}
+
+/// A dynamic linear law (see [`LinearModel::closed_dynamic`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicLaw {
+    /// A_K.
+    pub a: DMatrix<f64>,
+    /// B_K (controller states × measurements).
+    pub b: DMatrix<f64>,
+    /// C_K (inputs × controller states).
+    pub c: DMatrix<f64>,
+    /// C_m: the measurements' rows of the plant's C.
+    pub measure_c: DMatrix<f64>,
+    /// D_m: their road columns of D.
+    pub measure_d: DMatrix<f64>,
 }
 
 /// [left | right].

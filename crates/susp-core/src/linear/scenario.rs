@@ -1,12 +1,15 @@
 //! The linear model of a scenario: the plant the engine would build for it, alone or closed by
 //! the scenario's law when that law is a static linear feedback (passive, sky-hook, LQR; an
-//! open-loop command leaves the plant with its command as the input).
+//! open-loop command leaves the plant with its command as the input) or a dynamic one (H∞:
+//! the controller's states join the plant's; its continuous design, its sampling neglected).
 //!
 //! As in the engine, `passive`, `skyhook` and `lqr` on a quarter car drive the linear quarter
 //! car (the actuator is an ideal force), and every law of a multi-corner model sits behind the
 //! scenario's corner actuators; the laws carry the controller's nominal model.
 
-use super::{LinearError, LinearModel, law_gains};
+use nalgebra::DMatrix;
+
+use super::{DynamicLaw, LinearError, LinearModel, law_gains};
 use crate::control::lq::mpc::CornerMpc;
 use crate::control::{Controller, CornerSkyhook, Lqr, Skyhook};
 use crate::plant::{
@@ -70,6 +73,21 @@ pub fn linearize(scn: &Scenario, open_loop: bool) -> Result<LinearModel, LinearE
         } => {
             let lq = *design.quarter().ok_or(LinearError::Design("lqr"))?;
             closed(&car, name, "lqr", || Lqr::designed(lq, force_max))
+        }
+        ControllerKind::Hinf(law) => {
+            let plant = LinearModel::plant(&car, name);
+            // The law measures travel and body acceleration, its own force removed.
+            let (measure_c, measure_d) = plant
+                .measurement(&["susp_travel", "sprung_accel"])
+                .ok_or(LinearError::Design("hinf"))?;
+            let k = DynamicLaw {
+                a: DMatrix::from_fn(4, 4, |i, j| law.ak[(i, j)]),
+                b: DMatrix::from_fn(4, 2, |i, j| law.bk[(i, j)]),
+                c: DMatrix::from_fn(1, 4, |_, j| law.ck[(0, j)]),
+                measure_c,
+                measure_d,
+            };
+            Ok(plant.closed_dynamic("hinf", &k))
         }
         _ => Err(LinearError::NotLinear {
             law: scn.controller.name(),

@@ -33,5 +33,5 @@ pub(super) fn parse(
             Some("w_accel > 0 or w_force > 0 keeps D12 of full rank; the weights must make the car's modes visible".into()),
         )
     })?;
-    Ok(Some(ControllerKind::Hinf(law)))
+    Ok(Some(ControllerKind::Hinf(Box::new(law))))
 }

@@ -220,7 +220,7 @@ pub enum ControllerKind {
     /// Backstepping with the nonlinear (or, with κ = 0, linear) filter (IFAC 2008).
     Backstepping(crate::control::BacksteppingGains<4>),
     /// H∞ output feedback, designed and sampled while validating.
-    Hinf(crate::control::lq::hinf::HinfLaw),
+    Hinf(Box<crate::control::lq::hinf::HinfLaw>),
 }
 
 /// `[controller]`.

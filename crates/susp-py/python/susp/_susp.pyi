@@ -373,7 +373,8 @@ class LinearError(SuspError):
     ``reason`` says why:
 
     * ``"not_linear"``: the scenario's law is not a static linear feedback (the closed loop is
-      linearised for passive, skyhook, lqr and open-loop; ``open_loop=True`` gives the plant);
+      linearised for passive, skyhook, lqr, hinf and open-loop; ``open_loop=True`` gives the
+      plant);
     * ``"unknown_input"`` / ``"unknown_output"``: a name the model does not have (the message
       lists the allowed ones);
     * ``"frequency"``: a frequency that is not finite and positive;
@@ -438,8 +439,9 @@ def linearize(scenario: _Scenario, *, open_loop: bool = False) -> LinearModel:
     """Linearises a scenario (the inputs of :func:`run`) at rest on a flat road.
 
     The closed loop when the law is linear: passive, skyhook and lqr (the law's gains read off
-    its own update, its sampling neglected: the continuous loop), or open-loop (the plant with
-    its command as an input). ``open_loop=True`` gives the ``[vehicle]`` plant alone for any law.
+    its own update, its sampling neglected: the continuous loop), hinf (the controller's states
+    appended to the plant's, named ``hinf_1`` …), or open-loop (the plant with its command as an
+    input). ``open_loop=True`` gives the ``[vehicle]`` plant alone for any law.
 
     Raises ``LinearError`` (``reason`` ``"not_linear"`` for another law), and
     ``ScenarioError``, ``OSError``, ``TypeError`` as :func:`run` does.

@@ -52,6 +52,10 @@ pub struct HinfWeights {
 pub struct HinfLaw {
     /// The achieved bound ‖T_zw‖∞ < γ.
     pub gamma: f64,
+    /// The continuous controller's A_K (for the linearised closed loop).
+    pub ak: SMatrix<f64, 4, 4>,
+    /// The continuous controller's B_K (per travel m, per m/s²).
+    pub bk: SMatrix<f64, 4, 2>,
     /// Sampled controller state transition A_d.
     pub ad: SMatrix<f64, 4, 4>,
     /// Sampled controller input matrix B_d (per travel m, per m/s²).
@@ -126,6 +130,8 @@ impl HinfLaw {
         let e = expm(&aug);
         Ok(Self {
             gamma: design.gamma,
+            ak: SMatrix::<f64, 4, 4>::from_fn(|i, j| ak[(i, j)]),
+            bk: SMatrix::<f64, 4, 2>::from_fn(|i, j| bk[(i, j)]),
             ad: e.fixed_view::<4, 4>(0, 0).into(),
             bd: e.fixed_view::<4, 2>(0, 4).into(),
             ck: SMatrix::<f64, 1, 4>::from_fn(|_, j| ck[(0, j)]),
