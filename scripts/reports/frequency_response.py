@@ -3,9 +3,9 @@
 
 The Hashemipour 2014 quarter car of the MPC comparison (scenarios/mpc/bump-*.toml, and
 scenarios/examples/hinf-bump.toml for the H∞ law): body acceleration, suspension travel and tyre
-deflection per metre of road height. The linear laws (passive, sky-hook, LQR) come from
-`susp frf` (analytic, from the linearised closed loop); the H∞ and MPC laws, which carry their
-own states and constraints, and the sky-hook again as a check, from `susp frf --method
+deflection per metre of road height. The linear laws (passive, sky-hook, LQR, H∞) come from
+`susp frf` (analytic, from the linearised closed loop); the MPC, which carries its
+constraints, and the sky-hook and H∞ laws again as a check, from `susp frf --method
 sine-sweep` (one simulation per frequency, first harmonic after the transient).
 
 Runs the release CLI (`target/release/susp`, or $SUSP_BIN). The figure needs matplotlib; the
@@ -25,10 +25,15 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "frequency-response.md"
 PNG = ROOT / "docs" / "frequency-response.png"
 OUTPUTS = ["sprung_accel", "susp_travel", "tyre_deflection"]
-ANALYTIC = [("passive", "mpc/bump-passive.toml"), ("sky-hook", "mpc/bump-skyhook.toml"), ("LQR", "mpc/bump-lqr.toml")]
+ANALYTIC = [
+    ("passive", "mpc/bump-passive.toml"),
+    ("sky-hook", "mpc/bump-skyhook.toml"),
+    ("LQR", "mpc/bump-lqr.toml"),
+    ("H∞", "examples/hinf-bump.toml"),
+]
 SWEPT = [
     ("sky-hook (sweep)", "mpc/bump-skyhook.toml"),
-    ("H∞", "examples/hinf-bump.toml"),
+    ("H∞ (sweep)", "examples/hinf-bump.toml"),
     ("MPC", "mpc/bump-mpc.toml"),
 ]
 ANALYTIC_FREQS = "0.1:30:300"
@@ -76,19 +81,22 @@ def render(table: list[list[dict]], at_inv: list[dict]) -> str:
         "",
         "The Hashemipour 2014 quarter car of the MPC comparison (m_s = 290 kg, m_u = 59 kg, "
         "k_s = 16 812 N/m, b_s = 1000 N s/m, k_t = 190 000 N/m, b_t = 500 N s/m), per metre of road "
-        "height. Passive, sky-hook (3000 N s/m) and the LQR (200 Hz) are the linearised closed "
-        "loops (`susp frf`, G(jω) = C (jωI − A)⁻¹ B + D; the LQR's sampling neglected); the H∞ "
-        "law (`kind = \"hinf\"`, default weights, 200 Hz), the MPC (200 Hz, no preview) and the "
-        f"sky-hook again are sine sweeps (`susp frf --method sine-sweep --amplitude {AMPLITUDE}`: "
+        "height. Passive, sky-hook (3000 N s/m), the LQR (200 Hz) and the H∞ law "
+        "(`kind = \"hinf\"`, default weights, 200 Hz) are the linearised closed loops "
+        "(`susp frf`, G(jω) = C (jωI − A)⁻¹ B + D; the laws' sampling neglected, the H∞ "
+        "controller's states joining the car's); the MPC (200 Hz, no preview) and, as checks, the "
+        f"sky-hook and H∞ laws are sine sweeps (`susp frf --method sine-sweep --amplitude {AMPLITUDE}`: "
         "one run per frequency on the scenario's own law, the first harmonic fitted after the "
         "transient). The tables evaluate every design at exactly the frequencies shown. The "
         "sky-hook sweep checks the analytic row (sampled every 1 ms step: 0.55 % lower in body "
-        "acceleration at most); without active constraints the MPC is the LQR of the same sampled "
-        "problem, and its rows differ from the LQR's by the 200 Hz sampling the analytic LQR row "
-        "neglects.",
+        "acceleration at most); the H∞ sweep differs from its analytic row by the 200 Hz sampling "
+        "of the controller (run every step at 0.25 ms it agrees to 0.5 % and 1°, "
+        "`crates/susp-core/tests/hinf.rs`); without active constraints the MPC is the LQR of the "
+        "same sampled problem, and its rows differ from the LQR's by the same 200 Hz sampling.",
         "",
         "```sh",
-        f"susp frf scenarios/mpc/bump-{{passive,skyhook,lqr}}.toml --freqs {ANALYTIC_FREQS} --log "
+        f"susp frf scenarios/mpc/bump-{{passive,skyhook,lqr}}.toml scenarios/examples/hinf-bump.toml "
+        f"--freqs {ANALYTIC_FREQS} --log "
         f"--outputs {','.join(OUTPUTS)} --csv",
         f"susp frf scenarios/examples/hinf-bump.toml scenarios/mpc/bump-mpc.toml --method sine-sweep "
         f"--amplitude {AMPLITUDE} --freqs {SWEEP_FREQS} --log --outputs {','.join(OUTPUTS)} --csv",
@@ -149,7 +157,7 @@ def plot(analytic: list[dict], swept: list[dict]) -> None:
         for (name, _), d in zip(ANALYTIC, analytic):
             o = next(x for x in d["outputs"] if x["name"] == output)
             ax.loglog(d["freqs"], o["gain"], label=name)
-        for (name, _), d, m in zip(SWEPT, swept, ["x", "o", "s"]):
+        for (name, _), d, m in zip(SWEPT, swept, ["x", "+", "s"]):
             o = next(x for x in d["outputs"] if x["name"] == output)
             ax.loglog(d["freqs"], o["gain"], m, label=name, fillstyle="none")
         ax.axvline(math.sqrt(KT / MU) / (2 * math.pi), color="grey", lw=0.5, ls="--")
