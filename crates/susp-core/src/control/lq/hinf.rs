@@ -52,6 +52,10 @@ pub struct HinfWeights {
 pub struct HinfLaw {
     /// The achieved bound ‖T_zw‖∞ < γ.
     pub gamma: f64,
+    /// The continuous controller's A_K (for the linearised closed loop).
+    pub ak: SMatrix<f64, 4, 4>,
+    /// The continuous controller's B_K (per travel m, per m/s²).
+    pub bk: SMatrix<f64, 4, 2>,
     /// Sampled controller state transition A_d.
     pub ad: SMatrix<f64, 4, 4>,
     /// Sampled controller input matrix B_d (per travel m, per m/s²).
@@ -66,30 +70,15 @@ pub struct HinfLaw {
 
 /// The generalised plant of the module doc: (A, B, C, D) with inputs (w, n₁, n₂, F) and
 /// outputs (z₁..z₄, y₁, y₂), D22 left out (zero).
+#[rustfmt::skip]
 pub fn generalised_plant(p: &QuarterCarParams, w: &HinfWeights) -> [DMatrix<f64>; 4] {
     let (ms, mu) = (p.ms, p.mu);
-    let a = DMatrix::from_row_slice(
-        4,
-        4,
-        &[
-            0.0,
-            1.0,
-            0.0,
-            -1.0,
-            -p.ks / ms,
-            -p.bs / ms,
-            0.0,
-            p.bs / ms,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            p.ks / mu,
-            p.bs / mu,
-            -p.kt / mu,
-            -(p.bs + p.bt) / mu,
-        ],
-    );
+    let a = DMatrix::from_row_slice(4, 4, &[
+        0.0,        1.0,        0.0,        -1.0,
+        -p.ks / ms, -p.bs / ms, 0.0,        p.bs / ms,
+        0.0,        0.0,        0.0,        1.0,
+        p.ks / mu,  p.bs / mu,  -p.kt / mu, -(p.bs + p.bt) / mu,
+    ]);
     let mut b = DMatrix::zeros(4, 4);
     // Road velocity: ξ₃' gets −w, ξ₄' gets b_t w / m_u.
     b[(2, 0)] = -w.road;
@@ -141,6 +130,8 @@ impl HinfLaw {
         let e = expm(&aug);
         Ok(Self {
             gamma: design.gamma,
+            ak: SMatrix::<f64, 4, 4>::from_fn(|i, j| ak[(i, j)]),
+            bk: SMatrix::<f64, 4, 2>::from_fn(|i, j| bk[(i, j)]),
             ad: e.fixed_view::<4, 4>(0, 0).into(),
             bd: e.fixed_view::<4, 2>(0, 4).into(),
             ck: SMatrix::<f64, 1, 4>::from_fn(|_, j| ck[(0, j)]),

@@ -74,9 +74,10 @@ pub const CTRL_HINF: &[Key] = &[
     ),
 ];
 
-/// `kind = "hinf"`: the sampled H∞ law designed from the weights.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HinfSpec(pub HinfLaw);
+/// `kind = "hinf"`: the sampled H∞ law designed from the weights (boxed: its matrices are the
+/// largest design of the registry).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HinfSpec(pub Box<HinfLaw>);
 
 impl Law for HinfSpec {
     const KINDS: &'static [ControllerInfo] = &[ControllerInfo {
@@ -106,11 +107,11 @@ impl Law for HinfSpec {
                 Some("w_accel > 0 or w_force > 0 keeps D12 of full rank; the weights must make the car's modes visible".into()),
             )
         })?;
-        Ok(Self(law))
+        Ok(Self(Box::new(law)))
     }
 
     fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
         let car = run.quarter_car();
-        run.simulate(&car, &mut Hinf::new(self.0))
+        run.simulate(&car, &mut Hinf::new(*self.0))
     }
 }
