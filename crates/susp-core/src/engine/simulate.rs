@@ -145,6 +145,7 @@ where
 
     /// Everything that happens at grid point k: measure, maybe update the controller, accumulate
     /// metrics, maybe log. Returns whether the held command changed.
+    #[inline(always)]
     fn sample<C: Controller<N, P> + ?Sized>(
         &mut self,
         ctrl: &mut C,
