@@ -535,8 +535,9 @@ fn rk4_loop<const N: usize, P, C, R, const L: usize>(
         Err(e) => return stop_all(lanes, e),
     };
     let zero = SVector::<f64, N>::zeros();
+    // t_k, carried from the previous step's t_next (the same expression, computed once).
+    let mut t = grid_time(0, dt);
     for k in 0..=n {
-        let t = k as f64 * dt;
         let mut live = 0;
         for lane in lanes.iter_mut().filter(|l| l.stopped.is_none()) {
             if continuous {
@@ -558,7 +559,7 @@ fn rk4_loop<const N: usize, P, C, R, const L: usize>(
         }
         // t + h then equals the next grid time exactly (Sterbenz), so the end values serve as
         // the next grid point's.
-        let t_next = (k + 1) as f64 * dt;
+        let t_next = grid_time(k + 1, dt);
         let h = t_next - t;
         let half = 0.5 * h;
         let inputs = checked_road(t + half, road(t + half)).and_then(|r_mid| {
@@ -619,7 +620,15 @@ fn rk4_loop<const N: usize, P, C, R, const L: usize>(
         }
         r = r_end;
         c = c_end;
+        t = t_next;
     }
+}
+
+/// The grid time t_k = k dt (s). A grid index fits an i64, whose conversion to f64 is one
+/// instruction on x86-64 (a u64's is a branchy sequence) and gives the same value.
+#[inline(always)]
+fn grid_time(k: u64, dt: f64) -> f64 {
+    i64::try_from(k).map_or(k as f64, |i| i as f64) * dt
 }
 
 /// The last two values of a function of time. Dormand–Prince asks for the road at the end of

@@ -98,7 +98,9 @@ impl SealFriction {
     /// F_f(v) = F_c tanh(v / v_s) + b_f v, N, for relative velocity v = z_s' − z_u' in m/s.
     #[inline(always)]
     pub fn force(&self, v: f64) -> f64 {
-        if self.coulomb == 0.0 && self.viscous == 0.0 {
+        // Both coefficients ±0 (what `== 0.0` accepts) exactly when their bits without the
+        // sign are zero: one integer test instead of two float compares, on every derivative.
+        if ((self.coulomb.to_bits() | self.viscous.to_bits()) << 1) == 0 {
             return 0.0;
         }
         // tanh x = 1 − 2/(e^(2x) + 1): exact at both tails (e^(2x) → ∞ gives 1, → 0 gives −1)
