@@ -18,6 +18,10 @@ pub mod half_car;
 pub mod hydraulic;
 pub mod params;
 pub mod quarter_car;
+pub mod stops;
+pub mod suspension;
+pub mod tyre;
+pub mod valve;
 
 pub use corner::{CornerParams, MultiCorner};
 pub use corner_actuator::{Actuated, CornerActuator};
@@ -27,6 +31,10 @@ pub use half_car::{HalfCar, HalfCarParams};
 pub use hydraulic::HydraulicQuarterCar;
 pub use params::{HydraulicParams, QuarterCarParams};
 pub use quarter_car::QuarterCar;
+pub use stops::Stops;
+pub use suspension::Suspension;
+pub use tyre::TyreContact;
+pub use valve::Valve;
 
 /// Road height and vertical velocity under one wheel.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -55,6 +63,8 @@ pub struct CornerOutputs {
     pub static_load: f64,
     /// Actuator force on the body at this corner, N.
     pub actuator_force: f64,
+    /// Bump/rebound stop force in the strut, N (0: no stop engaged).
+    pub stop_force: f64,
 }
 
 /// Body and corner outputs of a plant at one instant.
@@ -72,6 +82,8 @@ pub struct Outputs {
     pub n_corners: usize,
     /// Per-corner outputs; entries past `n_corners` are zero.
     pub corners: [CornerOutputs; MAX_CORNERS],
+    /// Limits of a hydraulic actuator's valve at this instant (None: no valve).
+    pub valve: Option<valve::ValveOutputs>,
 }
 
 impl Outputs {
