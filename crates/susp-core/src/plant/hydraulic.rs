@@ -149,7 +149,9 @@ impl Plant<6> for HydraulicQuarterCar {
         &VALVE_INPUT
     }
 
-    #[inline]
+    // Inlined into the engine's RK4 loop (4 calls a step): as a call, the state travels through
+    // memory both ways.
+    #[inline(always)]
     fn derivative(&self, x: &SVector<f64, 6>, u: &f64, road: &RoadSample) -> SVector<f64, 6> {
         let (a_s, a_u) = car_accels(&self.car, x.as_slice(), self.body_force(x), road);
         let p_dot = self.pressure_rate(x);
