@@ -159,7 +159,8 @@ impl Plant<6> for HydraulicQuarterCar {
         SVector::from([x[1], a_s, x[3], a_u, p_dot, x_v_dot])
     }
 
-    #[inline]
+    // Inlined into the engine's grid-point work (once a step), as `derivative` is.
+    #[inline(always)]
     fn outputs(&self, x: &SVector<f64, 6>, _u: &f64, road: &RoadSample) -> Outputs {
         let mut y = car_outputs(&self.car, x.as_slice(), self.body_force(x), road);
         y.valve = Some(ValveOutputs {
