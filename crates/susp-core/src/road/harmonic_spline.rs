@@ -80,7 +80,7 @@ pub struct HarmonicSpline<const K: usize> {
     /// Per line: e^{iω_k H}.
     rot_cos: [f64; K],
     rot_sin: [f64; K],
-    /// Per line: A_k (ω_k H)^d, d = 0 … 4.
+    /// Per line: ±A_k (ω_k H)^d, d = 0 … 4, signed as cos(θ + d π/2) is in cos θ and sin θ.
     scaled: [[f64; K]; DERIVS],
     /// Per line: the phasor (cos, sin) of node `newest`.
     cos: [f64; K],
@@ -125,8 +125,9 @@ impl<const K: usize> HarmonicSpline<K> {
             let wh = omega[k] * h;
             (rot_sin[k], rot_cos[k]) = sincos(wh);
             let mut a = amplitude[k];
-            for row in scaled.iter_mut() {
-                row[k] = a;
+            for (d, row) in scaled.iter_mut().enumerate() {
+                // The sign of cos(θ + d π/2) = cos θ, −sin θ, −cos θ, sin θ, cos θ.
+                row[k] = if d == 1 || d == 2 { -a } else { a };
                 a *= wh;
             }
         }
@@ -178,7 +179,7 @@ impl<const K: usize> HarmonicSpline<K> {
         }
     }
 
-    /// H^d z^(d) at the node of the current phasors: the signs of cos(θ + d π/2).
+    /// H^d z^(d) at the node of the current phasors.
     fn derivatives(&self) -> [f64; DERIVS] {
         let [a0, a1, a2, a3, a4] = &self.scaled;
         // Lane l sums lines l, l + LANES, …; the lanes are added at the end (a fixed order).
@@ -196,20 +197,26 @@ impl<const K: usize> HarmonicSpline<K> {
         let amps = a0.chunks_exact(LANES).zip(a1.chunks_exact(LANES));
         let amps = amps.zip(a2.chunks_exact(LANES).zip(a3.chunks_exact(LANES)));
         let amps = amps.zip(a4.chunks_exact(LANES));
+        // One accumulator at a time, all sums (the signs are in `scaled`), so that each
+        // vectorises along its lanes.
         for ((c, s), (((b0, b1), (b2, b3)), b4)) in lines.zip(amps) {
-            for l in 0..LANES {
-                d0[l] += b0[l] * c[l];
-                d1[l] -= b1[l] * s[l];
-                d2[l] -= b2[l] * c[l];
-                d3[l] += b3[l] * s[l];
-                d4[l] += b4[l] * c[l];
+            for (d, b, x) in [
+                (&mut d0, b0, c),
+                (&mut d1, b1, s),
+                (&mut d2, b2, c),
+                (&mut d3, b3, s),
+                (&mut d4, b4, c),
+            ] {
+                for l in 0..LANES {
+                    d[l] += b[l] * x[l];
+                }
             }
         }
         for k in K / LANES * LANES..K {
             let (c, s) = (self.cos[k], self.sin[k]);
             d0[0] += a0[k] * c;
-            d1[0] -= a1[k] * s;
-            d2[0] -= a2[k] * c;
+            d1[0] += a1[k] * s;
+            d2[0] += a2[k] * c;
             d3[0] += a3[k] * s;
             d4[0] += a4[k] * c;
         }
