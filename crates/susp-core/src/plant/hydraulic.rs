@@ -103,7 +103,9 @@ impl SealFriction {
     /// F_f(v) = F_c tanh(v / v_s) + b_f v, N, for relative velocity v = z_s' − z_u' in m/s.
     #[inline(always)]
     pub fn force(&self, v: f64) -> f64 {
-        if self.coulomb == 0.0 && self.viscous == 0.0 {
+        // Both coefficients ±0 (what `== 0.0` accepts) exactly when their bits without the
+        // sign are zero: one integer test instead of two float compares, on every derivative.
+        if ((self.coulomb.to_bits() | self.viscous.to_bits()) << 1) == 0 {
             return 0.0;
         }
         // tanh x = 1 − 2/(e^(2x) + 1): exact at both tails (e^(2x) → ∞ gives 1, → 0 gives −1)
@@ -147,7 +149,9 @@ impl Plant<6> for HydraulicQuarterCar {
         &VALVE_INPUT
     }
 
-    #[inline]
+    // Inlined into the engine's RK4 loop (4 calls a step): as a call, the state travels through
+    // memory both ways.
+    #[inline(always)]
     fn derivative(&self, x: &SVector<f64, 6>, u: &f64, road: &RoadSample) -> SVector<f64, 6> {
         let (a_s, a_u) = car_accels(&self.car, x.as_slice(), self.body_force(x), road);
         let p_dot = self.pressure_rate(x);
@@ -155,7 +159,8 @@ impl Plant<6> for HydraulicQuarterCar {
         SVector::from([x[1], a_s, x[3], a_u, p_dot, x_v_dot])
     }
 
-    #[inline]
+    // Inlined into the engine's grid-point work (once a step), as `derivative` is.
+    #[inline(always)]
     fn outputs(&self, x: &SVector<f64, 6>, _u: &f64, road: &RoadSample) -> Outputs {
         let mut y = car_outputs(&self.car, x.as_slice(), self.body_force(x), road);
         y.valve = Some(ValveOutputs {
