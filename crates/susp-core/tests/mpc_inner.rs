@@ -26,6 +26,10 @@ fn bump(model: &str, controller: &str) -> Scenario {
         [vehicle]
         model = "{model}"
         preset = "hashemipour-2014"
+        # The papers' bilateral tyre: on this 10 cm bump a unilateral one lifts the wheel off,
+        # a switch that turns the inner loop's small force lag into a large difference between
+        # runs, where the limit tests below need a smooth plant.
+        tyre_contact = "bilateral"
         [road]
         kind = "bump"
         height = 0.10
