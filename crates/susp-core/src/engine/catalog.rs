@@ -18,6 +18,8 @@ fn key_json(k: &Key) -> Value {
         Kind::Choice(opts) => ("choice", json!(opts)),
         Kind::Text => ("string", Value::Null),
         Kind::Pair => ("pair", Value::Null),
+        // The length limit is in the key's error message; `allowed` holds ranges and choices.
+        Kind::Increasing { .. } => ("strictly increasing list", Value::Null),
         Kind::Bool => ("bool", Value::Null),
     };
     let default = match k.default {

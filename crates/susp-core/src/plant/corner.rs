@@ -38,12 +38,12 @@ pub struct CornerParams {
 }
 
 impl CornerParams {
-    /// Suspension force P = k_s (z_s − z_u) + b_s (z_s' − z_u') + P_stop, N (extension
-    /// positive; [`Suspension::strut_force`]).
+    /// Suspension force P = k_s (z_s − z_u) + D(z_s' − z_u') + P_stop, N (extension positive;
+    /// [`Suspension::strut_force`]: D is b_s v or the damper table).
     #[inline(always)]
     pub fn susp_force(&self, zs: f64, vs: f64, zu: f64, vu: f64) -> f64 {
         self.suspension
-            .strut_force(self.ks * (zs - zu) + self.bs * (vs - vu), zs - zu)
+            .strut_force(self.ks, self.bs, zs - zu, vs - vu)
     }
 }
 

@@ -12,6 +12,7 @@ use crate::signal::{InputVector, SignalInfo};
 
 pub mod corner;
 pub mod corner_actuator;
+pub mod damper;
 pub mod force_actuator;
 pub mod full_car;
 pub mod half_car;
@@ -25,6 +26,7 @@ pub mod valve;
 
 pub use corner::{CornerParams, MultiCorner};
 pub use corner_actuator::{Actuated, CornerActuator};
+pub use damper::DamperTable;
 pub use force_actuator::ForceActuatorQuarterCar;
 pub use full_car::{FullCar, FullCarParams};
 pub use half_car::{HalfCar, HalfCarParams};

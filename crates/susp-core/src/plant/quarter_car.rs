@@ -39,9 +39,7 @@ const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
 #[inline(always)]
 pub(crate) fn car_accels(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> (f64, f64) {
     let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
-    let susp = p
-        .suspension
-        .strut_force(p.ks * (zs - zu) + p.bs * (vs - vu), zs - zu);
+    let susp = p.suspension.strut_force(p.ks, p.bs, zs - zu, vs - vu);
     let tyre = tyre_force(p, x, road);
     ((f - susp) / p.ms, (susp - tyre - f) / p.mu)
 }

@@ -1,16 +1,18 @@
 //! The nonlinear elements of one suspension corner, written once and called by every model (the
 //! quarter cars through `quarter_car::car_accels`, the half and full car through
-//! `corner::corner_forces`): the tyre's contact ([`super::tyre`]) and the strut's end stops
-//! ([`super::stops`]).
+//! `corner::corner_forces`): the tyre's contact ([`super::tyre`]), the strut's end stops
+//! ([`super::stops`]) and a nonlinear damper ([`super::damper`]).
 //!
 //! ```text
-//! P = k_s r + b_s r' + P_stop(r)        strut force, extension positive (r = z_s − z_u)
+//! P = k_s r + D(r') + P_stop(r)        strut force, extension positive (r = z_s − z_u)
+//! D(v) = b_s v                         linear damper (default), or F(v) of the damper table
 //! ```
 //!
 //! The linear coefficients (k_s, b_s, k_t, b_t) stay in the models' parameters: the linear
 //! designs (LQR, MPC, Kalman, backstepping) keep using the smooth linearised model, and these
 //! elements act only in the simulated plant.
 
+use super::damper::DamperTable;
 use super::stops::Stops;
 use super::tyre::TyreContact;
 
@@ -21,6 +23,8 @@ pub struct Suspension {
     pub contact: TyreContact,
     /// Bump and rebound stops.
     pub stops: Stops,
+    /// Damper table replacing b_s v (None: the linear damper).
+    pub damper: Option<DamperTable>,
 }
 
 impl Suspension {
@@ -28,15 +32,20 @@ impl Suspension {
     pub const LINEAR: Suspension = Suspension {
         contact: TyreContact::Bilateral,
         stops: Stops::NONE,
+        damper: None,
     };
 
-    /// Strut force P, N: the linear spring and damper `linear` = k_s r + b_s r' (the model's
-    /// own, as it always computed them) plus the stops at travel `travel` r (module doc). Without
-    /// engaged stops `linear` is returned unchanged.
+    /// Strut force P, N, at travel r and strut velocity v for spring rate `ks` and linear
+    /// damping `bs` (module doc). With the linear damper and no engaged stop this is
+    /// k_s r + b_s v, the papers' expression, bit for bit.
     #[inline(always)]
-    pub fn strut_force(&self, linear: f64, travel: f64) -> f64 {
+    pub fn strut_force(&self, ks: f64, bs: f64, travel: f64, velocity: f64) -> f64 {
+        let p = match &self.damper {
+            None => ks * travel + bs * velocity,
+            Some(t) => ks * travel + t.force(velocity),
+        };
         let stop = self.stops.force(travel);
-        if stop != 0.0 { linear + stop } else { linear }
+        if stop != 0.0 { p + stop } else { p }
     }
 
     /// Dynamic tyre force F_t, N, of a tyre whose linear law gives `linear` = k_t δ + b_t δ'

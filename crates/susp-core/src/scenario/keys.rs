@@ -106,6 +106,11 @@ pub enum Kind {
     Text,
     /// A pair [a, b] of reals with a < b.
     Pair,
+    /// A strictly increasing list of 2 to `max_len` finite reals (a table's breakpoints).
+    Increasing {
+        /// Most entries.
+        max_len: usize,
+    },
     /// true or false.
     Bool,
 }

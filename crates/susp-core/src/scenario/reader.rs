@@ -178,6 +178,9 @@ pub(crate) fn describe(key: &Key) -> String {
         Kind::Choice(opts) => format!("one of {}", quoted(opts)),
         Kind::Text => "a string".into(),
         Kind::Pair => format!("a pair [t0, t1] with t0 < t1{unit}"),
+        Kind::Increasing { max_len } => {
+            format!("a strictly increasing list of 2 to {max_len} numbers{unit}")
+        }
         Kind::Bool => "true or false".into(),
     }
 }
@@ -495,6 +498,53 @@ impl<'a, 'i> Table<'a, 'i> {
             toml::Value::Array(vec![pair.0.into(), pair.1.into()]),
         );
         Ok(Some(pair))
+    }
+
+    /// A strictly increasing list of finite reals ([`Kind::Increasing`]); an entry out of order
+    /// is reported at its own position in the file.
+    pub fn increasing(&mut self, key: &Key) -> Result<Option<Vec<f64>>, ScenarioError> {
+        let Kind::Increasing { max_len } = key.kind else {
+            unreachable!("{} is not an increasing list", key.name)
+        };
+        let Some(v) = self.raw(key.name) else {
+            return match key.default {
+                Default::Required => Err(self.missing(key)),
+                _ => Ok(None),
+            };
+        };
+        let items = v
+            .get_ref()
+            .as_array()
+            .filter(|a| (2..=max_len).contains(&a.len()))
+            .ok_or_else(|| self.wrong(key, v))?;
+        let mut out = Vec::with_capacity(items.len());
+        for (i, item) in items.iter().enumerate() {
+            let x = number(item.get_ref())
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| self.wrong(key, item))?;
+            if let Some(&prev) = out.last()
+                && x <= prev
+            {
+                return Err(self.src.error(
+                    &item.span(),
+                    &format!("{}[{i}]", self.full_key(key.name)),
+                    format!(
+                        "{} is not greater than the entry before it, {}: {} must be {}",
+                        number_text(x),
+                        number_text(prev),
+                        key.doc,
+                        describe(key)
+                    ),
+                    None,
+                ));
+            }
+            out.push(x);
+        }
+        self.out.insert(
+            key.name.into(),
+            toml::Value::Array(out.iter().map(|&x| x.into()).collect()),
+        );
+        Ok(Some(out))
     }
 
     /// Rejects every key that was not read, suggesting the nearest of `valid`.

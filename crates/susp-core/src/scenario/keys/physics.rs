@@ -1,7 +1,7 @@
 //! `[vehicle]` keys of the physical limits of the plants (`plant/valve.rs`, …): the simulated
 //! plant's only, never a controller's nominal model, which stays the papers' smooth model.
 
-use super::{Default, Key, choice, pos, real};
+use super::{Default, Key, Kind, choice, pos, real};
 
 /// Valve limits and orifice transition of the hydraulic models (`quarter-car-hydraulic`,
 /// `quarter-car-force-actuator`).
@@ -69,4 +69,22 @@ pub const SUSPENSION: &[Key] = &[
         Default::Real(0.0),
         "progressive (cubic) coefficient k₃ of both stops",
     ),
+    Key {
+        name: "damper_velocity",
+        unit: "m/s",
+        kind: Kind::Increasing {
+            max_len: crate::plant::damper::MAX_POINTS,
+        },
+        default: Default::Optional,
+        doc: "breakpoints v_i of a piecewise-linear damper F(v), v = z_s' − z_u' (positive in rebound), replacing b_s v (with damper_force)",
+    },
+    Key {
+        name: "damper_force",
+        unit: "N",
+        kind: Kind::Increasing {
+            max_len: crate::plant::damper::MAX_POINTS,
+        },
+        default: Default::Optional,
+        doc: "damper forces F_i at damper_velocity (F_i v_i ≥ 0; extrapolated along the end segments)",
+    },
 ];
