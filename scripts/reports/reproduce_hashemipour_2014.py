@@ -24,6 +24,9 @@ TRACKS = 0.25  # tracking error RMS below this fraction of the body-acceleration
 NEAR_LIMIT = 0.75  # "close to the limit": peak travel at least this fraction of 8 cm
 STRONG = 1.5  # "degrades strongly": acceleration RMS grows by at least this factor
 PAPER_ENERGY = (13740.0, 26590.0)
+# The model-inverting laws also run on measured accelerations (`accel_source = "measured"`).
+MEASURED = ["lyapunov", "sliding"]
+ROBUST_MEASURED = 1.2  # the bound for sliding's perturbed / nominal accel RMS
 
 
 def run(susp):
@@ -33,7 +36,7 @@ def run(susp):
         for c in CONTROLLERS
         for r in ROADS
         for suffix in ("", "-robust")
-    ]
+    ] + [SCENARIOS / f"{c}-{r}-robust-measured.toml" for c in MEASURED for r in ROADS]
     res = {}
     for f in files:
         # One run per file: a run that stops (a diverging loop) is a result, not a crash.
@@ -191,6 +194,35 @@ def render(res):
         "",
         "The energy claim counts as reproduced when sliding needs less energy than Lyapunov;"
         " the paper's exact ratio depends on its unstated road inputs.",
+        "",
+        "## Robustness on measured accelerations (not the paper's law)",
+        "",
+        "`*-robust-measured.toml`: the same perturbed plant, the laws fed the plant's body and"
+        " wheel accelerometers instead of their nominal model's accelerations"
+        " (`accel_source = \"measured\"`; on the nominal plant the two are the same, so the"
+        " nominal runs above are the reference). PID does not invert the model (it already"
+        " feeds back the measured body acceleration): its ratio is the one above.",
+        "",
+        "| law | road | accel RMS perturbed / nominal | travel peak (m) | spool at stroke (s) |",
+        "|---|---|---|---|---|",
+    ]
+    for c in MEASURED:
+        for r in ROADS:
+            s = f"{c}-{r}-robust-measured"
+            lines.append(
+                f"| {c} | {r} | {g(ratio(m(s, 'sprung_accel_rms'), m(f'{c}-{r}', 'sprung_accel_rms')))} |"
+                f" {g(m(s, 'susp_travel_peak'))} | {limit(s, 'spool_saturation_time')} |"
+            )
+    ok = all(
+        ratio(m(f"sliding-{r}-robust-measured", "sprung_accel_rms"), m(f"sliding-{r}", "sprung_accel_rms"))
+        <= ROBUST_MEASURED
+        and m(f"sliding-{r}-robust-measured", "susp_travel_peak") < LIMIT
+        for r in ROADS
+    )
+    lines += [
+        "",
+        f"Sliding mode on measured accelerations stays within {ROBUST_MEASURED} × its nominal"
+        f" accel RMS and inside ±8 cm on both roads: {'yes' if ok else '**no**'}.",
         "",
         "",
     ]

@@ -5,8 +5,10 @@
 //! reproduce hold on the shipped scenarios.
 
 use nalgebra::{SMatrix, SVector};
+use susp_core::control::hydraulic::inverse::AccelSource;
 use susp_core::control::hydraulic::pid_reference::Pid;
 use susp_core::control::hydraulic::reference_model::{ReferenceDesign, SkyhookReference};
+use susp_core::control::hydraulic::sliding_two_surface::Switching;
 use susp_core::control::{Lyapunov, LyapunovGains, SlidingGains, SlidingTwoSurface};
 use susp_core::engine::{Hooks, run};
 use susp_core::integrate::rk4_step;
@@ -48,12 +50,18 @@ fn rate(s: &[f64], i0: usize, i1: usize) -> f64 {
 }
 
 fn sliding() -> SlidingTwoSurface {
+    sliding_with(None)
+}
+
+fn sliding_with(switching: Option<Switching>) -> SlidingTwoSurface {
     SlidingTwoSurface::new(
         plant(),
         SlidingGains {
             reference: ReferenceDesign::PAPER,
             k1: 90.0,
             k2: 90.0,
+            accel: AccelSource::Model,
+            switching,
         },
     )
     .unwrap()
@@ -101,6 +109,37 @@ fn pressure_surface_decays_at_k1() {
 }
 
 #[test]
+fn pressure_surface_with_a_boundary_layer_decays_at_k1_plus_eta_over_phi() {
+    // Inside the layer (|s₁| < φ) s₁' = −k₁ s₁ − η s₁/φ: the rate k₁ + η/φ = 90 + 60 1/s.
+    let sw = Some(Switching {
+        boundary_layer: 1e7,
+        eta: 6e8,
+    });
+    let mut c = sliding_with(sw);
+    let mut x0 = start();
+    for _ in 0..5 {
+        x0[5] = spool_target(&mut c, &x0);
+    }
+    let mut c = sliding_with(sw);
+    let s1 = closed_loop(x0, 4000, |x| {
+        let u = c.law(x, &RoadSample::default(), 0.0);
+        let mut sig = [0.0; 12];
+        susp_core::control::Controller::<6, HydraulicQuarterCar>::signal_values(&c, &mut sig);
+        (u, sig[7])
+    });
+    let k = rate(&s1, 0, 3000);
+    assert!(
+        (k - 150.0).abs() < 0.05 * 150.0,
+        "s1 decays at {k} 1/s, not 150"
+    );
+    assert!(
+        s1[0].abs() > 1e4 && s1[0].abs() < 1e7,
+        "inside the layer: s1 = {}",
+        s1[0]
+    );
+}
+
+#[test]
 fn spool_surface_decays_at_k2() {
     let mut c = sliding();
     let mut x0 = start();
@@ -125,6 +164,7 @@ fn lyapunov_law_makes_body_acceleration_decay_at_lambda() {
     let gains = LyapunovGains {
         lambda,
         k_spool: 90.0,
+        accel: AccelSource::Model,
     };
     let p = plant();
     let road = RoadSample::default();

@@ -17,6 +17,7 @@ fn outputs(accel: f64, travel: f64, force: f64) -> Outputs {
         static_load: 3000.0,
         actuator_force: force,
         stop_force: 0.0,
+        wheel_accel: 0.0,
     };
     Outputs {
         sprung_accel: accel,

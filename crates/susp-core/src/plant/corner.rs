@@ -112,6 +112,7 @@ pub(crate) fn corner_outputs<const C: usize>(
     f: &[f64; C],
     road: &[RoadSample; C],
     static_load: &[f64; C],
+    wheel_accel: &[f64; C],
 ) -> [CornerOutputs; MAX_CORNERS] {
     let mut out = [CornerOutputs::default(); MAX_CORNERS];
     for i in 0..C {
@@ -124,6 +125,7 @@ pub(crate) fn corner_outputs<const C: usize>(
             static_load: static_load[i],
             actuator_force: f[i],
             stop_force: corners[i].suspension.stops.force(m.zs[i] - m.zu[i]),
+            wheel_accel: wheel_accel[i],
         };
     }
     out

@@ -285,14 +285,14 @@ impl Plant<14> for FullCar {
     }
 
     fn outputs(&self, x: &SVector<f64, 14>, u: &[f64; 4], road: &[RoadSample; 4]) -> Outputs {
-        let (m, body, _) = self.accels(x, u, road);
+        let (m, body, wheel) = self.accels(x, u, road);
         Outputs {
             sprung_accel: body[0],
             sprung_velocity: x[1],
             pitch_accel: body[1],
             roll_accel: body[2],
             n_corners: 4,
-            corners: corner_outputs(&self.corners, &m, u, road, &self.static_load),
+            corners: corner_outputs(&self.corners, &m, u, road, &self.static_load, &wheel),
             valve: None,
         }
     }

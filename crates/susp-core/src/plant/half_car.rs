@@ -169,14 +169,14 @@ impl Plant<8> for HalfCar {
     }
 
     fn outputs(&self, x: &SVector<f64, 8>, u: &[f64; 2], road: &[RoadSample; 2]) -> Outputs {
-        let (m, body, _) = self.accels(x, u, road);
+        let (m, body, wheel) = self.accels(x, u, road);
         Outputs {
             sprung_accel: body[0],
             sprung_velocity: x[1],
             pitch_accel: body[1],
             roll_accel: 0.0,
             n_corners: 2,
-            corners: corner_outputs(&self.corners, &m, u, road, &self.static_load),
+            corners: corner_outputs(&self.corners, &m, u, road, &self.static_load, &wheel),
             valve: None,
         }
     }

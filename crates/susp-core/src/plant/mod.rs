@@ -67,6 +67,8 @@ pub struct CornerOutputs {
     pub actuator_force: f64,
     /// Bump/rebound stop force in the strut, N (0: no stop engaged).
     pub stop_force: f64,
+    /// Wheel (unsprung) acceleration z_u'', m/s²: what a wheel accelerometer measures.
+    pub wheel_accel: f64,
 }
 
 /// Body and corner outputs of a plant at one instant.

@@ -60,7 +60,7 @@ fn tyre_force(p: &QuarterCarParams, x: &[f64], road: &RoadSample) -> f64 {
 /// Outputs of one quarter-car corner.
 #[inline(always)]
 pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> Outputs {
-    let (a_s, _) = car_accels(p, x, f, road);
+    let (a_s, a_u) = car_accels(p, x, f, road);
     let mut corners = [CornerOutputs::default(); MAX_CORNERS];
     corners[0] = CornerOutputs {
         susp_travel: x[0] - x[2],
@@ -70,6 +70,7 @@ pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSa
         static_load: static_load(p),
         actuator_force: f,
         stop_force: p.suspension.stops.force(x[0] - x[2]),
+        wheel_accel: a_u,
     };
     Outputs {
         sprung_accel: a_s,

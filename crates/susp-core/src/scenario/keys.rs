@@ -22,6 +22,7 @@
 //! [`model_params`], so adding a kind or a model adds its keys everywhere at once.
 
 pub mod lq_inner;
+pub mod model_inversion;
 pub mod physics;
 pub mod two_loop;
 pub use two_loop::{CTRL_DSMC, CTRL_LQG, CTRL_SMC};
@@ -1107,10 +1108,11 @@ pub const CTRL_LYAPUNOV: &[Key] = &[
         Default::Real(90.0),
         "spool-tracking rate k_v (s_v' = −k_v s_v through the valve lag)",
     ),
+    model_inversion::ACCEL_SOURCE,
 ];
 /// `kind = "sliding-two-surface"`: the reference keys, then the surface rates.
-pub const CTRL_SLIDING: &[Key] = &join::<8>(&REFERENCE_KEYS, &SLIDING_OWN);
-const SLIDING_OWN: [Key; 2] = [
+pub const CTRL_SLIDING: &[Key] = &join::<11>(&REFERENCE_KEYS, &SLIDING_OWN);
+const SLIDING_OWN: [Key; 5] = [
     pos(
         "k1",
         "1/s",
@@ -1125,6 +1127,9 @@ const SLIDING_OWN: [Key; 2] = [
         Default::Real(90.0),
         "spool-surface rate k₂ (s₂ = x_v − x_v,des, s₂' = −k₂ s₂)",
     ),
+    model_inversion::ACCEL_SOURCE,
+    model_inversion::BOUNDARY_LAYER,
+    model_inversion::ETA,
 ];
 
 /// `w_accel`: the LQ weights shared by `lqr` and `mpc` (stage cost

@@ -23,11 +23,40 @@
 //! (needed only through the tyre damping b_t) is the backward difference of z_r' between
 //! controller samples. Seal friction, where the nominal model has any, is not inverted: it acts
 //! as a disturbance (Hashemipour et al. 2014's model has none).
+//!
+//! The accelerations z_s'', z_u'' (and with them a_rel in the jerks) come from the nominal model
+//! ([`AccelSource::Model`], the paper's law) or from the plant's body and wheel accelerometers at
+//! the controller sample ([`AccelSource::Measured`]). The model's accelerations carry every
+//! parameter error straight into the feed-forward: under a 40 % tyre-stiffness error the wheel
+//! acceleration k_t (z_u − z_r)/m_u is wrong by that much, and through the stiff pressure loop
+//! the perturbed closed loop becomes unstable even for small signals (the unit test of
+//! `sliding_two_surface.rs` shows it on the linearised loop); measured accelerations remove that
+//! path.
 
 use nalgebra::SVector;
 
 use crate::num::sqrt;
-use crate::plant::{HydraulicQuarterCar, RoadSample};
+use crate::plant::{HydraulicQuarterCar, Outputs, RoadSample};
+
+/// Where a model-inverting law takes the body and wheel accelerations from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AccelSource {
+    /// The nominal model's accelerations at the measured state (the paper's law).
+    #[default]
+    Model,
+    /// The plant's body and wheel accelerometers at the controller sample.
+    Measured,
+}
+
+impl AccelSource {
+    /// Scenario name.
+    pub fn name(self) -> &'static str {
+        match self {
+            AccelSource::Model => "model",
+            AccelSource::Measured => "measured",
+        }
+    }
+}
 
 /// Nominal-model derivatives at one measured state.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -60,6 +89,40 @@ impl Kinematics {
         let tyre = c.kt * (x[2] - road.height) + c.bt * (x[3] - road.velocity);
         let a_s = (force - susp) / c.ms;
         let a_u = (susp - tyre - force) / c.mu;
+        Self::with_accels(model, x, road, road_accel, a_s, a_u)
+    }
+
+    /// The derivatives at state `x` with the accelerations of `source`: the nominal model's
+    /// ([`Kinematics::of`]) or the measured `y.sprung_accel` and wheel acceleration.
+    pub fn sourced(
+        model: &HydraulicQuarterCar,
+        x: &SVector<f64, 6>,
+        road: &RoadSample,
+        road_accel: f64,
+        source: AccelSource,
+        y: &Outputs,
+    ) -> Self {
+        match source {
+            AccelSource::Model => Self::of(model, x, road, road_accel),
+            AccelSource::Measured => {
+                let (a_s, a_u) = (y.sprung_accel, y.corners[0].wheel_accel);
+                Self::with_accels(model, x, road, road_accel, a_s, a_u)
+            }
+        }
+    }
+
+    /// The jerks and pressure rate of the nominal model at state `x` for body and wheel
+    /// accelerations `a_s`, `a_u` (m/s²).
+    pub fn with_accels(
+        model: &HydraulicQuarterCar,
+        x: &SVector<f64, 6>,
+        road: &RoadSample,
+        road_accel: f64,
+        a_s: f64,
+        a_u: f64,
+    ) -> Self {
+        let (c, h) = (&model.car, &model.hyd);
+        let v = x[1] - x[3];
         let p_dot = model.pressure_rate(x);
         let a_rel = a_s - a_u;
         let susp_rate = c.ks * v + c.bs * a_rel;

@@ -18,11 +18,16 @@
 //!
 //! The law has no reference model and no travel term: it holds the body still in inertial space
 //! and lets the suspension absorb the road, which is why the paper finds large travel.
+//!
+//! `accel` chooses where a and a_rel come from ([`AccelSource`]): the nominal model (the paper)
+//! or the plant's accelerometers.
 
 use nalgebra::SVector;
 
 use crate::SimError;
-use crate::control::hydraulic::inverse::{Kinematics, RoadAccel, spool_command, spool_for_rate};
+use crate::control::hydraulic::inverse::{
+    AccelSource, Kinematics, RoadAccel, spool_command, spool_for_rate,
+};
 use crate::control::{Context, Controller};
 use crate::plant::{HydraulicQuarterCar, RoadSample};
 use crate::signal::SignalInfo;
@@ -34,6 +39,8 @@ pub struct LyapunovGains {
     pub lambda: f64,
     /// Spool-tracking rate k_v, 1/s.
     pub k_spool: f64,
+    /// Where the accelerations come from.
+    pub accel: AccelSource,
 }
 
 /// The Lyapunov controller on the hydraulic quarter car.
@@ -75,11 +82,17 @@ impl Lyapunov {
         }
     }
 
-    /// The valve command at state `x` on road `road` with road acceleration `road_accel`.
+    /// The valve command at state `x` on road `road` with road acceleration `road_accel`, with
+    /// the nominal model's accelerations.
     pub fn law(&mut self, x: &SVector<f64, 6>, road: &RoadSample, road_accel: f64) -> f64 {
+        let kin = Kinematics::of(&self.model, x, road, road_accel);
+        self.law_with(x, &kin)
+    }
+
+    /// The valve command at state `x` for the derivatives `kin`.
+    pub fn law_with(&mut self, x: &SVector<f64, 6>, kin: &Kinematics) -> f64 {
         let m = &self.model;
         let (c, area, lambda) = (&m.car, m.hyd.area, self.gains.lambda);
-        let kin = Kinematics::of(m, x, road, road_accel);
         let v = x[1] - x[3];
         let a_rel = kin.a_s - kin.a_u;
         let j_rel = kin.j_s - kin.j_u;
@@ -87,7 +100,7 @@ impl Lyapunov {
         self.lyapunov = kin.a_s * kin.a_s;
         self.p_rate_des = (-lambda * c.ms * kin.a_s + c.ks * v + c.bs * a_rel) / area;
         let p_rate_dot = (-lambda * c.ms * kin.j_s + c.ks * a_rel + c.bs * j_rel) / area;
-        let target = spool_for_rate(m, x, &kin, self.p_rate_des, p_rate_dot);
+        let target = spool_for_rate(m, x, kin, self.p_rate_des, p_rate_dot);
         self.x_v_des = target.x_v;
         let (u, s_v) = spool_command(m.hyd.tau, x[5], &target, self.gains.k_spool);
         self.s_v = s_v;
@@ -99,7 +112,15 @@ impl Lyapunov {
 impl Controller<6, HydraulicQuarterCar> for Lyapunov {
     fn update(&mut self, cx: &Context<'_, 6, HydraulicQuarterCar>) -> Result<f64, SimError> {
         let road_accel = self.road_accel.update(cx.road.velocity, cx.dt);
-        Ok(self.law(cx.x, cx.road, road_accel))
+        let kin = Kinematics::sourced(
+            &self.model,
+            cx.x,
+            cx.road,
+            road_accel,
+            self.gains.accel,
+            cx.y,
+        );
+        Ok(self.law_with(cx.x, &kin))
     }
     fn signals(&self) -> &'static [SignalInfo] {
         &SIGNALS

@@ -22,11 +22,26 @@
 //! wheel), so the plant follows the reference model's body law, not its trajectory exactly; the
 //! reference model integrated alongside ([`SkyhookReference`]) is what the tracking is measured
 //! against. Defaults k₁ = k₂ = 90 1/s, C_sky = 1000 N s/m.
+//!
+//! Options beyond the paper: `accel` takes the accelerations (z_s'', z_u'' in ξ', ξ'' and the
+//! jerks) from the plant's accelerometers instead of the nominal model ([`AccelSource`]); and a
+//! switching term with boundary layer φ and gain η on the pressure surface,
+//!
+//! ```text
+//! s₁' = −k₁ s₁ − η sat(s₁/φ)        sat(σ) = clamp(σ, −1, 1)
+//! ```
+//!
+//! (Slotine & Li, *Applied Nonlinear Control*, 1991, §7.2: the boundary layer trades the ideal
+//! switching's chattering for a bounded tracking error φ), differentiated analytically like the
+//! rest: d/dt η sat(s₁/φ) = η s₁'/φ inside the layer, 0 outside. Without `eta` the law is the
+//! paper's.
 
 use nalgebra::SVector;
 
 use crate::SimError;
-use crate::control::hydraulic::inverse::{Kinematics, RoadAccel, spool_command, spool_for_rate};
+use crate::control::hydraulic::inverse::{
+    AccelSource, Kinematics, RoadAccel, spool_command, spool_for_rate,
+};
 use crate::control::hydraulic::reference_model::{
     REFERENCE_SIGNALS, ReferenceDesign, SkyhookReference, reference_coordinates,
 };
@@ -44,6 +59,32 @@ pub struct SlidingGains {
     pub k1: f64,
     /// Spool-surface rate k₂, 1/s.
     pub k2: f64,
+    /// Where the accelerations come from.
+    pub accel: AccelSource,
+    /// Switching term on the pressure surface (None: the paper's law).
+    pub switching: Option<Switching>,
+}
+
+/// The boundary-layer switching term η sat(s₁/φ) of the pressure surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Switching {
+    /// Boundary-layer width φ, Pa.
+    pub boundary_layer: f64,
+    /// Switching gain η, Pa/s.
+    pub eta: f64,
+}
+
+impl Switching {
+    /// η sat(s₁/φ) and its time derivative for surface `s1` (Pa) moving at `s1_dot` (Pa/s).
+    #[inline]
+    pub fn term(&self, s1: f64, s1_dot: f64) -> (f64, f64) {
+        let sigma = s1 / self.boundary_layer;
+        if sigma.abs() < 1.0 {
+            (self.eta * sigma, self.eta * s1_dot / self.boundary_layer)
+        } else {
+            (self.eta * sigma.signum(), 0.0)
+        }
+    }
 }
 
 /// The two-surface sliding controller on the hydraulic quarter car.
@@ -105,16 +146,28 @@ impl SlidingTwoSurface {
     }
 
     /// The law at state `x` on road `road` with road acceleration `road_accel`: the valve
-    /// command, with the surfaces and desired values stored.
+    /// command, with the surfaces and desired values stored, on the nominal model's
+    /// accelerations.
     pub fn law(
         &mut self,
         x: &SVector<f64, 6>,
         road: &crate::plant::RoadSample,
         road_accel: f64,
     ) -> f64 {
+        let kin = Kinematics::of(&self.model, x, road, road_accel);
+        self.law_with(x, road, road_accel, &kin)
+    }
+
+    /// The law for the derivatives `kin` at state `x` (road as in [`SlidingTwoSurface::law`]).
+    pub fn law_with(
+        &mut self,
+        x: &SVector<f64, 6>,
+        road: &crate::plant::RoadSample,
+        road_accel: f64,
+        kin: &Kinematics,
+    ) -> f64 {
         let m = &self.model;
         let (area, c_sky, k) = (m.hyd.area, self.reference.c_sky, self.reference.k);
-        let kin = Kinematics::of(m, x, road, road_accel);
         let xi = reference_coordinates(x.as_slice(), road);
         let xi_dot = SVector::<f64, 4>::new(x[3] - road.velocity, kin.a_u, x[1] - x[3], kin.a_s);
         let xi_ddot =
@@ -124,9 +177,14 @@ impl SlidingTwoSurface {
         let p_des_ddot = (-(k * xi_ddot)[0] - c_sky * kin.j_s) / area;
         let k1 = self.gains.k1;
         self.s1 = x[4] - self.p_des;
-        let rate = p_des_dot - k1 * self.s1;
-        let rate_dot = p_des_ddot - k1 * (kin.p_dot - p_des_dot);
-        let target = spool_for_rate(m, x, &kin, rate, rate_dot);
+        let mut rate = p_des_dot - k1 * self.s1;
+        let mut rate_dot = p_des_ddot - k1 * (kin.p_dot - p_des_dot);
+        if let Some(sw) = &self.gains.switching {
+            let (term, term_dot) = sw.term(self.s1, kin.p_dot - p_des_dot);
+            rate -= term;
+            rate_dot -= term_dot;
+        }
+        let target = spool_for_rate(m, x, kin, rate, rate_dot);
         self.x_v_des = target.x_v;
         let (u, s2) = spool_command(m.hyd.tau, x[5], &target, self.gains.k2);
         self.s2 = s2;
@@ -139,7 +197,15 @@ impl Controller<6, HydraulicQuarterCar> for SlidingTwoSurface {
     fn update(&mut self, cx: &Context<'_, 6, HydraulicQuarterCar>) -> Result<f64, SimError> {
         self.reference.advance(cx.dt, cx.road);
         let road_accel = self.road_accel.update(cx.road.velocity, cx.dt);
-        Ok(self.law(cx.x, cx.road, road_accel))
+        let kin = Kinematics::sourced(
+            &self.model,
+            cx.x,
+            cx.road,
+            road_accel,
+            self.gains.accel,
+            cx.y,
+        );
+        Ok(self.law_with(cx.x, cx.road, road_accel, &kin))
     }
     fn signals(&self) -> &'static [SignalInfo] {
         &SIGNALS
