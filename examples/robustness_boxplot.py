@@ -3,7 +3,9 @@ of the body-acceleration RMS per controller over the shipped corners studies (m_
 k_t ±40 %, 2^2 corners plus the nominal plant; the controllers keep their nominal model).
 
 Runs each study with ``susp.sweep`` (on the Rust thread pool; pass ``--dask`` to spread the
-samples over a local Dask cluster instead) and marks the nominal plant on each box.
+samples over a local Dask cluster instead), draws every sample as a dot, marks the nominal plant
+on each box and writes under each box how many samples reached the supply pressure and the
+spool stroke (the studies give the spool a ±3 mm stroke; no sample stops there).
 
     pip install "./crates/susp-py[plot]"
     python examples/robustness_boxplot.py [OUT.png] [--monte-carlo] [--dask]
@@ -63,6 +65,17 @@ def main(argv: list[str] | None = None) -> Path:
         ax.plot([i] * int(r.ok.sum()), r.metrics[METRIC][r.ok], ".", color="tab:blue", alpha=0.4)
         if r.failed:
             ax.annotate(f"{r.failed} failed", (i, ax.get_ylim()[1]), ha="center", va="top")
+        at = r.report.get("samples_at_limit", {})
+        ax.annotate(
+            f"{at.get('supply_pressure_time', 0)} at P_s\n{at.get('spool_saturation_time', 0)} at stroke",
+            (i, 0.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, 4),
+            textcoords="offset points",
+            ha="center",
+            va="bottom",
+            fontsize=8,
+        )
     ax.set_ylabel("body acceleration RMS (m/s²)")
     ax.set_title("Hashemipour 2014: plant m_s ±30 %, k_t ±40 % (whiskers: min–max)")
     ax.legend(loc="upper left")
@@ -73,7 +86,8 @@ def main(argv: list[str] | None = None) -> Path:
         s = r.statistics[METRIC]
         print(
             f"{label.replace(chr(10), ' ')}: nominal {s['nominal']:.4f}, "
-            f"min {s['min']:.4f}, max {s['max']:.4f} m/s² over {s['count']} samples"
+            f"min {s['min']:.4f}, max {s['max']:.4f} m/s² over {s['count']} samples; "
+            f"at a limit: {r.report.get('samples_at_limit', {})}"
         )
     out: Path = args.out
     return out

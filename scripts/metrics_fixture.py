@@ -58,7 +58,10 @@ def record(exit_code: int, stdout: str, stderr: str) -> dict[str, Any]:
     if "statistics" in doc:
         stats = {k: v for k, v in doc["statistics"].items() if not is_timing(k)}
         counts = {k: doc[k] for k in ("total", "completed", "failed") if k in doc}
-        return {"exit": 0, "study": counts, "statistics": stats}
+        out = {"exit": 0, "study": counts, "statistics": stats}
+        if "samples_at_limit" in doc:
+            out["samples_at_limit"] = doc["samples_at_limit"]
+        return out
     metrics = {k: v for k, v in doc["metrics"].items() if not is_timing(k)}
     return {"exit": 0, "metrics": metrics}
 

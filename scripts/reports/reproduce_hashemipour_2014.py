@@ -26,6 +26,8 @@ STRONG = 1.5  # "degrades strongly": acceleration RMS grows by at least this fac
 PAPER_ENERGY = (13740.0, 26590.0)
 # The model-inverting laws also run on measured accelerations (`accel_source = "measured"`).
 MEASURED = ["lyapunov", "sliding"]
+# The corners studies (m_s ±30 %, k_t ±40 %, 4 corners + nominal) with the ±3 mm stroke.
+CORNERS = ["pid", "lyapunov", "sliding"]
 ROBUST_MEASURED = 1.2  # the bound for sliding's perturbed / nominal accel RMS
 
 
@@ -38,6 +40,10 @@ def run(susp):
         for suffix in ("", "-robust")
     ] + [SCENARIOS / f"{c}-{r}-robust-measured.toml" for c in MEASURED for r in ROADS]
     res = {}
+    for c in CORNERS:
+        f = SCENARIOS / f"{c}-bump-corners.toml"
+        p = subprocess.run([str(susp), "run", str(f), "--json", "--no-log"], capture_output=True, text=True)
+        res[f.stem] = json.loads(p.stdout) if p.returncode == 0 else {"error": p.stderr.strip()}
     for f in files:
         # One run per file: a run that stops (a diverging loop) is a result, not a crash.
         p = subprocess.run(
@@ -224,8 +230,31 @@ def render(res):
         f"Sliding mode on measured accelerations stays within {ROBUST_MEASURED} × its nominal"
         f" accel RMS and inside ±8 cm on both roads: {'yes' if ok else '**no**'}.",
         "",
+        "## The corners studies: samples at a limit",
         "",
+        "`*-bump-corners.toml` (the paper's laws on model accelerations, ±3 mm stroke): of the"
+        " samples that ran, how many reached the supply pressure, the spool stroke or the"
+        " ±8 cm travel limit (before the valve model of `plant/valve.rs`, a sample that drove"
+        " |P_L| to P_s stopped there)."
+        " The 1 000-sample Monte Carlo `sliding-random-montecarlo.toml` reports the same counts"
+        " (`samples_at_limit` in `susp run --json`; pinned by `tests/fixtures/metrics.json`).",
+        "",
+        "| study | samples | \\|P_L\\| ≥ P_s | spool at stroke | travel > ±8 cm | accel RMS min–max (m/s²) |",
+        "|---|---|---|---|---|---|",
     ]
+    for c in CORNERS:
+        d = res[f"{c}-bump-corners"]
+        if "error" in d:
+            lines.append(f"| {c}-bump-corners | failed: {d['error']} | | | | |")
+            continue
+        at = d.get("samples_at_limit", {})
+        acc = d["statistics"]["sprung_accel_rms"]
+        lines.append(
+            f"| {c}-bump-corners | {d['completed'] - d['failed']} of {d['total']} |"
+            f" {at.get('supply_pressure_time', 0)} | {at.get('spool_saturation_time', 0)} |"
+            f" {at.get('travel_limit_exceeded', 0)} | {g(acc['min'])}–{g(acc['max'])} |"
+        )
+    lines += ["", ""]
     return "\n".join(lines) + NOTES
 
 

@@ -261,6 +261,15 @@ fn text(report: &SweepReport) -> String {
         }
         out += &format!("  {}\n", s.unit);
     }
+    let limits: Vec<String> = report
+        .stats
+        .iter()
+        .filter(|s| susp_core::engine::sweep::LIMIT_METRICS.contains(&s.name))
+        .map(|s| format!("{} {}/{}", s.name, s.positive, s.count))
+        .collect();
+    if !limits.is_empty() {
+        out += &format!("samples at a limit: {}\n", limits.join(", "));
+    }
     if let Some(w) = &report.worst {
         let at = report.stats.iter().position(|s| s.name == p.worst_metric);
         let value = match (&w.outcome, at) {

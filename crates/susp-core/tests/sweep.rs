@@ -431,3 +431,36 @@ fn grouped_samples_equal_their_runs_alone_bit_for_bit() {
         assert!(failed < 10, "{}: some samples run to the end", s.name);
     }
 }
+
+#[test]
+fn the_report_counts_the_samples_that_reach_a_limit() {
+    // A 1 mm valve opening held open: the stroke grid 0.1, 3.4, 6.7, 10 mm clips the first
+    // sample only (the spool settles at the 1 mm command otherwise).
+    let text = r#"
+name = "stroke"
+[sim]
+duration = 0.3
+dt = 1e-4
+[vehicle]
+model = "quarter-car-hydraulic"
+spool_max = 5e-3
+[road]
+kind = "flat"
+[controller]
+kind = "open-loop"
+waveform = "constant"
+offset = 1e-3
+[perturbation]
+sampling = "grid"
+levels = 4
+spool_max = { min = 1e-4, max = 1e-2 }
+"#;
+    let s = Scenario::parse(text, None).unwrap();
+    let nominal = nominal_metrics(&s).unwrap();
+    let r = sweep(&s, &nominal, &SweepOptions::default()).unwrap();
+    assert_eq!((r.completed, r.failures.len()), (4, 0));
+    let doc = r.to_json();
+    assert_eq!(doc["samples_at_limit"]["spool_saturation_time"], 1, "{doc}");
+    assert_eq!(doc["samples_at_limit"]["supply_pressure_time"], 0, "{doc}");
+    assert_eq!(doc["samples_at_limit"]["liftoff_time"], 0, "{doc}");
+}

@@ -22,7 +22,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-pub use report::QUANTILES;
+pub use report::{LIMIT_METRICS, QUANTILES};
 pub use report::{MetricStats, SampleResult, SweepReport};
 pub use stats::{EXACT_QUANTILES, Summary};
 

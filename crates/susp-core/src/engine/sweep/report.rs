@@ -56,6 +56,8 @@ pub struct MetricStats {
     pub nominal: f64,
     /// Samples that reported it.
     pub count: u64,
+    /// Samples whose value was above zero.
+    pub positive: u64,
     /// Mean.
     pub mean: f64,
     /// Sample standard deviation (NaN below two samples).
@@ -67,6 +69,17 @@ pub struct MetricStats {
     /// The [`QUANTILES`], in order.
     pub quantiles: [f64; 3],
 }
+
+/// The metrics of a physical limit (time spent at it, or whether it was passed): the report
+/// counts, for each, the samples that reached it (`samples_at_limit`) — what used to stop a run
+/// is now a number of samples.
+pub const LIMIT_METRICS: &[&str] = &[
+    "supply_pressure_time",
+    "spool_saturation_time",
+    "liftoff_time",
+    "bump_stop_time",
+    "travel_limit_exceeded",
+];
 
 /// The result of a study.
 #[derive(Debug, Clone)]
@@ -203,6 +216,15 @@ impl SweepReport {
             "statistics": stats,
             "failures": self.failures.iter().map(|f| self.sample_json(f)).collect::<Vec<_>>(),
         });
+        let at_limit: Map<String, Value> = self
+            .stats
+            .iter()
+            .filter(|s| LIMIT_METRICS.contains(&s.name))
+            .map(|s| (s.name.to_owned(), json!(s.positive)))
+            .collect();
+        if !at_limit.is_empty() {
+            doc["samples_at_limit"] = Value::Object(at_limit);
+        }
         if let Some(e) = &self.log_error {
             doc["log_error"] = json!(e);
         }

@@ -82,6 +82,8 @@ impl Quantiles {
 #[derive(Debug, Clone)]
 struct Running {
     count: u64,
+    /// Samples with a value above zero (for a limit metric: samples that reached the limit).
+    positive: u64,
     mean: f64,
     m2: f64,
     min: f64,
@@ -93,6 +95,7 @@ impl Default for Running {
     fn default() -> Self {
         Self {
             count: 0,
+            positive: 0,
             mean: 0.0,
             m2: 0.0,
             min: f64::INFINITY,
@@ -108,6 +111,7 @@ impl Running {
             return;
         }
         self.count += 1;
+        self.positive += (x > 0.0) as u64;
         let d = x - self.mean;
         self.mean += d / self.count as f64;
         self.m2 += d * (x - self.mean);
@@ -230,6 +234,7 @@ impl Summary {
                     unit,
                     nominal,
                     count: s.count,
+                    positive: s.positive,
                     mean: if some { s.mean } else { f64::NAN },
                     std: if s.count > 1 {
                         (s.m2 / (s.count - 1) as f64).sqrt()
