@@ -154,13 +154,16 @@ fn pos(text: &str, needle: &str) -> (usize, usize) {
     )
 }
 
+/// The error of a quarter-car scenario with the `[vehicle]` lines `extra`, and its text.
+fn error_of(extra: &str) -> (susp_core::scenario::ScenarioError, String) {
+    let text = scenario("quarter-car", extra);
+    (Scenario::parse(&text, Some("t.toml")).unwrap_err(), text)
+}
+
 #[test]
 fn bad_tables_are_located_errors() {
-    let text = scenario(
-        "quarter-car",
-        "damper_velocity = [-1.0, 0.5, 0.2]\ndamper_force = [-100.0, 50.0, 80.0]",
-    );
-    let e = Scenario::parse(&text, Some("t.toml")).unwrap_err();
+    let (e, text) =
+        error_of("damper_velocity = [-1.0, 0.5, 0.2]\ndamper_force = [-100.0, 50.0, 80.0]");
     assert_eq!(e.key, "vehicle.damper_velocity[2]", "{e}");
     assert_eq!((e.line, e.column), pos(&text, "0.2]"), "{e}");
     assert!(
@@ -168,32 +171,15 @@ fn bad_tables_are_located_errors() {
             .contains("not greater than the entry before it, 0.5"),
         "{e}"
     );
-
-    let text = scenario(
-        "quarter-car",
-        "damper_velocity = [-1.0, 1.0]\ndamper_force = [-100.0, 50.0, 80.0]",
-    );
-    let e = Scenario::parse(&text, Some("t.toml")).unwrap_err();
+    let (e, _) = error_of("damper_velocity = [-1.0, 1.0]\ndamper_force = [-100.0, 50.0, 80.0]");
     assert_eq!(e.key, "vehicle.damper_force", "{e}");
     assert!(e.message.contains("3 forces for 2 velocities"), "{e}");
-
-    let text = scenario(
-        "quarter-car",
-        "damper_velocity = [-1.0, 1.0]\ndamper_force = [100.0, 150.0]",
-    );
-    let e = Scenario::parse(&text, Some("t.toml")).unwrap_err();
+    let (e, _) = error_of("damper_velocity = [-1.0, 1.0]\ndamper_force = [100.0, 150.0]");
     assert!(e.message.contains("F v < 0"), "{e}");
-
-    let text = scenario("quarter-car", "damper_velocity = [-1.0, 1.0]");
-    let e = Scenario::parse(&text, Some("t.toml")).unwrap_err();
+    let (e, _) = error_of("damper_velocity = [-1.0, 1.0]");
     assert_eq!(e.key, "vehicle.damper_velocity", "{e}");
     assert!(e.message.contains("needs `damper_force`"), "{e}");
-
-    let text = scenario(
-        "quarter-car",
-        "damper_velocity = [0.0]\ndamper_force = [0.0]",
-    );
-    let e = Scenario::parse(&text, Some("t.toml")).unwrap_err();
+    let (e, _) = error_of("damper_velocity = [0.0]\ndamper_force = [0.0]");
     assert!(
         e.message
             .contains("a strictly increasing list of 2 to 16 numbers"),

@@ -81,61 +81,52 @@ fn spool_target(c: &mut SlidingTwoSurface, x: &V6) -> f64 {
     sig[8]
 }
 
-#[test]
-fn pressure_surface_decays_at_k1() {
-    let mut c = sliding();
+/// The pressure surface's decay rate from a start on the spool surface, and its start value,
+/// for the sliding law with `switching`.
+fn pressure_surface_rate(switching: Option<Switching>) -> (f64, f64) {
+    let mut c = sliding_with(switching);
     let mut x0 = start();
     // Iterate x_v onto x_v,des(x) (x_v enters x_v,des only through P_L' in its derivative).
     for _ in 0..5 {
         x0[5] = spool_target(&mut c, &x0);
     }
-    let mut c = sliding();
+    let mut c = sliding_with(switching);
     let s1 = closed_loop(x0, 4000, |x| {
         let u = c.law(x, &RoadSample::default(), 0.0);
         let mut sig = [0.0; 12];
         susp_core::control::Controller::<6, HydraulicQuarterCar>::signal_values(&c, &mut sig);
         (u, sig[7])
     });
-    let k = rate(&s1, 0, 3000);
+    (rate(&s1, 0, 3000), s1[0])
+}
+
+#[test]
+fn pressure_surface_decays_at_k1() {
+    let (k, s1) = pressure_surface_rate(None);
     assert!(
         (k - 90.0).abs() < 0.05 * 90.0,
         "s1 decays at {k} 1/s, not 90"
     );
     assert!(
-        s1[0].abs() > 1e4,
-        "the test must start off the surface (s1 = {})",
-        s1[0]
+        s1.abs() > 1e4,
+        "the test must start off the surface (s1 = {s1})"
     );
 }
 
 #[test]
 fn pressure_surface_with_a_boundary_layer_decays_at_k1_plus_eta_over_phi() {
     // Inside the layer (|s₁| < φ) s₁' = −k₁ s₁ − η s₁/φ: the rate k₁ + η/φ = 90 + 60 1/s.
-    let sw = Some(Switching {
+    let (k, s1) = pressure_surface_rate(Some(Switching {
         boundary_layer: 1e7,
         eta: 6e8,
-    });
-    let mut c = sliding_with(sw);
-    let mut x0 = start();
-    for _ in 0..5 {
-        x0[5] = spool_target(&mut c, &x0);
-    }
-    let mut c = sliding_with(sw);
-    let s1 = closed_loop(x0, 4000, |x| {
-        let u = c.law(x, &RoadSample::default(), 0.0);
-        let mut sig = [0.0; 12];
-        susp_core::control::Controller::<6, HydraulicQuarterCar>::signal_values(&c, &mut sig);
-        (u, sig[7])
-    });
-    let k = rate(&s1, 0, 3000);
+    }));
     assert!(
         (k - 150.0).abs() < 0.05 * 150.0,
         "s1 decays at {k} 1/s, not 150"
     );
     assert!(
-        s1[0].abs() > 1e4 && s1[0].abs() < 1e7,
-        "inside the layer: s1 = {}",
-        s1[0]
+        s1.abs() > 1e4 && s1.abs() < 1e7,
+        "inside the layer: s1 = {s1}"
     );
 }
 

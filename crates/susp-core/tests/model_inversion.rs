@@ -89,23 +89,22 @@ fn lyapunov(source: AccelSource) -> impl FnMut(&V6, &Kinematics) -> f64 {
     move |x, kin| c.law_with(x, kin)
 }
 
+/// The perturbed loop's fastest growth rate with model and with measured accelerations.
+fn both_sources<L: FnMut(&V6, &Kinematics) -> f64>(
+    name: &str,
+    law: impl Fn(AccelSource) -> L,
+) -> (f64, f64) {
+    let [model, measured] = [AccelSource::Model, AccelSource::Measured]
+        .map(|source| fastest_growth(&perturbed(), source, law(source)));
+    eprintln!("{name}: fastest mode {model:.2} 1/s (model), {measured:.2e} 1/s (measured)");
+    (model, measured)
+}
+
 #[test]
 fn the_perturbed_loop_is_unstable_on_model_accelerations_and_stable_on_measured_ones() {
     // The sliding law: unstable on model accelerations (≈ +8.5 1/s near 12 Hz, as an independent
     // scipy linearisation found), stable on measured ones.
-    let with_model = fastest_growth(
-        &perturbed(),
-        AccelSource::Model,
-        sliding(AccelSource::Model),
-    );
-    let with_measured = fastest_growth(
-        &perturbed(),
-        AccelSource::Measured,
-        sliding(AccelSource::Measured),
-    );
-    eprintln!(
-        "sliding: fastest mode {with_model:.2} 1/s (model), {with_measured:.2} 1/s (measured)"
-    );
+    let (with_model, with_measured) = both_sources("sliding", sliding);
     assert!(
         with_model > 1.0,
         "model accelerations should destabilise: {with_model}"
@@ -117,19 +116,7 @@ fn the_perturbed_loop_is_unstable_on_model_accelerations_and_stable_on_measured_
     // The Lyapunov law: ≈ +28.5 1/s on model accelerations; on measured ones no mode grows, but
     // the body-height mode is only marginally damped (|Re| < 1e-3 1/s): the law regulates the
     // body acceleration alone (a' = −λ a) and leaves the height to the valve leakage β.
-    let with_model = fastest_growth(
-        &perturbed(),
-        AccelSource::Model,
-        lyapunov(AccelSource::Model),
-    );
-    let with_measured = fastest_growth(
-        &perturbed(),
-        AccelSource::Measured,
-        lyapunov(AccelSource::Measured),
-    );
-    eprintln!(
-        "lyapunov: fastest mode {with_model:.2} 1/s (model), {with_measured:.2e} 1/s (measured)"
-    );
+    let (with_model, with_measured) = both_sources("lyapunov", lyapunov);
     assert!(
         with_model > 1.0,
         "model accelerations should destabilise: {with_model}"

@@ -35,6 +35,7 @@
 
 use nalgebra::SVector;
 
+use crate::control::Context;
 use crate::num::sqrt;
 use crate::plant::{HydraulicQuarterCar, Outputs, RoadSample};
 
@@ -109,6 +110,17 @@ impl Kinematics {
                 Self::with_accels(model, x, road, road_accel, a_s, a_u)
             }
         }
+    }
+
+    /// The derivatives at the controller sample `cx` (its state, road and outputs) with the
+    /// accelerations of `source`.
+    pub fn at_sample(
+        model: &HydraulicQuarterCar,
+        cx: &Context<'_, 6, HydraulicQuarterCar>,
+        road_accel: f64,
+        source: AccelSource,
+    ) -> Self {
+        Self::sourced(model, cx.x, cx.road, road_accel, source, cx.y)
     }
 
     /// The jerks and pressure rate of the nominal model at state `x` for body and wheel

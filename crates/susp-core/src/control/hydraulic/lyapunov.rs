@@ -112,14 +112,7 @@ impl Lyapunov {
 impl Controller<6, HydraulicQuarterCar> for Lyapunov {
     fn update(&mut self, cx: &Context<'_, 6, HydraulicQuarterCar>) -> Result<f64, SimError> {
         let road_accel = self.road_accel.update(cx.road.velocity, cx.dt);
-        let kin = Kinematics::sourced(
-            &self.model,
-            cx.x,
-            cx.road,
-            road_accel,
-            self.gains.accel,
-            cx.y,
-        );
+        let kin = Kinematics::at_sample(&self.model, cx, road_accel, self.gains.accel);
         Ok(self.law_with(cx.x, &kin))
     }
     fn signals(&self) -> &'static [SignalInfo] {

@@ -197,14 +197,7 @@ impl Controller<6, HydraulicQuarterCar> for SlidingTwoSurface {
     fn update(&mut self, cx: &Context<'_, 6, HydraulicQuarterCar>) -> Result<f64, SimError> {
         self.reference.advance(cx.dt, cx.road);
         let road_accel = self.road_accel.update(cx.road.velocity, cx.dt);
-        let kin = Kinematics::sourced(
-            &self.model,
-            cx.x,
-            cx.road,
-            road_accel,
-            self.gains.accel,
-            cx.y,
-        );
+        let kin = Kinematics::at_sample(&self.model, cx, road_accel, self.gains.accel);
         Ok(self.law_with(cx.x, cx.road, road_accel, &kin))
     }
     fn signals(&self) -> &'static [SignalInfo] {
