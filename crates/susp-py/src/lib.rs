@@ -25,6 +25,7 @@ use susp_core::scenario::{self, LoadError, Scenario};
 
 mod convert;
 mod linalg;
+mod linear;
 mod os_error;
 mod sweep;
 mod warn;
@@ -205,7 +206,9 @@ fn run_err(py: Python<'_>, e: engine::Error, log: Option<&Path>, written: bool) 
             Some(p) => os_err(py, &io, "writing log", p),
             None => os_err_at(py, &io, "I/O error", None),
         },
-        e @ engine::Error::Design(_) => pyo3::exceptions::PyValueError::new_err(e.to_string()),
+        e @ (engine::Error::Design(_) | engine::Error::Unsupported { .. }) => {
+            pyo3::exceptions::PyValueError::new_err(e.to_string())
+        }
     }
 }
 
@@ -564,6 +567,7 @@ fn _susp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(metrics, m)?)?;
     m.add_function(wrap_pyfunction!(road, m)?)?;
     linalg::register(m)?;
+    linear::register(m)?;
     sweep::register(m)?;
     // Class-level defaults, so instances raised from Python code have every attribute too.
     let se = py.get_type::<exc::ScenarioError>();
