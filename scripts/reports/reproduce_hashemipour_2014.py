@@ -24,6 +24,11 @@ TRACKS = 0.25  # tracking error RMS below this fraction of the body-acceleration
 NEAR_LIMIT = 0.75  # "close to the limit": peak travel at least this fraction of 8 cm
 STRONG = 1.5  # "degrades strongly": acceleration RMS grows by at least this factor
 PAPER_ENERGY = (13740.0, 26590.0)
+# The model-inverting laws also run on measured accelerations (`accel_source = "measured"`).
+MEASURED = ["lyapunov", "sliding"]
+# The corners studies (m_s ±30 %, k_t ±40 %, 4 corners + nominal) with the ±3 mm stroke.
+CORNERS = ["pid", "lyapunov", "sliding"]
+ROBUST_MEASURED = 1.2  # the bound for sliding's perturbed / nominal accel RMS
 
 
 def run(susp):
@@ -33,8 +38,12 @@ def run(susp):
         for c in CONTROLLERS
         for r in ROADS
         for suffix in ("", "-robust")
-    ]
+    ] + [SCENARIOS / f"{c}-{r}-robust-measured.toml" for c in MEASURED for r in ROADS]
     res = {}
+    for c in CORNERS:
+        f = SCENARIOS / f"{c}-bump-corners.toml"
+        p = subprocess.run([str(susp), "run", str(f), "--json", "--no-log"], capture_output=True, text=True)
+        res[f.stem] = json.loads(p.stdout) if p.returncode == 0 else {"error": p.stderr.strip()}
     for f in files:
         # One run per file: a run that stops (a diverging loop) is a result, not a crash.
         p = subprocess.run(
@@ -192,8 +201,60 @@ def render(res):
         "The energy claim counts as reproduced when sliding needs less energy than Lyapunov;"
         " the paper's exact ratio depends on its unstated road inputs.",
         "",
+        "## Robustness on measured accelerations (not the paper's law)",
         "",
+        "`*-robust-measured.toml`: the same perturbed plant, the laws fed the plant's body and"
+        " wheel accelerometers instead of their nominal model's accelerations"
+        " (`accel_source = \"measured\"`; on the nominal plant the two are the same, so the"
+        " nominal runs above are the reference). PID does not invert the model (it already"
+        " feeds back the measured body acceleration): its ratio is the one above.",
+        "",
+        "| law | road | accel RMS perturbed / nominal | travel peak (m) | spool at stroke (s) |",
+        "|---|---|---|---|---|",
     ]
+    for c in MEASURED:
+        for r in ROADS:
+            s = f"{c}-{r}-robust-measured"
+            lines.append(
+                f"| {c} | {r} | {g(ratio(m(s, 'sprung_accel_rms'), m(f'{c}-{r}', 'sprung_accel_rms')))} |"
+                f" {g(m(s, 'susp_travel_peak'))} | {limit(s, 'spool_saturation_time')} |"
+            )
+    ok = all(
+        ratio(m(f"sliding-{r}-robust-measured", "sprung_accel_rms"), m(f"sliding-{r}", "sprung_accel_rms"))
+        <= ROBUST_MEASURED
+        and m(f"sliding-{r}-robust-measured", "susp_travel_peak") < LIMIT
+        for r in ROADS
+    )
+    lines += [
+        "",
+        f"Sliding mode on measured accelerations stays within {ROBUST_MEASURED} × its nominal"
+        f" accel RMS and inside ±8 cm on both roads: {'yes' if ok else '**no**'}.",
+        "",
+        "## The corners studies: samples at a limit",
+        "",
+        "`*-bump-corners.toml` (the paper's laws on model accelerations, ±3 mm stroke): of the"
+        " samples that ran, how many reached the supply pressure, the spool stroke or the"
+        " ±8 cm travel limit (before the valve model of `plant/valve.rs`, a sample that drove"
+        " |P_L| to P_s stopped there)."
+        " The 1 000-sample Monte Carlo `sliding-random-montecarlo.toml` reports the same counts"
+        " (`samples_at_limit` in `susp run --json`; pinned by `tests/fixtures/metrics.json`).",
+        "",
+        "| study | samples | \\|P_L\\| ≥ P_s | spool at stroke | travel > ±8 cm | accel RMS min–max (m/s²) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c in CORNERS:
+        d = res[f"{c}-bump-corners"]
+        if "error" in d:
+            lines.append(f"| {c}-bump-corners | failed: {d['error']} | | | | |")
+            continue
+        at = d.get("samples_at_limit", {})
+        acc = d["statistics"]["sprung_accel_rms"]
+        lines.append(
+            f"| {c}-bump-corners | {d['completed'] - d['failed']} of {d['total']} |"
+            f" {at.get('supply_pressure_time', 0)} | {at.get('spool_saturation_time', 0)} |"
+            f" {at.get('travel_limit_exceeded', 0)} | {g(acc['min'])}–{g(acc['max'])} |"
+        )
+    lines += ["", ""]
     return "\n".join(lines) + NOTES
 
 

@@ -38,12 +38,12 @@ pub struct CornerParams {
 }
 
 impl CornerParams {
-    /// Suspension force P = k_s (z_s − z_u) + b_s (z_s' − z_u') + P_stop, N (extension
-    /// positive; [`Suspension::strut_force`]).
+    /// Suspension force P = k_s (z_s − z_u) + D(z_s' − z_u') + P_stop, N (extension positive;
+    /// [`Suspension::strut_force`]: D is b_s v or the damper table).
     #[inline(always)]
     pub fn susp_force(&self, zs: f64, vs: f64, zu: f64, vu: f64) -> f64 {
         self.suspension
-            .strut_force(self.ks * (zs - zu) + self.bs * (vs - vu), zs - zu)
+            .strut_force(self.ks, self.bs, zs - zu, vs - vu)
     }
 }
 
@@ -112,6 +112,7 @@ pub(crate) fn corner_outputs<const C: usize>(
     f: &[f64; C],
     road: &[RoadSample; C],
     static_load: &[f64; C],
+    wheel_accel: &[f64; C],
 ) -> [CornerOutputs; MAX_CORNERS] {
     let mut out = [CornerOutputs::default(); MAX_CORNERS];
     for i in 0..C {
@@ -124,6 +125,7 @@ pub(crate) fn corner_outputs<const C: usize>(
             static_load: static_load[i],
             actuator_force: f[i],
             stop_force: corners[i].suspension.stops.force(m.zs[i] - m.zu[i]),
+            wheel_accel: wheel_accel[i],
         };
     }
     out

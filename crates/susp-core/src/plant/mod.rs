@@ -12,6 +12,7 @@ use crate::signal::{InputVector, SignalInfo};
 
 pub mod corner;
 pub mod corner_actuator;
+pub mod damper;
 pub mod force_actuator;
 pub mod full_car;
 pub mod half_car;
@@ -25,6 +26,7 @@ pub mod valve;
 
 pub use corner::{CornerParams, MultiCorner};
 pub use corner_actuator::{Actuated, CornerActuator};
+pub use damper::DamperTable;
 pub use force_actuator::ForceActuatorQuarterCar;
 pub use full_car::{FullCar, FullCarParams};
 pub use half_car::{HalfCar, HalfCarParams};
@@ -65,6 +67,8 @@ pub struct CornerOutputs {
     pub actuator_force: f64,
     /// Bump/rebound stop force in the strut, N (0: no stop engaged).
     pub stop_force: f64,
+    /// Wheel (unsprung) acceleration z_u'', m/s²: what a wheel accelerometer measures.
+    pub wheel_accel: f64,
 }
 
 /// Body and corner outputs of a plant at one instant.

@@ -23,6 +23,7 @@
 
 // Each controller kind's keys live with its parser in `scenario/registry/`, which also derives
 // the `[controller]` table and the known-key set from them.
+pub mod model_inversion;
 pub mod physics;
 
 /// The key called `name` in `table`, checked at compile time: `key!(keys::SIM, "dt")`.
@@ -105,6 +106,11 @@ pub enum Kind {
     Text,
     /// A pair [a, b] of reals with a < b.
     Pair,
+    /// A strictly increasing list of 2 to `max_len` finite reals (a table's breakpoints).
+    Increasing {
+        /// Most entries.
+        max_len: usize,
+    },
     /// true or false.
     Bool,
 }

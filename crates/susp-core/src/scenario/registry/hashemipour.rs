@@ -3,14 +3,16 @@
 //! one, and the two reference-model laws are checked by designing their LQR gain on it.
 
 use super::{Law, ParseCx};
+use crate::control::hydraulic::inverse::AccelSource;
 use crate::control::hydraulic::reference_model::{ReferenceDesign, SkyhookReference};
+use crate::control::hydraulic::sliding_two_surface::Switching;
 use crate::control::{
     Lyapunov, LyapunovGains, PidGains, PidReference, SlidingGains, SlidingTwoSurface,
 };
 use crate::engine::lanes::{self, LANES, LaneResults};
 use crate::engine::{Error, Hooks, QuarterRun, design_failed, hydraulic, nominal_hydraulic};
 use crate::metrics::MetricSet;
-use crate::scenario::keys::{ControllerInfo, Default, Key, join, key, pos, real};
+use crate::scenario::keys::{ControllerInfo, Default, Key, join, key, model_inversion, pos, real};
 use crate::scenario::reader::Table;
 use crate::scenario::{Scenario, ScenarioError, Vehicle};
 
@@ -127,10 +129,11 @@ pub const CTRL_LYAPUNOV: &[Key] = &[
         Default::Real(90.0),
         "spool-tracking rate k_v (s_v' = −k_v s_v through the valve lag)",
     ),
+    model_inversion::ACCEL_SOURCE,
 ];
 /// `kind = "sliding-two-surface"`: the reference keys, then the surface rates.
-pub const CTRL_SLIDING: &[Key] = &join::<8>(&REFERENCE_KEYS, &SLIDING_OWN);
-const SLIDING_OWN: [Key; 2] = [
+pub const CTRL_SLIDING: &[Key] = &join::<11>(&REFERENCE_KEYS, &SLIDING_OWN);
+const SLIDING_OWN: [Key; 5] = [
     pos(
         "k1",
         "1/s",
@@ -145,6 +148,9 @@ const SLIDING_OWN: [Key; 2] = [
         Default::Real(90.0),
         "spool-surface rate k₂ (s₂ = x_v − x_v,des, s₂' = −k₂ s₂)",
     ),
+    model_inversion::ACCEL_SOURCE,
+    model_inversion::BOUNDARY_LAYER,
+    model_inversion::ETA,
 ];
 
 /// One of the Hashemipour laws with its gains.
@@ -178,6 +184,37 @@ fn reference(t: &mut Table<'_, '_>, nominal: &Vehicle) -> Result<ReferenceDesign
         )
     })?;
     Ok(design)
+}
+
+/// `accel_source` (`keys/model_inversion.rs`).
+fn accel_source(t: &mut Table<'_, '_>) -> Result<AccelSource, ScenarioError> {
+    Ok(match t.choice(&model_inversion::ACCEL_SOURCE)? {
+        Some("measured") => AccelSource::Measured,
+        _ => AccelSource::Model,
+    })
+}
+
+/// The optional switching term: `eta` and `boundary_layer` together or not at all.
+fn switching(t: &mut Table<'_, '_>) -> Result<Option<Switching>, ScenarioError> {
+    let phi = t.real(&model_inversion::BOUNDARY_LAYER, None)?;
+    let eta = t.real(&model_inversion::ETA, None)?;
+    match (phi, eta) {
+        (Some(boundary_layer), Some(eta)) => Ok(Some(Switching {
+            boundary_layer,
+            eta,
+        })),
+        (None, None) => Ok(None),
+        (Some(_), None) => Err(t.error(
+            "boundary_layer",
+            "`boundary_layer` needs `eta`: the switching term is η sat(s₁/φ)".into(),
+            Some("add eta (Pa/s), or remove boundary_layer for the paper's law".into()),
+        )),
+        (None, Some(_)) => Err(t.error(
+            "eta",
+            "`eta` needs `boundary_layer`: the switching term is η sat(s₁/φ)".into(),
+            Some("add boundary_layer (Pa), the width φ of the layer".into()),
+        )),
+    }
 }
 
 /// The reference model's LQR design failed in the engine (the parser designed it first).
@@ -221,11 +258,14 @@ impl Law for HashemipourSpec {
             "lyapunov" => Self::Lyapunov(LyapunovGains {
                 lambda: t.real_req(key!(CTRL_LYAPUNOV, "lambda"))?,
                 k_spool: t.real_req(key!(CTRL_LYAPUNOV, "k_spool"))?,
+                accel: accel_source(t)?,
             }),
             _ => Self::SlidingTwoSurface(SlidingGains {
                 reference: reference(t, cx.nominal)?,
                 k1: t.real_req(key!(CTRL_SLIDING, "k1"))?,
                 k2: t.real_req(key!(CTRL_SLIDING, "k2"))?,
+                accel: accel_source(t)?,
+                switching: switching(t)?,
             }),
         })
     }
