@@ -372,7 +372,7 @@ fn simulation_failure_exits_1_with_time_state_and_a_partial_log() {
     let err = text(&o.stderr);
     assert!(err.contains("blowup.toml"), "{err}");
     assert!(err.contains("simulation stopped at t = 0.9"), "{err}");
-    assert!(err.contains("`z_s` = inf is not finite"), "{err}");
+    assert!(err.contains("`z_s` is not finite (+infinity)"), "{err}");
     assert!(err.contains("partial log: blowup.mcap"), "{err}");
     assert!(o.stdout.is_empty(), "no table for a failed run");
     let o = susp(&d, &["run", "--json", "--no-log", "blowup.toml"]);

@@ -1,5 +1,17 @@
 //! Errors a simulation step can raise (no_std).
 
+/// What a value that is not finite is, in words: a report names the failure without writing a
+/// non-finite number (`inf`, `NaN`) into a table or a log line that tools parse as numbers.
+fn non_finite(value: f64) -> &'static str {
+    if value.is_nan() {
+        "not a number"
+    } else if value > 0.0 {
+        "+infinity"
+    } else {
+        "-infinity"
+    }
+}
+
 /// Why a simulation stopped before its end time.
 ///
 /// Every variant names the simulation time, and where it applies the state and its value, so a
@@ -9,7 +21,10 @@ pub enum SimError {
     /// A state, road sample, command, logged signal or metric became NaN or infinite: the
     /// run stops instead of writing it into a log, a table or JSON (where it would show as
     /// `null`).
-    #[error("simulation stopped at t = {time:.6} s: `{state}` = {value} is not finite")]
+    #[error(
+        "simulation stopped at t = {time:.6} s: `{state}` is not finite ({})",
+        non_finite(*.value)
+    )]
     NonFinite {
         /// Simulation time, s (the end time for a metric).
         time: f64,
