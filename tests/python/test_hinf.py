@@ -6,6 +6,8 @@ that is installed."""
 from __future__ import annotations
 
 import importlib.util
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -43,18 +45,32 @@ def test_closed_loop_meets_gamma(n: int, ncon: int, nmeas: int) -> None:
     assert 0.99 * gamma <= g <= gamma * (1 + 1e-3)
 
 
+# python-control's hinfsyn (Slycot) can hang on some plants: the reference runs in a child
+# process with a time limit, and a limit reached fails the test rather than stalling the suite.
+REFERENCE = """
+import sys, numpy as np, control
+p = [np.array(m) for m in eval(sys.stdin.read())]
+print(repr(float(control.hinfsyn(control.ss(*p), int(sys.argv[1]), int(sys.argv[2]))[2])))
+"""
+
+
 @pytest.mark.skipif(
     importlib.util.find_spec("control") is None or importlib.util.find_spec("slycot") is None,
     reason="python-control with Slycot not installed",
 )
 @pytest.mark.parametrize(("n", "ncon", "nmeas"), CASES)
 def test_gamma_agrees_with_python_control(n: int, ncon: int, nmeas: int) -> None:
-    import control
-
     p = random_plant(np.random.default_rng(n), n, ncon, nmeas)
-    _, gamma, _ = susp.hinfsyn(control.ss(*p), nmeas, ncon)
-    _, _, gam, _ = control.hinfsyn(control.ss(*p), nmeas, ncon)
-    assert gamma == pytest.approx(gam, rel=1e-2)
+    _, gamma, _ = susp.hinfsyn(p, nmeas, ncon)
+    ref = subprocess.run(
+        [sys.executable, "-c", REFERENCE, str(nmeas), str(ncon)],
+        input=repr([m.tolist() for m in p]),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert ref.returncode == 0, ref.stderr
+    assert gamma == pytest.approx(float(ref.stdout), rel=1e-2)
 
 
 def test_broken_assumptions_are_typed() -> None:
