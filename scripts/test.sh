@@ -64,11 +64,10 @@ step "cargo clippy -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 
 # susp-py has no Rust tests (pytest covers it): building its test harness would only cost time.
+# The dev profile compiles susp-core and the dependencies optimised (Cargo.toml), so these tests
+# check the numerics as a release build computes them, and the multi-corner MPC runs in seconds.
 step "cargo test --workspace --exclude susp-py"
 cargo test --workspace --exclude susp-py
-
-step "Riccati solvers and the multi-corner MPC in release (optimised numerics differ from debug; the full-car QPs take minutes unoptimised)"
-cargo test --release -p susp-core --test riccati --test mpc_corners
 
 step "no_std build of susp-core for thumbv7em-none-eabihf"
 cargo build -p susp-core --no-default-features --target thumbv7em-none-eabihf
@@ -85,10 +84,6 @@ export SUSP_FIRMWARE_OUT="$FIRMWARE_TARGET/firmware-qemu.txt"
 
 step "Python venv (.venv) with the susp wheel and the test tools (dependencies installed in the background)"
 wait_for python "$PYTHON_PID"
-# The CLI and the wheel are built from the same tree, so their numbers can be compared bit for bit.
-cargo build --release -p susp-cli
-# The example of a law written outside the crate, run by pytest (test_typing_and_examples.py).
-cargo build --release -p susp-core --example custom_controller
 # The abi3 wheel as it would be published, installed from its file with the test extras.
 WHEELS="${CARGO_TARGET_DIR:-$PWD/target}/test-wheels"
 rm -rf "$WHEELS"
@@ -97,4 +92,8 @@ rm -rf "$WHEELS"
 "$VENV/bin/python" -m pip install --quiet "$(echo "$WHEELS"/susp-*.whl)[test]"
 
 step "pytest"
-SUSP_BIN="${CARGO_TARGET_DIR:-$PWD/target}/release/susp" "$VENV/bin/python" -m pytest tests/python -q -n auto
+# The CLI (and beside it the example of a law written outside the crate) is the one `cargo test`
+# built above: from the same tree as the wheel, so their numbers are compared bit for bit, and with
+# the numerics optimised as in release (the dev profile, Cargo.toml); a second, release build of
+# the CLI would cost two minutes and test the same code.
+SUSP_BIN="${CARGO_TARGET_DIR:-$PWD/target}/debug/susp" "$VENV/bin/python" -m pytest tests/python -q -n auto

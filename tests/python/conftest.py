@@ -1,8 +1,9 @@
 """Shared fixtures of the Python binding tests (run from the repo root: `pytest tests/python`).
 
 The CLI binary is `$SUSP_BIN`, or `target/release/susp` (build it with
-`cargo build --release -p susp-cli`). It must be built from the same tree as the installed
-`susp` package, or the bit-for-bit comparisons fail.
+`cargo build --release -p susp-cli`; scripts/test.sh uses the `target/debug/susp` that `cargo test`
+built, whose numerics are optimised as in release). It must be built from the same tree as the
+installed `susp` package, or the bit-for-bit comparisons fail.
 """
 
 from __future__ import annotations

@@ -72,18 +72,16 @@ def test_passive_vs_skyhook_writes_a_png(tmp_path: Path) -> None:
     assert out.stat().st_size > 20_000
 
 
-def test_custom_controller_example_runs_and_logs(tmp_path: Path) -> None:
+def test_custom_controller_example_runs_and_logs(tmp_path: Path, susp_bin: Path) -> None:
     """crates/susp-core/examples/custom_controller.rs: a law written outside the crate, run
     through `simulate` with a SimConfig (no TOML), beats passive and writes a readable MCAP with
-    its own signal (scripts/test.sh builds it in release)."""
-    import os
-
+    its own signal. The example is looked for beside the CLI (`cargo test` builds both into
+    target/debug, `cargo build --release` into target/release)."""
     from mcap.reader import make_reader
 
-    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-    exe = target / "release" / "examples" / "custom_controller"
+    exe = susp_bin.parent / "examples" / "custom_controller"
     if not exe.is_file():
-        pytest.fail(f"{exe} not built: cargo build --release -p susp-core --example custom_controller")
+        pytest.fail(f"{exe} not built: cargo build [--release] -p susp-core --example custom_controller")
     out = tmp_path / "custom.mcap"
     proc = subprocess.run([str(exe), str(out)], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr

@@ -3,9 +3,8 @@
 //! the LQR of the same discrete problem, the limits in closed loop, an infeasible-as-hard QP,
 //! and the full-car comparison on the IFAC 2008 bumps.
 //!
-//! Run in release only: a 520-variable Clarabel QP per 5 ms sample makes these runs take
-//! minutes unoptimised, so a debug build compiles (and clippy lints) every test but ignores it;
-//! `scripts/test.sh` runs this file with `--release`.
+//! A 520-variable Clarabel QP per 5 ms sample: these runs take minutes unoptimised, seconds with
+//! the numerics optimised, which the dev profile does (the workspace's Cargo.toml).
 
 use nalgebra::SVector;
 use susp_core::control::lq::mpc::{CornerLq, CornerMpc, Formulation};
@@ -45,7 +44,6 @@ fn road(heights: [f64; 4]) -> [RoadSample; 4] {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes unoptimised: run with --release")]
 fn rest_map_is_the_plants_static_equilibrium() {
     let car = FullCar::new(IFAC_2008);
     let lq = CornerLq::new(&car, &WEIGHTS, 5e-3).unwrap();
@@ -66,7 +64,6 @@ fn rest_map_is_the_plants_static_equilibrium() {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes unoptimised: run with --release")]
 fn unconstrained_mpc_equals_the_lqr_of_the_same_problem() {
     let car = FullCar::new(IFAC_2008);
     let flat = road([0.0; 4]);
@@ -100,7 +97,6 @@ fn unconstrained_mpc_equals_the_lqr_of_the_same_problem() {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes unoptimised: run with --release")]
 fn lqr_gain_stabilises_and_is_optimal_against_perturbed_gains() {
     // The closed loop A_d − B_d K is stable, and the LQR cost from a state is lower than with
     // a perturbed gain: a check of the cross-term elimination independent of the DARE residual.
@@ -166,7 +162,6 @@ fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes unoptimised: run with --release")]
 fn limits_hold_in_closed_loop() {
     let scn = bump_scenario(
         "kind = \"mpc\"\nforce_max = 1500.0\nforce_rate_max = 4e4\npreview = 10",
@@ -206,7 +201,6 @@ fn limits_hold_in_closed_loop() {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes unoptimised: run with --release")]
 fn a_qp_infeasible_as_hard_constraints_still_commands() {
     // A 5 mm travel limit on a 12 cm bump cannot be met: the slacks absorb it.
     let scn = bump_scenario("kind = \"mpc\"\npreview = 20", 0.005);
@@ -222,7 +216,6 @@ fn a_qp_infeasible_as_hard_constraints_still_commands() {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes unoptimised: run with --release")]
 fn preview_mpc_beats_every_other_design_on_the_large_bumps_inside_the_travel_limit() {
     let metrics = |ctrl: &str| {
         let m = engine::run(&bump_scenario(ctrl, 0.12), &mut [], &mut Hooks::default()).unwrap();
@@ -257,7 +250,6 @@ fn preview_mpc_beats_every_other_design_on_the_large_bumps_inside_the_travel_lim
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes unoptimised: run with --release")]
 fn the_mpc_model_includes_a_lagging_actuator() {
     // With a lag the controller's model has the force states too; the unconstrained MPC still
     // equals its LQR, and a run stays inside its limits.
@@ -285,7 +277,6 @@ fn the_mpc_model_includes_a_lagging_actuator() {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes unoptimised: run with --release")]
 fn full_car_mpc_keys_are_checked() {
     let err = |ctrl: &str| {
         let text = format!(

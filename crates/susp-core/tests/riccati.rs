@@ -769,7 +769,8 @@ fn zero_q_with_unstable_a_mirrors_the_poles() {
 }
 
 /// A controllable 2-state system that a release build once reported as not stabilisable (a
-/// wrong X Xᵀ in the PBH test); the test script runs this file in release too.
+/// wrong X Xᵀ in the PBH test); the dev profile compiles susp-core optimised, so `cargo test`
+/// checks the release code.
 #[test]
 fn controllable_system_is_stabilisable_in_every_build() {
     let a = SMatrix::<f64, 2, 2>::new(
