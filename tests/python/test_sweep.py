@@ -140,3 +140,69 @@ def test_corners_from_a_file_and_errors() -> None:
     with pytest.raises(susp.ScenarioError) as e:
         susp.sweep(MC.replace("ms = {", "mss = {"))
     assert e.value.key == "perturbation.mss"
+
+
+# A choice key studied: the ISO 8608 class crossed with the sky-hook gain.
+CLASSES = """
+name = "py-classes"
+[sim]
+duration = 0.4
+dt = 1e-3
+[vehicle]
+model = "quarter-car"
+[road]
+kind = "iso8608"
+class = "C"
+speed = 20.0
+[controller]
+kind = "skyhook"
+c_sky = 2000.0
+[perturbation]
+sampling = "grid"
+levels = 2
+road.class = { values = ["B", "D", "E"] }
+controller.c_sky = { min = 1000.0, max = 3000.0 }
+"""
+
+
+def test_a_choice_key_names_its_options_and_each_sample_is_its_single_run(
+    cli: Cli, tmp_path: Path
+) -> None:
+    r = susp.sweep(CLASSES)
+    assert r.total == 6 and r.failed == 0
+    assert r.parameters["road.class"].tolist() == ["B", "D", "E"] * 2
+    assert r.parameters["controller.c_sky"].tolist() == [1000.0] * 3 + [3000.0] * 3
+    assert r.report["parameters"][0]["values"] == ["B", "D", "E"]
+    base = CLASSES.split("[perturbation]")[0]
+    for i in range(r.total):
+        cls, c_sky = r.parameters["road.class"][i], r.parameters["controller.c_sky"][i]
+        alone = susp.run(
+            base.replace('class = "C"', f'class = "{cls}"').replace("2000.0", repr(float(c_sky)))
+        ).metrics
+        for name in r.metric_names:
+            assert r.metrics[name][i] == alone[name] or (
+                math.isnan(r.metrics[name][i]) and name not in alone
+            ), (i, name)
+    # Executors (the chunks' values go through Python and back), threads and the CLI agree.
+    with ThreadPoolExecutor(2) as ex:
+        same(r, susp.sweep(CLASSES, executor=ex, chunk=4))
+    same(r, susp.sweep(CLASSES, jobs=1))
+    f = tmp_path / "classes.toml"
+    f.write_text(CLASSES)
+    assert json.loads(cli("run", f, "--json", "--no-log").stdout) == r.report
+    # A Python controller over the same study (no force: the passive car on each sample's road).
+    py = susp.sweep(CLASSES, controller=lambda t, m: 0.0)
+    assert py.parameters["road.class"].tolist() == r.parameters["road.class"].tolist()
+    passive = base.replace('kind = "skyhook"\nc_sky = 2000.0', 'kind = "passive"')
+    for i in (0, 4):
+        cls = py.parameters["road.class"][i]
+        want = susp.run(passive.replace('class = "C"', f'class = "{cls}"')).metrics
+        assert py.metrics["sprung_accel_rms"][i] == pytest.approx(want["sprung_accel_rms"], rel=1e-12)
+
+
+def test_an_option_a_choice_key_lacks_is_a_located_error() -> None:
+    with pytest.raises(susp.ScenarioError) as e:
+        susp.sweep(CLASSES.replace('"E"]', '"J"]'))
+    assert e.value.key == "perturbation.road.class.values[2]"
+    assert e.value.line == 18
+    assert 'expected one of "A", "B", "C", "D", "E", "F", "G", "H"' in str(e.value)

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use susp_core::engine::AtomicFile;
 use susp_core::engine::sweep::{QUANTILES, SampleResult, SweepOptions, SweepReport, sweep};
-use susp_core::scenario::Scenario;
+use susp_core::scenario::{Scenario, StudyValue};
 
 use crate::comparison::Format;
 
@@ -195,7 +195,12 @@ fn params_text(report: &SweepReport, r: &SampleResult) -> String {
         .params
         .iter()
         .zip(&r.values)
-        .map(|(p, v)| format!("{} = {} {}", p.name, crate::numfmt::text(*v), p.key.unit))
+        .map(|(p, v)| match v {
+            StudyValue::Number(x) => {
+                format!("{} = {} {}", p.name, crate::numfmt::text(*x), p.key.unit)
+            }
+            StudyValue::Choice(o) => format!("{} = \"{o}\"", p.name),
+        })
         .collect();
     if let Some(s) = r.road_seed {
         parts.push(format!("road seed {s}"));
@@ -215,14 +220,26 @@ fn text(report: &SweepReport) -> String {
         report.failures.len()
     );
     for r in &p.params {
-        out += &format!(
-            "  {} in [{}, {}] {} (nominal {})\n",
-            r.name,
-            crate::numfmt::text(r.lo),
-            crate::numfmt::text(r.hi),
-            r.key.unit,
-            crate::numfmt::text(r.nominal)
-        );
+        out += &match &r.choice {
+            Some(c) => format!(
+                "  {} in {{{}}} (nominal \"{}\")\n",
+                r.name,
+                c.options
+                    .iter()
+                    .map(|o| format!("\"{o}\""))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                c.nominal
+            ),
+            None => format!(
+                "  {} in [{}, {}] {} (nominal {})\n",
+                r.name,
+                crate::numfmt::text(r.lo),
+                crate::numfmt::text(r.hi),
+                r.key.unit,
+                crate::numfmt::text(r.nominal)
+            ),
+        };
     }
     let mut header = vec!["nominal", "mean", "std", "min", "max"];
     header.extend(QUANTILES.iter().map(|(q, _)| *q));
@@ -328,7 +345,10 @@ fn write_csv(path: &Path, report: &SweepReport) -> std::io::Result<()> {
             r.road_seed.map_or(String::new(), |s| s.to_string()),
             if r.outcome.is_ok() { "ok" } else { "failed" }.into(),
         ];
-        row.extend(r.values.iter().map(|v| v.to_string()));
+        row.extend(r.values.iter().map(|v| match v {
+            StudyValue::Number(x) => x.to_string(),
+            StudyValue::Choice(o) => csv_field(o),
+        }));
         match &r.outcome {
             Ok(v) => {
                 row.extend(v.iter().map(|x| {

@@ -91,6 +91,44 @@ fn csv_logs_and_the_table() {
     assert_eq!(std::fs::read_dir(d.join("logs")).unwrap().count(), 12);
 }
 
+/// A study of a choice key names its options: the table, the CSV and the JSON.
+#[test]
+fn a_choice_key_is_named_by_its_options() {
+    let d = dir("choice");
+    let text = STUDY
+        .replace(
+            "kind = \"sine\"\namplitude = 0.01\nfrequency = 1.5",
+            "kind = \"iso8608\"\nclass = \"C\"\nspeed = 20.0",
+        )
+        .replace(
+            "sampling = \"monte-carlo\"\nsamples = 12\nseed = 9\nms = { rel = 0.3 }\nkt = { dist = \"normal\", rel_std = 0.1 }",
+            "sampling = \"grid\"\nroad.class = { values = [\"B\", \"E\"] }",
+        );
+    std::fs::write(d.join("s.toml"), text).unwrap();
+    let o = susp(&d, &["run", "s.toml", "--no-log", "--samples-csv", "x.csv"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        table.contains("road.class in {\"B\", \"E\"} (nominal \"C\")")
+            && table.contains("at sample 1 (road.class = \"E\")"),
+        "{table}"
+    );
+    let csv = std::fs::read_to_string(d.join("x.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(
+        rows[0].starts_with("index,road_seed,status,road.class,"),
+        "{csv}"
+    );
+    assert!(
+        rows[1].starts_with("0,,ok,B,") && rows[2].starts_with("1,,ok,E,"),
+        "{csv}"
+    );
+    let o = susp(&d, &["run", "s.toml", "--no-log", "--json"]);
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["samples"][1]["parameters"]["road.class"], "E");
+    assert_eq!(doc["worst"]["parameters"]["road.class"], "E");
+}
+
 #[test]
 fn a_study_runs_on_its_own() {
     let d = dir("usage");

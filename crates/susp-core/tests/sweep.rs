@@ -3,7 +3,7 @@
 //! samples are reported while the others run, and `[perturbation]` errors name their key.
 
 use susp_core::engine::sweep::{SweepOptions, nominal_metrics, sweep};
-use susp_core::scenario::Scenario;
+use susp_core::scenario::{Scenario, StudyValue};
 
 const BASE: &str = r#"
 name = "study"
@@ -21,6 +21,11 @@ frequency = 1.5
 [controller]
 kind = "skyhook"
 "#;
+
+/// A sample's values, every one a number.
+fn numbers(v: &[StudyValue]) -> Vec<f64> {
+    v.iter().map(|x| x.as_f64().expect("a number")).collect()
+}
 
 fn study(perturbation: &str) -> Scenario {
     Scenario::parse(&format!("{BASE}\n[perturbation]\n{perturbation}"), None)
@@ -54,7 +59,7 @@ fn corners_of_k_parameters_are_2_to_the_k_plus_nominal() {
                 .map(|j| if (i - 1) >> j & 1 == 1 { hi[j] } else { lo[j] })
                 .collect()
         };
-        assert_eq!(sample.values, want, "sample {i}");
+        assert_eq!(numbers(&sample.values), want, "sample {i}");
         // The values reach the simulated plant …
         let c = scn.vehicle.car;
         assert_eq!([c.ms, c.kt, c.bs], [want[0], want[1], want[2]]);
@@ -90,7 +95,7 @@ fn grid_spans_min_to_max_with_the_first_parameter_fastest() {
     );
     let p = s.perturbation.as_ref().unwrap();
     assert_eq!(p.len(), 6);
-    let values: Vec<Vec<f64>> = (0..6).map(|i| p.sample(i, 0).values).collect();
+    let values: Vec<Vec<f64>> = (0..6).map(|i| numbers(&p.sample(i, 0).values)).collect();
     assert_eq!(
         values,
         vec![
@@ -111,13 +116,16 @@ fn monte_carlo_draws_are_functions_of_seed_and_index() {
     );
     let p = s.perturbation.as_ref().unwrap();
     let (ms, bs) = (s.vehicle.car.ms, s.vehicle.car.bs);
-    let draws: Vec<Vec<f64>> = (0..4000).map(|i| p.sample(i, 0).values).collect();
+    let draws: Vec<Vec<f64>> = (0..4000).map(|i| numbers(&p.sample(i, 0).values)).collect();
     // Same index, same values, in any order of evaluation.
-    assert_eq!(p.sample(1234, 0).values, draws[1234]);
+    assert_eq!(numbers(&p.sample(1234, 0).values), draws[1234]);
     let other = study(
         "sampling = \"monte-carlo\"\nsamples = 4000\nseed = 12\nms = { rel = 0.2 }\nbs = { dist = \"normal\", rel_std = 0.1 }",
     );
-    assert_ne!(other.perturbation.unwrap().sample(0, 0).values, draws[0]);
+    assert_ne!(
+        numbers(&other.perturbation.unwrap().sample(0, 0).values),
+        draws[0]
+    );
     // Uniform on [0.8, 1.2] ms: mean ms, variance (0.4 ms)²/12; normal: mean bs, std 0.1 bs.
     let n = draws.len() as f64;
     let mean = |j: usize| draws.iter().map(|d| d[j]).sum::<f64>() / n;
@@ -137,7 +145,7 @@ fn a_truncated_normal_stays_inside_its_bounds() {
     );
     let p = s.perturbation.as_ref().unwrap();
     assert!((0..2000).all(|i| {
-        let v = p.sample(i, 0).values[0];
+        let v = p.sample(i, 0).values[0].as_f64().unwrap();
         (250.0..=300.0).contains(&v)
     }));
 }

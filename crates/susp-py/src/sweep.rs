@@ -12,7 +12,7 @@ use std::time::Duration;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use susp_core::engine::sweep::{self, SampleResult, Summary, SweepOptions};
-use susp_core::scenario::Scenario;
+use susp_core::scenario::{Perturbation, Scenario, StudyValue};
 
 use susp_core::engine::Hooks;
 use susp_core::engine::external::run_external;
@@ -201,7 +201,7 @@ fn _sweep_chunk<'py>(
             py,
             [
                 s.index.into_pyobject(py)?.into_any(),
-                PyList::new(py, &s.values)?.into_any(),
+                values_py(py, &s.values)?.into_any(),
                 s.road_seed.into_pyobject(py)?.into_any(),
                 metrics,
                 error,
@@ -212,10 +212,56 @@ fn _sweep_chunk<'py>(
     Ok(out)
 }
 
+/// A sample's parameter values as Python data: a float per numeric key, a str per choice key.
+fn values_py<'py>(py: Python<'py>, values: &[StudyValue]) -> PyResult<Bound<'py, PyList>> {
+    let out = PyList::empty(py);
+    for v in values {
+        match v {
+            StudyValue::Number(x) => out.append(x)?,
+            StudyValue::Choice(o) => out.append(o)?,
+        }
+    }
+    Ok(out)
+}
+
+/// The parameter values of a chunk's sample (see [`values_py`]) back as the study's: an option
+/// of a choice key is one of the options its entry lists.
+fn values_of(p: &Perturbation, list: &Bound<'_, PyAny>) -> PyResult<Vec<StudyValue>> {
+    let items: Vec<Bound<'_, PyAny>> = list.extract()?;
+    if items.len() != p.params.len() {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "{} parameter values for a study of {}",
+            items.len(),
+            p.params.len()
+        )));
+    }
+    p.params
+        .iter()
+        .zip(items)
+        .map(|(r, v)| match &r.choice {
+            None => Ok(StudyValue::Number(v.extract()?)),
+            Some(c) => {
+                let s: String = v.extract()?;
+                c.options
+                    .iter()
+                    .find(|o| **o == s)
+                    .map(|o| StudyValue::Choice(o))
+                    .ok_or_else(|| {
+                        pyo3::exceptions::PyValueError::new_err(format!(
+                            "\"{s}\" is not an option {} studies ({})",
+                            r.name,
+                            c.options.join(", ")
+                        ))
+                    })
+            }
+        })
+        .collect()
+}
+
 /// One sample as a chunk returns it: index, parameter values, road seed, metrics or error.
 type ChunkItem = (
     usize,
-    Vec<f64>,
+    Vec<StudyValue>,
     Option<u64>,
     Option<Vec<(String, f64)>>,
     Option<String>,
@@ -238,6 +284,7 @@ fn _sweep_collect<'py>(
         None => nominal(py, &scn)?,
     };
     let mut summary = Summary::new(&scn, &nominal, true);
+    let study = scn.perturbation.as_ref().expect("parse checked it");
     for item in results.iter() {
         let (index, values, road_seed, metrics, error): ChunkItem = {
             let t = item.cast::<PyTuple>()?;
@@ -254,7 +301,7 @@ fn _sweep_collect<'py>(
             };
             (
                 t.get_item(0)?.extract()?,
-                t.get_item(1)?.extract()?,
+                values_of(study, &t.get_item(1)?)?,
                 t.get_item(2)?.extract()?,
                 metrics,
                 t.get_item(4)?.extract()?,

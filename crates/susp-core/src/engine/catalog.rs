@@ -23,6 +23,8 @@ fn key_json(k: &Key) -> Value {
         Kind::Increasing { .. } => ("strictly increasing list", Value::Null),
         Kind::Bool => ("bool", Value::Null),
         Kind::Matrix { .. } => ("matrix", Value::Null),
+        // The options are those of the choice key the list is read for.
+        Kind::Options { .. } => ("list of options", Value::Null),
     };
     let default = match k.default {
         Default::Required => json!("required"),

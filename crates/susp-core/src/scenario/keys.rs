@@ -124,6 +124,12 @@ pub enum Kind {
         /// Most columns.
         max_cols: usize,
     },
+    /// A list of 1 to `max_len` distinct strings, each an option of the choice key it is read
+    /// for (a study's `values`: the options it varies).
+    Options {
+        /// Most entries.
+        max_len: usize,
+    },
 }
 
 /// Default of a key.
@@ -426,6 +432,13 @@ pub const PERTURBATION_RANGE: &[Key] = &[
         Default::Optional,
         "grid: values of this parameter (default: the table's levels)",
     ),
+    Key {
+        name: "values",
+        unit: "",
+        kind: Kind::Options { max_len: 1000 },
+        default: Default::Optional,
+        doc: "choice key: the options to study (grid: each in turn; monte-carlo: one drawn uniformly; corners: two)",
+    },
 ];
 
 /// Integration methods.

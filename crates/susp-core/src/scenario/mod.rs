@@ -27,7 +27,9 @@ pub use compose::{MAX_EXTENDS, Runs};
 pub use error::ScenarioError;
 use keys::key;
 pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
-pub use perturbation::{Dist, ParamRange, Perturbation, STUDY_TABLES, Sample, Sampling};
+pub use perturbation::{
+    Choice, Dist, ParamRange, Perturbation, STUDY_TABLES, Sample, Sampling, StudyValue,
+};
 pub use reader::{MAX_SOURCE_BYTES, number_text};
 use reader::{Source, Table, nearest, quoted};
 pub use registry::{

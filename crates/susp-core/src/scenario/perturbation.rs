@@ -7,7 +7,11 @@
 //! integer key of [`STUDY_TABLES`] valid in this scenario (`controller.c_sky`, `road.speed`,
 //! `limits.travel`, `road.seed`), checked against that key's own range. An integer key takes
 //! whole values only (uniform draws are uniform over the integers in [min, max]; grid levels and
-//! normal draws are rounded to the nearest).
+//! normal draws are rounded to the nearest). A choice key (`road.class`) lists the options to
+//! study, `values = ["A", "B", "C"]`, each checked against the key's own options: a grid takes
+//! each in turn, a Monte Carlo point draws one, every option equally likely, a corners study takes
+//! two (the first its lower corner, the second its upper). Internally the options are the
+//! integers 0 … n − 1 of an integer key, so a choice is drawn and crossed exactly as one.
 //!
 //! ```toml
 //! [perturbation]
@@ -16,6 +20,7 @@
 //! kt = { min = 1.0e5, max = 2.5e5 }            # absolute bounds, N/m
 //! bs = { dist = "normal", rel_std = 0.1 }      # truncated at the key's physical range
 //! controller.c_sky = { min = 1e3, max = 4e3 }  # any table's key (also "controller.c_sky")
+//! road.class = { values = ["B", "C", "D"] }    # a choice key: the options to study
 //! road_seeds = 4                               # every point on 4 ISO 8608 road seeds
 //! ```
 //!
@@ -78,6 +83,42 @@ pub(crate) struct Studied<'a> {
     pub resolved: &'a toml::Table,
 }
 
+/// The options a study takes of a choice key.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    /// The key's value in the unperturbed scenario.
+    pub nominal: &'static str,
+    /// The options studied, in file order (option i is position i of the range 0 … n − 1).
+    pub options: Vec<&'static str>,
+}
+
+/// One parameter's value in a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StudyValue {
+    /// A real or integer key's value, in the key's unit (an integer key's is whole).
+    Number(f64),
+    /// An option of a choice key.
+    Choice(&'static str),
+}
+
+impl StudyValue {
+    /// The number, or None for a choice.
+    pub fn as_f64(&self) -> Option<f64> {
+        match self {
+            StudyValue::Number(x) => Some(*x),
+            StudyValue::Choice(_) => None,
+        }
+    }
+
+    /// The option, or None for a number.
+    pub fn as_choice(&self) -> Option<&'static str> {
+        match self {
+            StudyValue::Number(_) => None,
+            StudyValue::Choice(o) => Some(o),
+        }
+    }
+}
+
 /// The range of one perturbed parameter.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamRange {
@@ -88,16 +129,19 @@ pub struct ParamRange {
     pub table: &'static str,
     /// The key.
     pub key: Key,
-    /// Its value in the unperturbed scenario.
+    /// Its value in the unperturbed scenario (NaN for a choice key: see `choice`).
     pub nominal: f64,
-    /// Lower bound (for a normal: the truncation, at least the key's physical range).
+    /// Lower bound (for a normal: the truncation, at least the key's physical range; for a
+    /// choice key 0, its first option).
     pub lo: f64,
-    /// Upper bound.
+    /// Upper bound (for a choice key n − 1, its last option).
     pub hi: f64,
     /// Distribution.
     pub dist: Dist,
-    /// Grid levels.
+    /// Grid levels (for a choice key: its n options).
     pub levels: u32,
+    /// The options studied, for a choice key.
+    pub choice: Option<Choice>,
 }
 
 /// A validated `[perturbation]` table.
@@ -119,7 +163,7 @@ pub struct Sample {
     /// Sample index, 0-based.
     pub index: usize,
     /// Parameter values.
-    pub values: Vec<f64>,
+    pub values: Vec<StudyValue>,
     /// ISO 8608 road seed when `road_seeds > 1`.
     pub road_seed: Option<u64>,
 }
@@ -246,7 +290,6 @@ pub(crate) fn parse(
                 .resolved
                 .get(table)
                 .and_then(|t| t.get(key.name))
-                .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
                 .ok_or_else(|| {
                     t.src.error(
                         &k.span(),
@@ -258,7 +301,23 @@ pub(crate) fn parse(
                     )
                 })?;
             let mut r = Table::new(t.src, &t.full_key(&full), k.span(), Some(inner));
-            let mut range = parse_range(&mut r, &key, nominal, levels, sampling)?;
+            let mut range = match key.kind {
+                Kind::Choice(opts) => {
+                    // The resolved value is one of the options: the parser checked it.
+                    let nominal = nominal
+                        .as_str()
+                        .and_then(|v| opts.iter().copied().find(|o| *o == v))
+                        .unwrap_or(opts[0]);
+                    parse_choice(&mut r, &key, nominal, sampling)?
+                }
+                _ => {
+                    let nominal = nominal
+                        .as_float()
+                        .or(nominal.as_integer().map(|i| i as f64))
+                        .unwrap_or(f64::NAN);
+                    parse_range(&mut r, &key, nominal, levels, sampling)?
+                }
+            };
             r.finish(
                 &[PERTURBATION_RANGE],
                 " in a [perturbation] parameter range",
@@ -318,7 +377,12 @@ fn studied_key(
                 .map(|n| format!("did you mean `{n}.{name}`?")),
         ));
     };
-    let numeric = |k: &&Key| matches!(k.kind, Kind::Real { .. } | Kind::Int { .. });
+    let numeric = |k: &&Key| {
+        matches!(
+            k.kind,
+            Kind::Real { .. } | Kind::Int { .. } | Kind::Choice(_)
+        )
+    };
     let dotted = full.contains('.');
     let keys = groups.iter().flat_map(|g| g.iter());
     let Some(key) = keys.clone().find(|k| k.name == name) else {
@@ -353,10 +417,17 @@ fn studied_key(
     if !numeric(&key) {
         return Err(at(
             format!(
-                "`{full}` is {}: a study varies real and integer keys only",
+                "`{full}` is {}: a study varies real, integer and choice keys only",
                 describe(key)
             ),
             None,
+        ));
+    }
+    if key.name == "kind" {
+        // Another kind takes other keys: its samples would not be this scenario's variations.
+        return Err(at(
+            format!("`{full}` chooses which keys [{table}] takes: a study cannot vary it"),
+            Some("compare kinds as [[variant]] runs of one file".into()),
         ));
     }
     Ok((table, *key))
@@ -369,6 +440,17 @@ fn parse_range(
     levels: u32,
     sampling: Sampling,
 ) -> Result<ParamRange, ScenarioError> {
+    if r.has("values") {
+        return Err(r.error(
+            "values",
+            format!(
+                "`values` lists the options of a choice key; `{}` is {}",
+                key.name,
+                describe(key)
+            ),
+            Some("give `rel`, or `min` and `max`".into()),
+        ));
+    }
     let rel = r.real(key!(PERTURBATION_RANGE, "rel"), None)?;
     let min = r.real(key!(PERTURBATION_RANGE, "min"), None)?;
     let max = r.real(key!(PERTURBATION_RANGE, "max"), None)?;
@@ -502,6 +584,68 @@ fn parse_range(
         hi,
         dist,
         levels,
+        choice: None,
+    })
+}
+
+/// The entry of a choice key: its `values`, every one an option of the key.
+fn parse_choice(
+    r: &mut Table<'_, '_>,
+    key: &Key,
+    nominal: &'static str,
+    sampling: Sampling,
+) -> Result<ParamRange, ScenarioError> {
+    let Kind::Choice(opts) = key.kind else {
+        unreachable!("{} is not a choice", key.name)
+    };
+    let example = || format!("values = [{}]", quoted(&opts[..opts.len().min(3)]));
+    let numeric = PERTURBATION_RANGE.iter().filter(|k| k.name != "values");
+    if let Some(k) = numeric.map(|k| k.name).find(|k| r.has(k)) {
+        return Err(r.error(
+            k,
+            format!(
+                "`{k}` applies to a numeric key; `{}` is a choice key ({}: {})",
+                key.name,
+                key.doc,
+                describe(key)
+            ),
+            Some(format!("list the options to study: {}", example())),
+        ));
+    }
+    let options = r
+        .options(key!(PERTURBATION_RANGE, "values"), key)?
+        .ok_or_else(|| {
+            r.error(
+                "values",
+                format!(
+                    "`{}` is a choice key: list the options to study in `values` ({})",
+                    key.name,
+                    describe(key)
+                ),
+                Some(example()),
+            )
+        })?;
+    if sampling == Sampling::Corners && options.len() != 2 {
+        return Err(r.error(
+            "values",
+            format!(
+                "sampling = \"corners\" takes two options of a choice key, its lower and upper corner; `values` lists {}",
+                options.len()
+            ),
+            Some("list two, or use sampling = \"grid\" to take each in turn".into()),
+        ));
+    }
+    let n = options.len();
+    Ok(ParamRange {
+        name: key.name.to_owned(),
+        table: "vehicle",
+        key: *key,
+        nominal: f64::NAN,
+        lo: 0.0,
+        hi: (n - 1) as f64,
+        dist: Dist::Uniform,
+        levels: n as u32,
+        choice: Some(Choice { nominal, options }),
     })
 }
 
@@ -513,9 +657,38 @@ impl ParamRange {
         (if open { x > self.lo } else { x >= self.lo }) && x <= self.hi
     }
 
-    /// Whether the key takes integers ([`Kind::Int`]): its values are whole.
+    /// Whether the range is over integers (an integer key, or a choice key's option numbers):
+    /// its values are whole.
     fn integer(&self) -> bool {
-        matches!(self.key.kind, Kind::Int { .. })
+        matches!(self.key.kind, Kind::Int { .. }) || self.choice.is_some()
+    }
+
+    /// The value at position `x` of the range: the number (whole for an integer key), or the
+    /// option numbered `x` of a choice key.
+    fn value(&self, x: f64) -> StudyValue {
+        match &self.choice {
+            Some(c) => StudyValue::Choice(
+                c.options[(x.round().max(0.0) as usize).min(c.options.len() - 1)],
+            ),
+            None => StudyValue::Number(self.whole(x)),
+        }
+    }
+
+    /// The value in the unperturbed scenario.
+    pub fn nominal_value(&self) -> StudyValue {
+        match &self.choice {
+            Some(c) => StudyValue::Choice(c.nominal),
+            None => StudyValue::Number(self.whole(self.nominal)),
+        }
+    }
+
+    /// `v` as the TOML value of the key (an integer key's as an integer).
+    fn toml_value(&self, v: StudyValue) -> toml::Value {
+        match v {
+            StudyValue::Choice(o) => toml::Value::String(o.to_owned()),
+            StudyValue::Number(x) if self.integer() => toml::Value::Integer(x as i64),
+            StudyValue::Number(x) => toml::Value::Float(x),
+        }
     }
 
     /// `x` as a value of the key: rounded to the nearest integer for an integer key.
@@ -584,8 +757,15 @@ impl Perturbation {
         let point = index as u64 / self.road_seeds;
         let road_seed = (self.road_seeds > 1)
             .then(|| base_road_seed.wrapping_add(index as u64 % self.road_seeds));
-        let values: Vec<f64> = match self.sampling {
-            Sampling::Corners if point == 0 => self.params.iter().map(|p| p.nominal).collect(),
+        let positions: Vec<f64> = match self.sampling {
+            Sampling::Corners if point == 0 => {
+                let values = self.params.iter().map(ParamRange::nominal_value).collect();
+                return Sample {
+                    index,
+                    values,
+                    road_seed,
+                };
+            }
             Sampling::Corners => {
                 let c = point - 1;
                 self.params
@@ -614,8 +794,8 @@ impl Perturbation {
         let values = self
             .params
             .iter()
-            .zip(values)
-            .map(|(p, x)| p.whole(x))
+            .zip(positions)
+            .map(|(p, x)| p.value(x))
             .collect();
         Sample {
             index,
@@ -706,13 +886,7 @@ impl Scenario {
             .params
             .iter()
             .zip(&s.values)
-            .map(|(r, &v)| {
-                let v = match r.integer() {
-                    true => toml::Value::Integer(v as i64),
-                    false => toml::Value::Float(v),
-                };
-                (r.name.as_str(), v)
-            })
+            .map(|(r, &v)| (r.name.as_str(), r.toml_value(v)))
             .collect();
         let scn = self.with_params(&pairs, s.road_seed)?;
         Ok((s, scn))

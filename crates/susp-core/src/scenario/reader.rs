@@ -236,6 +236,7 @@ pub(crate) fn describe(key: &Key) -> String {
         Kind::Matrix { max_rows, max_cols } => format!(
             "a matrix [[…], …] of 1 to {max_rows} rows of 1 to {max_cols} numbers each, every row as long{unit}"
         ),
+        Kind::Options { max_len } => format!("a list of 1 to {max_len} distinct strings"),
     }
 }
 
@@ -554,12 +555,13 @@ impl<'a, 'i> Table<'a, 'i> {
         Ok(Some(pair))
     }
 
-    /// A strictly increasing list of finite reals ([`Kind::Increasing`]); an entry out of order
-    /// is reported at its own position in the file.
-    pub fn increasing(&mut self, key: &Key) -> Result<Option<Vec<f64>>, ScenarioError> {
-        let Kind::Increasing { max_len } = key.kind else {
-            unreachable!("{} is not an increasing list", key.name)
-        };
+    /// The entries of the array `key` (`len` of them; another value or length is the key's
+    /// type error), or None when it is absent and optional.
+    fn list(
+        &mut self,
+        key: &Key,
+        len: std::ops::RangeInclusive<usize>,
+    ) -> Result<Option<&'a [Spanned<DeValue<'i>>]>, ScenarioError> {
         let Some(v) = self.raw(key.name) else {
             return match key.default {
                 Default::Required => Err(self.missing(key)),
@@ -569,8 +571,20 @@ impl<'a, 'i> Table<'a, 'i> {
         let items = v
             .get_ref()
             .as_array()
-            .filter(|a| (2..=max_len).contains(&a.len()))
+            .filter(|a| len.contains(&a.len()))
             .ok_or_else(|| self.wrong(key, v))?;
+        Ok(Some(items.as_ref()))
+    }
+
+    /// A strictly increasing list of finite reals ([`Kind::Increasing`]); an entry out of order
+    /// is reported at its own position in the file.
+    pub fn increasing(&mut self, key: &Key) -> Result<Option<Vec<f64>>, ScenarioError> {
+        let Kind::Increasing { max_len } = key.kind else {
+            unreachable!("{} is not an increasing list", key.name)
+        };
+        let Some(items) = self.list(key, 2..=max_len)? else {
+            return Ok(None);
+        };
         let mut out = Vec::with_capacity(items.len());
         for (i, item) in items.iter().enumerate() {
             let x = number(item.get_ref())
@@ -601,23 +615,66 @@ impl<'a, 'i> Table<'a, 'i> {
         Ok(Some(out))
     }
 
+    /// A list of options ([`Kind::Options`]) of the choice key `of`: each entry one of `of`'s
+    /// options, none twice; an entry outside them is reported at its own position with the
+    /// options `of` allows (as the choice key itself would be).
+    pub fn options(
+        &mut self,
+        key: &Key,
+        of: &Key,
+    ) -> Result<Option<Vec<&'static str>>, ScenarioError> {
+        let (Kind::Options { max_len }, Kind::Choice(allowed)) = (key.kind, of.kind) else {
+            unreachable!("{} is not a list of {}'s options", key.name, of.name)
+        };
+        let Some(items) = self.list(key, 1..=max_len)? else {
+            return Ok(None);
+        };
+        let mut out: Vec<&'static str> = Vec::with_capacity(items.len());
+        for (i, item) in items.iter().enumerate() {
+            let at = format!("{}[{i}]", self.full_key(key.name));
+            let s = item
+                .get_ref()
+                .as_str()
+                .ok_or_else(|| self.wrong(key, item))?;
+            let Some(&o) = allowed.iter().find(|o| **o == s) else {
+                return Err(self.src.error(
+                    &item.span(),
+                    &at,
+                    format!(
+                        "`{}` has no option \"{s}\" ({}): expected {}",
+                        of.name,
+                        of.doc,
+                        describe(of)
+                    ),
+                    nearest(s, allowed.iter().copied()).map(|n| format!("did you mean \"{n}\"?")),
+                ));
+            };
+            if out.contains(&o) {
+                return Err(self.src.error(
+                    &item.span(),
+                    &at,
+                    format!("\"{o}\" is listed twice"),
+                    None,
+                ));
+            }
+            out.push(o);
+        }
+        self.out.insert(
+            key.name.into(),
+            toml::Value::Array(out.iter().map(|&o| o.into()).collect()),
+        );
+        Ok(Some(out))
+    }
+
     /// A matrix of finite reals ([`Kind::Matrix`]), as its rows; an entry that is not a finite
     /// number, or a row of another length than the first, is reported at its own position.
     pub fn matrix(&mut self, key: &Key) -> Result<Option<Vec<Vec<f64>>>, ScenarioError> {
         let Kind::Matrix { max_rows, max_cols } = key.kind else {
             unreachable!("{} is not a matrix", key.name)
         };
-        let Some(v) = self.raw(key.name) else {
-            return match key.default {
-                Default::Required => Err(self.missing(key)),
-                _ => Ok(None),
-            };
+        let Some(rows) = self.list(key, 1..=max_rows)? else {
+            return Ok(None);
         };
-        let rows = v
-            .get_ref()
-            .as_array()
-            .filter(|a| (1..=max_rows).contains(&a.len()))
-            .ok_or_else(|| self.wrong(key, v))?;
         let mut out: Vec<Vec<f64>> = Vec::with_capacity(rows.len());
         for (i, row) in rows.iter().enumerate() {
             let items = row

@@ -35,7 +35,8 @@ class SweepResult:
     """The outcome of :func:`sweep`.
 
     Per-sample arrays, one entry per sample in index order: ``index``, ``parameters[name]`` (the
-    parameter values, in the parameter's SI unit), ``metrics[name]`` (NaN where the sample
+    parameter values, in the parameter's SI unit; for a choice key such as ``road.class`` an
+    object array of its options, str), ``metrics[name]`` (NaN where the sample
     failed), ``status`` (``"ok"`` or ``"failed"``), ``ok`` (bool), ``errors`` (the error text or
     None), ``road_seeds`` (None unless the study varies the road seed).
 
@@ -65,8 +66,14 @@ class SweepResult:
         self.metric_names: list[str] = list(self.statistics)
         samples = report.get("samples", [])
         self.index = np.array([s["index"] for s in samples], dtype=np.int64)
+        # A choice key's values are its options (str, an object array); a number's float64.
+        choices = {p["name"] for p in report["parameters"] if "values" in p}
         self.parameters: dict[str, np.ndarray] = {
-            n: np.array([_num(s["parameters"].get(n)) for s in samples], dtype=np.float64)
+            n: (
+                np.array([s["parameters"].get(n) for s in samples], dtype=object)
+                if n in choices
+                else np.array([_num(s["parameters"].get(n)) for s in samples], dtype=np.float64)
+            )
             for n in self.parameter_names
         }
         self.metrics: dict[str, np.ndarray] = {

@@ -5,7 +5,7 @@ use serde_json::{Map, Value, json};
 
 use super::RawSample;
 use crate::metrics::MetricSet;
-use crate::scenario::Perturbation;
+use crate::scenario::{Perturbation, StudyValue};
 
 /// Quantiles reported, as fractions.
 pub const QUANTILES: [(&str, f64); 3] = [("p5", 0.05), ("p50", 0.5), ("p95", 0.95)];
@@ -24,7 +24,7 @@ pub struct SampleResult {
     /// Sample index.
     pub index: usize,
     /// Parameter values, in [`Perturbation::params`] order.
-    pub values: Vec<f64>,
+    pub values: Vec<StudyValue>,
     /// Road seed when the study varies it.
     pub road_seed: Option<u64>,
     /// Metric values in [`Summary::metrics`](super::Summary::metrics) order (NaN: not
@@ -125,10 +125,15 @@ fn put_some<T: serde::Serialize>(o: &mut Map<String, Value>, key: &str, v: Optio
 }
 
 impl SweepReport {
-    fn params_json(&self, values: &[f64]) -> Value {
+    fn params_json(&self, values: &[StudyValue]) -> Value {
         let mut m = Map::new();
         for (p, v) in self.perturbation.params.iter().zip(values) {
-            put(&mut m, &p.name, *v);
+            match v {
+                StudyValue::Number(x) => put(&mut m, &p.name, *x),
+                StudyValue::Choice(o) => {
+                    m.insert(p.name.clone(), json!(o));
+                }
+            }
         }
         Value::Object(m)
     }
@@ -173,9 +178,18 @@ impl SweepReport {
                 let mut o = Map::new();
                 o.insert("name".into(), json!(r.name));
                 o.insert("unit".into(), json!(r.key.unit));
-                o.insert("nominal".into(), json!(r.nominal));
-                put(&mut o, "min", r.lo);
-                put(&mut o, "max", r.hi);
+                match &r.choice {
+                    // A choice key: its nominal option and the options studied.
+                    Some(c) => {
+                        o.insert("nominal".into(), json!(c.nominal));
+                        o.insert("values".into(), json!(c.options));
+                    }
+                    None => {
+                        o.insert("nominal".into(), json!(r.nominal));
+                        put(&mut o, "min", r.lo);
+                        put(&mut o, "max", r.hi);
+                    }
+                }
                 o.insert("dist".into(), dist);
                 o.insert("levels".into(), json!(r.levels));
                 Value::Object(o)
