@@ -13,6 +13,7 @@ import pytest
 import scipy.linalg
 
 import susp
+from support import SCENARIO_DIR
 
 BUMP = """
 name = "byoc"
@@ -330,3 +331,84 @@ def test_sweep_with_a_python_controller_equals_the_kind() -> None:
 
         with ThreadPoolExecutor(1) as ex:
             susp.sweep(study, executor=ex, controller=lambda t, m: 0.0)
+
+
+# --- semi-active dampers -----------------------------------------------------------------
+# On a model with semi-active dampers the callable returns each corner's damper command in the
+# device's unit (N s/m of the CDC damper here), and the gym's action space is the device's range.
+
+SEMI = SCENARIO_DIR / "semi-active"
+C_MIN, C_MAX, C_SKY = 300.0, 3000.0, 3000.0
+
+
+def skyhook_on_off(t: float, m: dict[str, float]) -> float:
+    """Karnopp's two-state sky-hook: c_max when z_s' (z_s' − z_u') > 0, else c_min."""
+    v = m["z_s_dot"]
+    return C_MAX if C_SKY * v * (v - m["z_u_dot"]) > 0.0 else C_MIN
+
+
+def skyhook_clipped(t: float, m: dict[str, float]) -> float:
+    """The ideal strut force c_sky z_s' through the CDC damper's inverse model: the coefficient
+    D*/r' clipped to [c_min, c_max] where D* r' > 0, c_min otherwise."""
+    force, r = C_SKY * m["z_s_dot"], m["z_s_dot"] - m["z_u_dot"]
+    return min(max(force / r, C_MIN), C_MAX) if force * r > 0.0 else C_MIN
+
+
+@pytest.mark.parametrize(
+    ("file", "law"),
+    [
+        ("quarter-iso-c-20ms-skyhook-semi.toml", skyhook_on_off),
+        ("quarter-iso-c-20ms-skyhook-semi-continuous.toml", skyhook_clipped),
+    ],
+)
+def test_a_python_semi_active_law_equals_the_kind(file: str, law: Any) -> None:
+    want = susp.run(SEMI / file)
+    got = susp.run(SEMI / file, controller=law)
+    assert close(want.metrics, got.metrics, 1e-12) == []
+    assert want.metrics["damper_coefficient_mean"] > C_MIN  # the law switched the damper
+    assert np.allclose(want.signals["c_1"], got.signals["c_1"], rtol=1e-12, atol=0.0)
+
+
+def test_a_constant_command_moves_every_corner_damper_as_its_first_order_lag() -> None:
+    """The full car, four CDC commands: each coefficient follows c' = 2π f_b (u − c) from c_min,
+    c(t) = c_max − (c_max − c_min) e^(−2π f_b t) for a held u = c_max."""
+    text = (SEMI / "full-car-iso-c-20ms-sh-add.toml").read_text()
+    text = text.replace("duration = 10.0", "duration = 0.5").replace("window = [1.0, 10.0]", "")
+    r = susp.run(text, controller=lambda t, m: [C_MAX] * 4)
+    t = r.signals["t"]
+    f_b = susp.check(text)["vehicle"]["damper_bandwidth"]
+    exact = C_MAX - (C_MAX - C_MIN) * np.exp(-2 * np.pi * f_b * t)
+    for i in range(1, 5):
+        # RK4 at ω dt = 0.063: a relative error below 1e-7 of c.
+        assert np.allclose(r.signals[f"c_{i}"], exact, rtol=1e-6, atol=0.0), i
+    with pytest.raises(ValueError, match="4 inputs"):
+        susp.run(text, controller=lambda t, m: [C_MAX] * 2)
+
+
+@needs_gym
+def test_env_on_a_semi_active_model_acts_in_the_damper_range() -> None:
+    import warnings
+
+    import susp.gym
+    from gymnasium.utils.env_checker import check_env
+
+    file = SEMI / "quarter-iso-c-20ms-skyhook-semi.toml"
+    env = susp.gym.SuspensionEnv(file)
+    assert env.action_space.low.tolist() == [C_MIN] and env.action_space.high.tolist() == [C_MAX]
+    assert env.inputs == ["c_cmd_1"] and env.input_units == ["N s/m"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the checker's advice on unbounded boxes
+        check_env(env, skip_render_check=True)
+    with pytest.raises(ValueError, match="action_limit does not apply"):
+        susp.gym.SuspensionEnv(file, action_limit=1000.0)
+    # Sky-hook actions over an episode give the kind's metrics (a shorter run of the file).
+    short = file.read_text().replace("duration = 30.0", "duration = 2.0")
+    short = short.replace("window = [2.0, 30.0]", "window = [0.5, 2.0]")
+    env = susp.gym.SuspensionEnv(short)
+    obs, _ = env.reset(seed=8608)
+    while True:
+        m = dict(zip(env.observed, obs.tolist()))
+        obs, _, terminated, truncated, info = env.step([skyhook_on_off(0.0, m)])
+        if terminated or truncated:
+            break
+    assert close(susp.run(short).metrics, info["metrics"], 1e-12) == []

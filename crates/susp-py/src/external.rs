@@ -4,7 +4,8 @@
 //! The engine runs without the interpreter lock; at each controller sample the law reattaches,
 //! calls `f(t, measured)` with `measured` a dict of floats (the `/plant` fields by name, the
 //! names of `Result.signals`) and reads the command back: a float on a one-input model, a
-//! sequence of one float per input on a multi-corner one. An exception inside `f` stops the run
+//! sequence of one float per input on a multi-corner one, in the input's unit (on a model with
+//! semi-active dampers each corner's device command: N s/m of a CDC damper, A of an MR damper). An exception inside `f` stops the run
 //! and is raised from `susp.run` as it was (its own traceback).
 
 use numpy::PyArray1;
@@ -158,6 +159,23 @@ impl Stepper {
     #[getter]
     fn inputs(&self) -> Vec<String> {
         self.inputs.clone()
+    }
+
+    /// `(u_min, u_max)` of every command on a model with semi-active dampers (the device's
+    /// range, in the commands' unit); None for a force or valve command.
+    #[getter]
+    fn command_range(&self) -> Option<(f64, f64)> {
+        self.inner.command_range()
+    }
+
+    /// Units of the commands, in order.
+    #[getter]
+    fn input_units(&self) -> Vec<String> {
+        self.inner
+            .inputs()
+            .iter()
+            .map(|m| m.unit.to_owned())
+            .collect()
     }
 
     /// Units of the measured signals, in order.

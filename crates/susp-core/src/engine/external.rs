@@ -6,12 +6,18 @@
 //!
 //! At each controller sample the law gets the time and the measured signals — the `/plant`
 //! fields of the log, in order: the plant's states, its derived outputs, its tyre loads — and
-//! writes the command, one value per plant input (force in N, valve command in m). The
-//! measurement buffer is allocated once, before the run.
+//! writes the command, one value per plant input (force in N, valve command in m; on a model
+//! with semi-active dampers the device command of each corner: the coefficient in N s/m of a
+//! CDC damper, the coil current in A of an MR damper, which the device clamps to its range,
+//! [`crate::plant::SemiActiveDamper::command_range`]). The measurement buffer is allocated
+//! once, before the run.
 
 use super::Driver;
 use super::drive::OnQuarterPlant;
-use super::{CornerRun, Error, Hooks, QuarterRun, Recorder, RoadValues, drive_with};
+use super::{
+    CornerRun, Error, Hooks, QuarterRun, Recorder, RoadFn, RoadValues, SemiPlant, SemiRun,
+    drive_with,
+};
 use crate::SimError;
 use crate::control::{Context, Controller};
 use crate::metrics::MetricSet;
@@ -46,20 +52,13 @@ pub const EXTERNAL: &str = "external";
 ///
 /// # Errors
 ///
-/// As [`super::run`]; [`Error::Unsupported`] for a model with semi-active dampers (their
-/// laws are of another interface).
+/// As [`super::run`].
 pub fn run_external(
     scn: &Scenario,
     law: &mut dyn ExternalLaw,
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error> {
-    if scn.vehicle.damper.is_some() {
-        return Err(Error::Unsupported {
-            kind: EXTERNAL,
-            model: "a model with semi-active dampers ([vehicle] damper)",
-        });
-    }
     drive_with(scn, &mut External(law), recorders, hooks)
 }
 
@@ -96,6 +95,15 @@ impl Driver for External<'_> {
         let plant = run.plant;
         let mut law = Adapter::new(plant, &mut *self.0)?;
         run.simulate(&mut law)
+    }
+
+    /// The law writes the device commands (the plant's inputs) directly.
+    fn semi_active<const M: usize, const C: usize, Q: SemiPlant<M, C>, R: RoadFn<Q::Road>>(
+        &mut self,
+        run: SemiRun<'_, '_, '_, M, C, Q, R>,
+    ) -> Result<MetricSet, Error> {
+        let mut law = Adapter::new(run.plant, &mut *self.0)?;
+        run.simulate_commands(&mut law)
     }
 }
 
@@ -214,5 +222,57 @@ rate = 500.0
         let got = run_external(&scn, &mut law, &mut [], &mut Hooks::default()).unwrap();
         assert_eq!(got.as_slice(), want.as_slice());
         assert_eq!(law.calls, 501);
+    }
+
+    /// Karnopp's on–off sky-hook written outside, commanding a CDC damper's coefficient.
+    struct OnOff {
+        range: (f64, f64),
+        velocities: (usize, usize),
+    }
+
+    impl ExternalLaw for OnOff {
+        fn begin(
+            &mut self,
+            measured: &[SignalInfo],
+            commands: &[SignalInfo],
+        ) -> Result<(), SimError> {
+            assert_eq!((commands[0].name, commands[0].unit), ("c_cmd_1", "N s/m"));
+            let at = |n: &str| measured.iter().position(|s| s.name == n).unwrap();
+            self.velocities = (at("z_s_dot"), at("z_u_dot"));
+            Ok(())
+        }
+        fn update(
+            &mut self,
+            _t: f64,
+            measured: &[f64],
+            command: &mut [f64],
+        ) -> Result<(), SimError> {
+            let (vs, vu) = (measured[self.velocities.0], measured[self.velocities.1]);
+            let on = 3000.0 * vs * (vs - vu) > 0.0;
+            command[0] = if on { self.range.1 } else { self.range.0 };
+            Ok(())
+        }
+    }
+
+    /// On a model with semi-active dampers the external law writes the device command: the
+    /// on–off law outside equals `kind = "skyhook-semi"`, bit for bit.
+    #[test]
+    fn external_semi_active_law_equals_the_kind() {
+        let text = SCN
+            .replace(
+                "model = \"quarter-car\"",
+                "model = \"quarter-car\"\ndamper = \"cdc\"\nc_min = 300.0\nc_max = 3000.0\ndamper_bandwidth = 10.0",
+            )
+            .replace("kind = \"skyhook\"", "kind = \"skyhook-semi\"");
+        let scn = Scenario::parse(&text, None).unwrap();
+        let want = run(&scn, &mut [], &mut Hooks::default()).unwrap();
+        let range = scn.vehicle.damper.unwrap().command_range();
+        assert_eq!(range, (300.0, 3000.0));
+        let mut law = OnOff {
+            range,
+            velocities: (0, 0),
+        };
+        let got = run_external(&scn, &mut law, &mut [], &mut Hooks::default()).unwrap();
+        assert_eq!(got.as_slice(), want.as_slice());
     }
 }

@@ -148,6 +148,13 @@ pub(crate) trait Driver {
         P: MultiCorner<N, C>,
         [f64; C]: InputVector,
         [RoadSample; C]: Default + RoadValues;
+
+    /// Runs on a model with semi-active dampers in its struts (any model: the quarter car is
+    /// the one-corner case), commanding the devices.
+    fn semi_active<const M: usize, const C: usize, Q: SemiPlant<M, C>, R: RoadFn<Q::Road>>(
+        &mut self,
+        run: SemiRun<'_, '_, '_, M, C, Q, R>,
+    ) -> Result<MetricSet, Error>;
 }
 
 impl Driver for &ControllerKind {
@@ -166,10 +173,16 @@ impl Driver for &ControllerKind {
     {
         ControllerKind::corners(self, run)
     }
+
+    fn semi_active<const M: usize, const C: usize, Q: SemiPlant<M, C>, R: RoadFn<Q::Road>>(
+        &mut self,
+        run: SemiRun<'_, '_, '_, M, C, Q, R>,
+    ) -> Result<MetricSet, Error> {
+        ControllerKind::semi_active(self, run)
+    }
 }
 
-/// [`run`] with the loop closed by `driver` (the semi-active dampers are commanded by the
-/// scenario's own kind).
+/// [`run`] with the loop closed by `driver`.
 fn drive_with<D: Driver>(
     scn: &Scenario,
     driver: &mut D,
@@ -178,7 +191,7 @@ fn drive_with<D: Driver>(
 ) -> Result<MetricSet, Error> {
     match scn.vehicle.body {
         Some(body) => multi_corner::run(scn, body, driver, recorders, hooks),
-        None if scn.vehicle.damper.is_some() => semi_active::quarter(scn, recorders, hooks),
+        None if scn.vehicle.damper.is_some() => semi_active::quarter(scn, driver, recorders, hooks),
         None => driver.quarter(QuarterRun::new(scn, recorders, hooks)),
     }
 }

@@ -223,8 +223,8 @@ pub(crate) fn run<D: Driver>(
             };
             if scn.vehicle.damper.is_some() {
                 let (plant, road) = (FullCar::new(p.undamped()), feet.road(&scn.road));
-                return super::semi_active::corners::<14, 4, 18, 26, _, _>(
-                    scn, plant, road, recorders, hooks,
+                return super::semi_active::corners::<14, 4, 18, 26, _, _, _>(
+                    scn, plant, road, driver, recorders, hooks,
                 );
             }
             let models = (FullCar::new(p), FullCar::new(n));
@@ -238,8 +238,8 @@ pub(crate) fn run<D: Driver>(
             };
             if scn.vehicle.damper.is_some() {
                 let (plant, road) = (HalfCar::new(p.undamped()), feet.road(&scn.road));
-                return super::semi_active::corners::<8, 2, 10, 14, _, _>(
-                    scn, plant, road, recorders, hooks,
+                return super::semi_active::corners::<8, 2, 10, 14, _, _, _>(
+                    scn, plant, road, driver, recorders, hooks,
                 );
             }
             let models = (HalfCar::new(p), HalfCar::new(n));

@@ -1,11 +1,13 @@
 //! Runs of a model with semi-active dampers (std only): the device of `[vehicle] damper` in
 //! every strut of the quarter, half or full car ([`SemiActive`], whose linear damper b_s it
 //! replaces), handed to the controller kind's [`Law::semi_active`](crate::scenario::registry)
-//! as a [`SemiRun`]. The one place that names the devices: a device with S states per corner
+//! as a [`SemiRun`] (or to a law from outside the engine, [`super::external`], which commands
+//! the devices itself). The one place that names the devices: a device with S states per corner
 //! runs at M = N + S C states, so each device's arm names its M (a const generic, so the plant
 //! and the hot loop stay monomorphised and allocation-free).
 
-use super::{Error, Hooks, Recorder, RoadValues, build_road, simulate};
+use super::{Driver, Error, Hooks, Recorder, RoadValues, build_road, simulate};
+use crate::control::Controller;
 use crate::control::semi_active::{SemiActiveControl, SemiActiveLaw, SemiActivePlant};
 use crate::metrics::MetricSet;
 use crate::plant::semi_active::{Struts, Undamped};
@@ -55,10 +57,19 @@ impl<const M: usize, const C: usize, Q: SemiPlant<M, C>, R: RoadFn<Q::Road>>
     /// ([`SemiActiveControl`]), the plant itself as the sensor model.
     pub fn simulate<L: SemiActiveLaw>(self, law: L) -> Result<MetricSet, Error> {
         let mut ctrl = SemiActiveControl::new(law, *self.plant);
+        self.simulate_commands(&mut ctrl)
+    }
+
+    /// Runs `ctrl`, which writes the device commands themselves (each in the device's unit;
+    /// the device clamps them to its range).
+    pub(crate) fn simulate_commands<L: Controller<M, Q>>(
+        self,
+        ctrl: &mut L,
+    ) -> Result<MetricSet, Error> {
         simulate(
             &self.scn.config,
             self.plant,
-            &mut ctrl,
+            ctrl,
             self.road,
             self.recorders,
             self.hooks,
@@ -66,11 +77,12 @@ impl<const M: usize, const C: usize, Q: SemiPlant<M, C>, R: RoadFn<Q::Road>>
     }
 }
 
-/// Hands the plant to the scenario's controller kind.
-fn drive<const M: usize, const C: usize, Q: SemiPlant<M, C>, R: RoadFn<Q::Road>>(
+/// Hands the plant to `driver` (the scenario's controller kind, or an external law).
+fn drive<const M: usize, const C: usize, Q: SemiPlant<M, C>, R: RoadFn<Q::Road>, D: Driver>(
     scn: &Scenario,
     plant: &Q,
     road: R,
+    driver: &mut D,
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error> {
@@ -81,12 +93,13 @@ fn drive<const M: usize, const C: usize, Q: SemiPlant<M, C>, R: RoadFn<Q::Road>>
         recorders,
         hooks,
     };
-    scn.controller.kind.semi_active(run)
+    driver.semi_active(run)
 }
 
 /// The quarter car of `scn` with its semi-active damper.
-pub(crate) fn quarter(
+pub(crate) fn quarter<D: Driver>(
     scn: &Scenario,
+    driver: &mut D,
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error> {
@@ -96,12 +109,22 @@ pub(crate) fn quarter(
     let mut road = build_road(&scn.road);
     let road = move |t: f64| road.sample(t);
     match scn.vehicle.damper {
-        Some(SemiActiveDamper::Cdc(d)) => {
-            drive::<5, 1, _, _>(scn, &SemiActive::new(car, d), road, recorders, hooks)
-        }
-        Some(SemiActiveDamper::Mr(d)) => {
-            drive::<7, 1, _, _>(scn, &SemiActive::new(car, d), road, recorders, hooks)
-        }
+        Some(SemiActiveDamper::Cdc(d)) => drive::<5, 1, _, _, _>(
+            scn,
+            &SemiActive::new(car, d),
+            road,
+            driver,
+            recorders,
+            hooks,
+        ),
+        Some(SemiActiveDamper::Mr(d)) => drive::<7, 1, _, _, _>(
+            scn,
+            &SemiActive::new(car, d),
+            road,
+            driver,
+            recorders,
+            hooks,
+        ),
         None => Err(no_device(scn)),
     }
 }
@@ -109,10 +132,19 @@ pub(crate) fn quarter(
 /// The multi-corner model `plant` (already [`Undamped`], N states, C corners) with the
 /// semi-active damper of `scn` in every strut, over the wheels' `road`; `M1` = N + C (a device
 /// with one state a corner, the CDC damper), `M3` = N + 3 C (three, the MR damper).
-pub(crate) fn corners<const N: usize, const C: usize, const M1: usize, const M3: usize, P, R>(
+pub(crate) fn corners<
+    const N: usize,
+    const C: usize,
+    const M1: usize,
+    const M3: usize,
+    P,
+    R,
+    D: Driver,
+>(
     scn: &Scenario,
     plant: P,
     road: R,
+    driver: &mut D,
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error>
@@ -123,17 +155,19 @@ where
     [RoadSample; C]: Default + RoadValues,
 {
     match scn.vehicle.damper {
-        Some(SemiActiveDamper::Cdc(d)) => drive::<M1, C, _, _>(
+        Some(SemiActiveDamper::Cdc(d)) => drive::<M1, C, _, _, _>(
             scn,
             &SemiActive::<P, _, N, C, M1>::new(plant, d),
             road,
+            driver,
             recorders,
             hooks,
         ),
-        Some(SemiActiveDamper::Mr(d)) => drive::<M3, C, _, _>(
+        Some(SemiActiveDamper::Mr(d)) => drive::<M3, C, _, _, _>(
             scn,
             &SemiActive::<P, _, N, C, M3>::new(plant, d),
             road,
+            driver,
             recorders,
             hooks,
         ),

@@ -78,6 +78,7 @@ pub struct Stepper {
     inputs: Vec<SignalInfo>,
     sample: Option<(f64, Vec<f64>)>,
     done: Option<Result<MetricSet, Error>>,
+    command_range: Option<(f64, f64)>,
 }
 
 impl Stepper {
@@ -85,8 +86,9 @@ impl Stepper {
     ///
     /// # Errors
     ///
-    /// The run's error when it cannot start (a model with semi-active dampers).
+    /// The run's error when it cannot start.
     pub fn start(scn: Scenario) -> Result<Self, Error> {
+        let command_range = scn.vehicle.damper.map(|d| d.command_range());
         let (event_tx, events) = sync_channel(0);
         let (command_tx, command_rx) = sync_channel(0);
         let thread = std::thread::Builder::new()
@@ -110,6 +112,7 @@ impl Stepper {
             inputs: Vec::new(),
             sample: None,
             done: None,
+            command_range,
         };
         if let Some(Event::Begin(measured, inputs)) = s.next_event() {
             (s.measured, s.inputs) = (measured, inputs);
@@ -155,6 +158,13 @@ impl Stepper {
     /// The commands [`Stepper::step`] takes, in order (the plant's inputs).
     pub fn inputs(&self) -> &[SignalInfo] {
         &self.inputs
+    }
+
+    /// The range (u_min, u_max) of every command on a model with semi-active dampers, in the
+    /// commands' unit ([`crate::plant::SemiActiveDamper::command_range`]); None for a force
+    /// or valve command, whose limits are the plant's keys.
+    pub fn command_range(&self) -> Option<(f64, f64)> {
+        self.command_range
     }
 
     /// Where the run is.

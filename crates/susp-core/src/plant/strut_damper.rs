@@ -23,6 +23,15 @@ impl SemiActiveDamper {
         }
     }
 
+    /// Its command range (u_min, u_max): a coefficient in N s/m (CDC), a coil current in A
+    /// (MR). A command outside is clamped to it by the device.
+    pub fn command_range(&self) -> (f64, f64) {
+        match self {
+            SemiActiveDamper::Cdc(d) => d.command_range(),
+            SemiActiveDamper::Mr(d) => d.command_range(),
+        }
+    }
+
     /// The hardest damping it gives, N s/m (the strut's fastest modes are those of a linear
     /// damper of this coefficient).
     pub fn max_coefficient(&self) -> f64 {

@@ -232,13 +232,16 @@ def run(
     with the time (s) and a dict of floats, the measured signals by name — the ``/plant`` fields
     of the log (the states, the derived outputs, the tyre loads; the names of ``signals``) — and
     returns the command: a float (N of force, m of valve command) on the quarter cars, a
-    sequence of one float per corner on the multi-corner models. An object with ``__call__``
+    sequence of one float per corner on the multi-corner models; on a model with semi-active
+    dampers (``[vehicle] damper``) each corner's damper command, the coefficient in N s/m of a
+    CDC damper or the coil current in A of an MR damper (the device clamps it to its range,
+    ``Stepper.command_range``; the semi-active laws' inverse models are then the callable's
+    to write). An object with ``__call__``
     and ``reset()`` has ``reset()`` called before the run. The interpreter lock is taken back
     for each call (about 1–2 µs of overhead on top of the function, bench/python_controller.py).
     An exception inside ``f`` propagates from ``run`` unchanged (its traceback included); a
     return of the wrong type raises ``TypeError``, of the wrong length ``ValueError``; a NaN or
-    infinite command raises ``SimulationError`` (``.time``, ``.state == "command"``). Not for
-    models with semi-active dampers (``ValueError``).
+    infinite command raises ``SimulationError`` (``.time``, ``.state == "command"``).
     """
 
 @final
@@ -258,6 +261,14 @@ class Stepper:
     @property
     def inputs(self) -> builtins.list[str]:
         """Names of the commands ``step`` takes, in order."""
+    @property
+    def input_units(self) -> builtins.list[str]:
+        """Their SI units."""
+    @property
+    def command_range(self) -> tuple[float, float] | None:
+        """``(u_min, u_max)`` of every command on a model with semi-active dampers (the
+        device's range in the commands' unit: [c_min, c_max] N s/m, [0, current_max] A); None
+        for a force or valve command."""
     @property
     def time(self) -> float | None:
         """Time of the current sample, s (None once the run has ended)."""

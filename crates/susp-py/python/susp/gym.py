@@ -74,8 +74,11 @@ class SuspensionEnv(gymnasium.Env[_FloatArray, _FloatArray]):
     the dict of every measured signal after the step and the action taken. ``action_limit``:
     the bound of the action space ±limit in the command's unit; default the plant's own
     limit (``[vehicle] command_max`` of the valve models, ``actuator_force_max`` of the corner
-    actuators), and required for a model with an ideal force actuator. An action outside is
-    clipped to the bound.
+    actuators), and required for a model with an ideal force actuator. On a model with
+    semi-active dampers (``[vehicle] damper``) the action is each corner's damper command and
+    the action space its range (the coefficient in [c_min, c_max] N s/m of a CDC damper, the
+    coil current in [0, current_max] A of an MR damper; ``action_limit`` does not apply). An
+    action outside is clipped to the bounds (``action_low``, ``action_high``).
 
     One step per controller sample, both ends included: the action taken at the last sample
     (t = duration) ends the episode (``truncated``, the last observation repeated, reward 0,
@@ -101,6 +104,9 @@ class SuspensionEnv(gymnasium.Env[_FloatArray, _FloatArray]):
         """Every measured signal's name, in order."""
         self.inputs: list[str] = probe.inputs
         """The commands, in the action's order."""
+        self.input_units: list[str] = probe.input_units
+        """Their units."""
+        device_range = probe.command_range
         del probe
         names = list(self.measured) if observation is None else list(observation)
         unknown = [n for n in names if n not in self.measured]
@@ -111,15 +117,28 @@ class SuspensionEnv(gymnasium.Env[_FloatArray, _FloatArray]):
         self.observed = names
         """The observed signals, in the observation's order."""
         self._index = np.array([self.measured.index(n) for n in names])
-        limit = action_limit if action_limit is not None else _limit(resolved["vehicle"])
-        if limit is None or not (math.isfinite(limit) and limit > 0):
-            raise ValueError(
-                f"model {resolved['vehicle']['model']!r} has no command limit: "
-                "give action_limit > 0 (in the command's unit)"
-            )
-        self.action_limit = float(limit)
+        self.action_limit: float | None
+        """The bound ±limit of a force or valve command (None on semi-active dampers)."""
+        if device_range is not None:
+            if action_limit is not None:
+                raise ValueError(
+                    f"action_limit does not apply to a model with semi-active dampers: the "
+                    f"action is the damper command in [{device_range[0]}, {device_range[1]}] "
+                    f"{self.input_units[0]}, its range"
+                )
+            self.action_limit = None
+            self.action_low, self.action_high = (float(device_range[0]), float(device_range[1]))
+        else:
+            limit = action_limit if action_limit is not None else _limit(resolved["vehicle"])
+            if limit is None or not (math.isfinite(limit) and limit > 0):
+                raise ValueError(
+                    f"model {resolved['vehicle']['model']!r} has no command limit: "
+                    "give action_limit > 0 (in the command's unit)"
+                )
+            self.action_limit = float(limit)
+            self.action_low, self.action_high = (-self.action_limit, self.action_limit)
         n = len(self.inputs)
-        self.action_space = spaces.Box(-self.action_limit, self.action_limit, (n,), np.float64)
+        self.action_space = spaces.Box(self.action_low, self.action_high, (n,), np.float64)
         self.observation_space = spaces.Box(-np.inf, np.inf, (len(names),), np.float64)
         self._reward = reward if reward is not None else Reward()
         self._stepper: _susp.Stepper | None = None
@@ -166,7 +185,7 @@ class SuspensionEnv(gymnasium.Env[_FloatArray, _FloatArray]):
         if self._stepper is None:
             raise RuntimeError("call reset() before step()")
         u = np.clip(
-            np.asarray(action, dtype=np.float64).reshape(-1), -self.action_limit, self.action_limit
+            np.asarray(action, dtype=np.float64).reshape(-1), self.action_low, self.action_high
         )
         if u.shape != self.action_space.shape:
             raise ValueError(f"action of shape {u.shape}; expected {self.action_space.shape}")
