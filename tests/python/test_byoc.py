@@ -139,6 +139,35 @@ def test_gain_of_the_wrong_shape_is_a_located_error() -> None:
     assert e.value.line == text.splitlines().index("gain = [[0.0, 3000.0, 0.0]]") + 1
 
 
+def test_feedforward_enters_the_closed_loop_on_the_road_inputs_of_linearize() -> None:
+    """On the half car, u = −K x̃ − K_r ρ with ρ in the order of linearize's road inputs: the
+    closed loop's A is A − B_u K and the feed-forward adds −B_u K_r to its road columns (both
+    computed here from the open loop's B_u), so a K_r designed on linearize's B runs unchanged."""
+    opened = susp.linearize(scenario("half-car"), open_loop=True)
+    forces = [opened.inputs.index(f"force_{i}") for i in (1, 2)]
+    road = [i for i, n in enumerate(opened.inputs) if n.startswith("road_")]
+    assert [opened.inputs[i] for i in road] == [
+        "road_height_1", "road_velocity_1", "road_height_2", "road_velocity_2"
+    ]
+    rng = np.random.default_rng(4)
+    k = rng.normal(0.0, 500.0, (2, len(opened.states)))
+    kr = rng.normal(0.0, 2000.0, (2, 4))
+    feedforward = "feedforward" + gain_toml(kr).removeprefix("gain")
+    text = scenario("half-car", f'kind = "state-feedback"\n{gain_toml(k)}\n{feedforward}')
+    closed = susp.linearize(text)
+    bu = opened.b[:, forces]
+    assert np.allclose(closed.a, opened.a - bu @ k, rtol=1e-6, atol=1e-6 * np.abs(opened.a).max())
+    # The feed-forward adds −B_u K_r to the road columns (x̃'s own road terms are K's).
+    ff_free = susp.linearize(scenario("half-car", f'kind = "state-feedback"\n{gain_toml(k)}'))
+    cols = [closed.inputs.index(n) for n in (opened.inputs[i] for i in road)]
+    assert np.allclose(
+        (closed.b - ff_free.b)[:, cols], -bu @ kr, rtol=1e-6, atol=1e-6 * np.abs(bu @ kr).max()
+    )
+    with pytest.raises(susp.ScenarioError) as e:
+        susp.check(text.replace(feedforward, "feedforward" + gain_toml(np.ones((2, 5))).removeprefix("gain")))
+    assert e.value.key == "controller.feedforward" and "needs 2 × 4" in e.value.message
+
+
 def test_ragged_gain_names_the_row() -> None:
     text = scenario("half-car", 'kind = "state-feedback"\ngain = [[1.0, 2.0], [1.0]]')
     with pytest.raises(susp.ScenarioError) as e:

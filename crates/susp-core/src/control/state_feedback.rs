@@ -1,7 +1,9 @@
-//! Full-state feedback with a given gain matrix K (C inputs × N states), on any plant:
+//! Full-state feedback with a given gain matrix K (C inputs × N states), on any plant, with an
+//! optional feed-forward K_r of the road under the wheels:
 //!
 //! ```text
-//! u = sat_{u_max}(−K x̃),   x̃ = x − x_rest(r) = x − x₀ − M r
+//! u = sat_{u_max}(−K x̃ − K_r ρ),   x̃ = x − x_rest(r) = x − x₀ − M r,
+//! K_r ρ = K_h (z_r1 … z_rC) + K_v (z_r1' … z_rC')
 //! ```
 //!
 //! with x the plant's state in its own order (`Plant::states`, printed by `susp list --model`),
@@ -11,8 +13,12 @@
 //! This is the coordinate of the `lqr` law (its quarter-car ξ = (z_s − z_u, z_s', z_u − z_r,
 //! z_u') is a fixed linear map of x̃, its multi-corner x̃ the same x − M r), and of
 //! `susp.linearize`, whose A, B are those of x − x₀ at rest: a K designed on them (by
-//! `susp.lqr`, `susp.dlqr` or any other method) runs unchanged. The command u has the plant's
-//! input unit (force in N, valve command in m) and is clamped to ±u_max when one is given.
+//! `susp.lqr`, `susp.dlqr` or any other method) runs unchanged. ρ holds the road height (m)
+//! and velocity (m/s) under each of the C wheels, the road columns of `susp.linearize`'s B
+//! (`road_height_i`, `road_velocity_i`), so K_h and K_v are in input units per m and per m/s:
+//! a preview-free disturbance feed-forward (e.g. cancelling the road's force through the
+//! tyre). The command u has the plant's input unit (force in N, valve
+//! command in m) and is clamped to ±u_max when one is given.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -21,12 +27,14 @@ use crate::SimError;
 use crate::plant::{Plant, Wheels};
 use crate::signal::InputVector;
 
-/// u = sat(−K (x − x_rest(r))) on a plant with N states, C inputs and C wheels.
+/// u = sat(−K (x − x_rest(r)) − K_r ρ) on a plant with N states, C inputs and C wheels.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StateFeedback<const N: usize, const C: usize> {
     k: SMatrix<f64, C, N>,
     x0: SVector<f64, N>,
     rest: SMatrix<f64, N, C>,
+    /// The feed-forward (K_h of the heights, K_v of the velocities), when there is one.
+    feedforward: Option<(SMatrix<f64, C, C>, SMatrix<f64, C, C>)>,
     limit: f64,
 }
 
@@ -48,7 +56,24 @@ impl<const N: usize, const C: usize> StateFeedback<N, C> {
             r.wheels_mut()[j].height = 1.0;
             rest.set_column(j, &(plant.equilibrium(&r) - x0));
         }
-        Self { k, x0, rest, limit }
+        Self {
+            k,
+            x0,
+            rest,
+            feedforward: None,
+            limit,
+        }
+    }
+
+    /// The law with the road feed-forward K_r = [`heights` `velocities`]: −K_h (z_r1 … z_rC)
+    /// − K_v (z_r1' … z_rC') added to the command (input units per m and per m/s).
+    pub fn with_feedforward(
+        mut self,
+        heights: SMatrix<f64, C, C>,
+        velocities: SMatrix<f64, C, C>,
+    ) -> Self {
+        self.feedforward = Some((heights, velocities));
+        self
     }
 
     /// The gain K.
@@ -69,7 +94,14 @@ where
     P::Road: Wheels,
 {
     fn update(&mut self, cx: &Context<'_, N, P>) -> Result<P::Input, SimError> {
-        let u = -(self.k * self.deviation(cx.x, cx.road));
+        let mut u = -(self.k * self.deviation(cx.x, cx.road));
+        if let Some((kh, kv)) = &self.feedforward {
+            let w = cx.road.wheels();
+            let at = |f: fn(&crate::plant::RoadSample) -> f64| {
+                SVector::<f64, C>::from_fn(|j, _| w.get(j).map_or(0.0, f))
+            };
+            u -= kh * at(|s| s.height) + kv * at(|s| s.velocity);
+        }
         let mut out = P::Input::default();
         for (o, v) in out.as_mut_slice().iter_mut().zip(u.iter()) {
             *o = v.clamp(-self.limit, self.limit);
