@@ -1,7 +1,7 @@
 //! `[perturbation]`: a parameter study of the simulated plant (std only).
 //!
-//! Each entry names a numeric key and its range: a bare name is a `[vehicle]` parameter of the
-//! chosen model, on which the controller keeps its nominal model
+//! Each entry names a numeric key and its range (or a choice key and its options): a bare name
+//! is a `[vehicle]` parameter of the chosen model, on which the controller keeps its nominal model
 //! ([`super::ControllerSpec::nominal`]), so the study measures robustness to a plant that differs
 //! from the model the controller was designed on; a dotted name `TABLE.KEY` is any real or
 //! integer key of [`STUDY_TABLES`] valid in this scenario (`controller.c_sky`, `road.speed`,
@@ -377,7 +377,7 @@ fn studied_key(
                 .map(|n| format!("did you mean `{n}.{name}`?")),
         ));
     };
-    let numeric = |k: &&Key| {
+    let studiable = |k: &&Key| {
         matches!(
             k.kind,
             Kind::Real { .. } | Kind::Int { .. } | Kind::Choice(_)
@@ -387,7 +387,7 @@ fn studied_key(
     let keys = groups.iter().flat_map(|g| g.iter());
     let Some(key) = keys.clone().find(|k| k.name == name) else {
         let valid: Vec<String> = keys
-            .filter(numeric)
+            .filter(studiable)
             .map(|k| match dotted {
                 true => format!("{table}.{}", k.name),
                 false => k.name.to_owned(),
@@ -414,7 +414,7 @@ fn studied_key(
                 .or_else(|| Some(format!("keys a study may vary here: {}", valid.join(", ")))),
         ));
     };
-    if !numeric(&key) {
+    if !studiable(&key) {
         return Err(at(
             format!(
                 "`{full}` is {}: a study varies real, integer and choice keys only",
