@@ -357,48 +357,49 @@ fn a_choice_key_is_validated_like_its_table() {
     for (entry, key, says) in [
         (
             "road.class = { values = [\"B\", \"B\"] }",
-            "values[1]",
+            &*format!("{class}.values[1]"),
             "listed twice",
         ),
         (
             "road.class = { values = [] }",
-            "values",
+            &format!("{class}.values"),
             "a list of 1 to 1000 distinct strings",
         ),
         (
             "road.class = { values = [\"B\", 3] }",
-            "values",
+            &format!("{class}.values"),
             "got integer 3",
         ),
         // No options, a numeric range key on a choice, options on a number.
         (
             "road.class = { }",
-            "values",
+            &format!("{class}.values"),
             "list the options to study in `values`",
         ),
         (
             "road.class = { values = [\"B\"], dist = \"normal\" }",
-            "dist",
+            &format!("{class}.dist"),
             "is a choice key",
         ),
-        // Corners take two options.
+        (
+            "road.speed = { values = [\"B\"] }",
+            "perturbation.road.speed.values",
+            "`values` lists the options of a choice key",
+        ),
+        // Corners take two options; a kind is not studied (another kind takes other keys).
         (
             "road.class = { values = [\"A\", \"B\", \"C\"] }",
-            "values",
+            &format!("{class}.values"),
             "takes two options",
+        ),
+        (
+            "controller.kind = { values = [\"passive\"] }",
+            "perturbation.controller.kind",
+            "a study cannot vary it",
         ),
     ] {
         let e = parse_err(entry);
-        assert_eq!(e.key, format!("{class}.{key}"), "{e}");
+        assert_eq!(e.key, key, "{e}");
         assert!(e.message.contains(says), "{entry}: {e}");
     }
-    let e = parse_err("road.speed = { values = [\"B\"] }");
-    assert!(
-        e.message
-            .contains("`values` lists the options of a choice key"),
-        "{e}"
-    );
-    // A kind is not studied: another kind takes other keys.
-    let e = parse_err("controller.kind = { values = [\"passive\"] }");
-    assert!(e.message.contains("a study cannot vary it"), "{e}");
 }
