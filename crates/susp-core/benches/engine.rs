@@ -5,10 +5,20 @@
 //! past the supply pressure), whose target is ≤ 1.2× the sine road.
 //!
 //! Run: `cargo bench -p susp-core --bench engine`.
+//!
+//! Instructions per step, load-independent (the README's callgrind counts): the bench binary
+//! with `--once <engine|hand|iso> <seconds>` runs that case once, for that many simulated
+//! seconds, and exits; the count per step is (a 2 s run − a 1 s run) / 10⁴ steps, which cancels
+//! the start-up and the parse:
+//!
+//! ```text
+//! cargo bench -p susp-core --bench engine --no-run     # prints the binary's path, BIN
+//! valgrind --tool=callgrind BIN --once engine 2        # and 1; likewise hand, iso
+//! ```
 
 use std::hint::black_box;
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group};
 use susp_core::engine::{self, Hooks};
 use susp_core::scenario::Scenario;
 
@@ -39,8 +49,9 @@ const ISO_ROAD: &str = "kind = \"iso8608\"\nclass = \"A\"\nspeed = 20.0\n";
 /// The model written out by hand with plain arrays: what a user would code without susp, with the
 /// physics the engine's default plant has (a tyre that cannot pull, the orifice flow valid at
 /// every pressure drop with its laminar band; the seal friction, stroke and command limits are
-/// off in this preset). Road and valve waveforms take their parameters at run time, as the
-/// engine's do, so the compiler cannot fold the two sines into one.
+/// off in this preset, and the engine's kernel for such a plant leaves their tests out too).
+/// Road and valve waveforms take their parameters at run time, as the engine's do, so the
+/// compiler cannot fold the two sines into one.
 mod hand {
     use std::f64::consts::TAU;
 
@@ -113,8 +124,43 @@ mod hand {
     }
 }
 
+/// The benchmark scenario on `road` (a `[road]` body) over `seconds` of simulated time.
+fn scenario(road: &str, seconds: f64) -> Scenario {
+    let text = SCENARIO
+        .replace(SINE_ROAD, road)
+        .replace("duration = 10.0", &format!("duration = {seconds:?}"));
+    Scenario::parse(&text, None).expect("benchmark scenario is valid")
+}
+
+/// The hand loop's road and valve waveforms (those of [`SCENARIO`]).
+const HAND_INPUTS: hand::Inputs = hand::Inputs {
+    road: (0.0127, 2.0),
+    valve: (5e-4, 2.0),
+};
+
+/// `--once <engine|hand|iso> <seconds>`: one run of that case, for callgrind.
+fn once(case: &str, seconds: f64) {
+    match case {
+        "engine" | "iso" => {
+            let road = if case == "iso" { ISO_ROAD } else { SINE_ROAD };
+            let scn = scenario(road, seconds);
+            black_box(engine::run(&scn, &mut [], &mut Hooks::default()).expect("run succeeds"));
+        }
+        "hand" => {
+            let dt = 1e-4;
+            let steps = (seconds / dt).round() as u64;
+            black_box(hand::run(
+                black_box(&HAND_INPUTS),
+                black_box(steps),
+                black_box(dt),
+            ));
+        }
+        other => panic!("--once takes engine, hand or iso, not {other:?}"),
+    }
+}
+
 fn bench(c: &mut Criterion) {
-    let scn = Scenario::parse(SCENARIO, None).expect("benchmark scenario is valid");
+    let scn = scenario(SINE_ROAD, 10.0);
     let steps = scn.config.steps();
     let mut g = c.benchmark_group("hydraulic_rk4_10s_dt1e-4");
     g.throughput(Throughput::Elements(steps));
@@ -124,15 +170,16 @@ fn bench(c: &mut Criterion) {
             engine::run(black_box(&scn), &mut [], &mut Hooks::default()).expect("run succeeds")
         })
     });
-    let inputs = hand::Inputs {
-        road: (0.0127, 2.0),
-        valve: (5e-4, 2.0),
-    };
     g.bench_function("hand_written", |b| {
-        b.iter(|| hand::run(black_box(&inputs), black_box(steps), black_box(scn.sim.dt)))
+        b.iter(|| {
+            hand::run(
+                black_box(&HAND_INPUTS),
+                black_box(steps),
+                black_box(scn.sim.dt),
+            )
+        })
     });
-    let iso = Scenario::parse(&SCENARIO.replace(SINE_ROAD, ISO_ROAD), None)
-        .expect("ISO benchmark scenario is valid");
+    let iso = scenario(ISO_ROAD, 10.0);
     assert_ne!(iso.road, scn.road, "the ISO case replaces the sine road");
     g.bench_function("engine_iso8608", |b| {
         b.iter(|| {
@@ -143,4 +190,18 @@ fn bench(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--once") {
+        let case = args.get(i + 1).expect("--once <engine|hand|iso> <seconds>");
+        let seconds = args
+            .get(i + 2)
+            .and_then(|s| s.parse().ok())
+            .expect("--once <case> <seconds>: seconds a number");
+        return once(case, seconds);
+    }
+    // What `criterion_main!` expands to.
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
