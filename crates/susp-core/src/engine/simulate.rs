@@ -11,7 +11,7 @@ use crate::SimError;
 use crate::control::{Context, Controller};
 use crate::integrate::{Dopri5, Method, rk4_combine, rk4_stage};
 use crate::metrics::{Accumulator, ControlSample, MetricSet};
-use crate::plant::{Outputs, Plant, RoadSample, tyre};
+use crate::plant::{Kernel, KernelUser, Outputs, Plant, RoadSample, tyre};
 use crate::signal::{InputVector, SignalInfo};
 
 /// A plant's road input as log fields.
@@ -143,20 +143,28 @@ where
         }
     }
 
-    /// Everything that happens at grid point k: measure, maybe update the controller, accumulate
-    /// metrics, maybe log. Returns whether the held command changed.
+    /// Whether the sample at grid point k updates the controller (and so may change the held
+    /// command), known before [`Run::sample`] counts it down.
+    #[inline(always)]
+    fn update_due(&self, k: u64) -> bool {
+        !self.continuous && (k == 0 || self.to_ctrl == 1)
+    }
+
+    /// Everything that happens at grid point k: measure (or take the outputs `measured` at
+    /// (x, held command, road)), maybe update the controller, accumulate metrics, maybe log.
+    /// Returns whether the held command changed.
     #[inline(always)]
     fn sample<C: Controller<N, P> + ?Sized>(
         &mut self,
         ctrl: &mut C,
-        k: u64,
-        t: f64,
+        (k, t): (u64, f64),
         x: &SVector<f64, N>,
         road: &P::Road,
+        measured: Option<Outputs>,
     ) -> Result<bool, Error> {
+        let mut y = measured.unwrap_or_else(|| self.plant.outputs(x, &self.u, road));
         let mut changed = false;
         let tick = k == 0 || countdown(&mut self.to_ctrl, self.ctrl_every);
-        let mut y = self.plant.outputs(x, &self.u, road);
         if !self.continuous && tick {
             let dt = self.last_update.map_or(0.0, |t0| t - t0);
             self.last_update = Some(t);
@@ -403,7 +411,7 @@ where
                 x,
                 stopped: None,
             }];
-            rk4_loop(&mut lanes, &mut road, &mut progress, n);
+            rk4(&mut lanes, &mut road, &mut progress, n);
             let [lane] = lanes;
             lane.finish(cfg.duration())
         }
@@ -460,7 +468,7 @@ where
         }
     });
     match cfg.method() {
-        Method::Rk4 => rk4_loop(&mut lanes, &mut road, &mut progress, n),
+        Method::Rk4 => rk4(&mut lanes, &mut road, &mut progress, n),
         // Adaptive steps differ per plant: one after another, on the same road (a function
         // of time).
         Method::Dopri5 { rtol, atol } => {
@@ -502,9 +510,9 @@ where
     }
 }
 
-/// The RK4 grid loop over `L` lanes (one for a plain run). Each lane's operations are those of
-/// a single run in the same order; only their interleaving differs.
-fn rk4_loop<const N: usize, P, C, R, const L: usize>(
+/// The RK4 grid loop over `L` lanes, on the kernels their plants choose for their
+/// configuration ([`Plant::with_kernels`]).
+fn rk4<const N: usize, P, C, R, const L: usize>(
     lanes: &mut [Lane<'_, '_, N, P, C>; L],
     road: &mut R,
     progress: &mut Progress<'_, '_>,
@@ -515,122 +523,176 @@ fn rk4_loop<const N: usize, P, C, R, const L: usize>(
     C: Controller<N, P> + ?Sized,
     R: FnMut(f64) -> P::Road,
 {
-    let Some(first) = lanes.first() else {
-        return;
-    };
-    let dt = first.run.dt;
-    let continuous = first.run.continuous;
-    // An open-loop command is a function of time shared by every lane (same specification).
-    let command = |lanes: &[Lane<'_, '_, N, P, C>; L], s: f64| -> P::Input {
-        lanes[0].ctrl.command_at(s).unwrap_or_default()
-    };
-    // A non-finite road sample or open-loop command stops every lane still running: they
-    // share it.
-    let stop_all = |lanes: &mut [Lane<'_, '_, N, P, C>; L], e: SimError| {
-        for lane in lanes.iter_mut().filter(|l| l.stopped.is_none()) {
-            lane.stopped = Some(e.clone().into());
-        }
-    };
-    // Road and command at the grid point: the previous step's end values.
-    let first = checked_road(0.0, road(0.0)).and_then(|r| {
-        let c = if continuous {
-            checked_command(0.0, command(lanes, 0.0))?
-        } else {
-            P::Input::default()
-        };
-        Ok((r, c))
-    });
-    let (mut r, mut c) = match first {
-        Ok(rc) => rc,
-        Err(e) => return stop_all(lanes, e),
-    };
-    let zero = SVector::<f64, N>::zeros();
-    // t_k, carried from the previous step's t_next (the same expression, computed once).
-    let mut t = grid_time(0, dt);
-    for k in 0..=n {
-        let mut live = 0;
-        for lane in lanes.iter_mut().filter(|l| l.stopped.is_none()) {
-            if continuous {
-                lane.run.u = c;
-            }
-            match lane.run.sample(&mut *lane.ctrl, k, t, &lane.x, &r) {
-                Ok(_) => live += 1,
-                Err(e) => lane.stopped = Some(e),
-            }
-        }
-        if live == 0 {
+    let plants: [&P; L] = core::array::from_fn(|i| lanes[i].run.plant);
+    P::with_kernels(
+        plants,
+        Rk4 {
+            lanes,
+            road,
+            progress,
+            n,
+        },
+    );
+}
+
+/// The RK4 grid loop's arguments, waiting for the kernels.
+struct Rk4<'l, 'r, 'a, 'h, 'b, const N: usize, P: Plant<N>, C: ?Sized, R, const L: usize> {
+    lanes: &'l mut [Lane<'r, 'a, N, P, C>; L],
+    road: &'l mut R,
+    progress: &'l mut Progress<'h, 'b>,
+    n: u64,
+}
+
+/// The RK4 grid loop over `L` lanes (one for a plain run), lane i's derivative evaluated by
+/// `kernels[i]`. Each lane's operations are those of a single run in the same order; only
+/// their interleaving differs.
+impl<const N: usize, P, C, R, const L: usize> KernelUser<N, P, L>
+    for Rk4<'_, '_, '_, '_, '_, N, P, C, R, L>
+where
+    P: Plant<N>,
+    P::Road: RoadValues,
+    C: Controller<N, P> + ?Sized,
+    R: FnMut(f64) -> P::Road,
+{
+    type Output = ();
+    fn run<K: Kernel<N, P>>(self, kernels: [K; L]) {
+        let Rk4 {
+            lanes,
+            road,
+            progress,
+            n,
+        } = self;
+        let kernels = &kernels;
+        let Some(first) = lanes.first() else {
             return;
-        }
-        if let Err(e) = progress.poll(k, t) {
-            return stop_all(lanes, e);
-        }
-        if k == n {
-            break;
-        }
-        // t + h then equals the next grid time exactly (Sterbenz), so the end values serve as
-        // the next grid point's.
-        let t_next = grid_time(k + 1, dt);
-        let h = t_next - t;
-        let half = 0.5 * h;
-        let inputs = checked_road(t + half, road(t + half)).and_then(|r_mid| {
-            let r_end = checked_road(t + h, road(t + h))?;
-            let (c_mid, c_end) = if continuous {
-                (
-                    checked_command(t + half, command(lanes, t + half))?,
-                    checked_command(t + h, command(lanes, t + h))?,
-                )
+        };
+        let dt = first.run.dt;
+        let continuous = first.run.continuous;
+        // An open-loop command is a function of time shared by every lane (same specification).
+        let command = |lanes: &[Lane<'_, '_, N, P, C>; L], s: f64| -> P::Input {
+            lanes[0].ctrl.command_at(s).unwrap_or_default()
+        };
+        // A non-finite road sample or open-loop command stops every lane still running: they
+        // share it.
+        let stop_all = |lanes: &mut [Lane<'_, '_, N, P, C>; L], e: SimError| {
+            for lane in lanes.iter_mut().filter(|l| l.stopped.is_none()) {
+                lane.stopped = Some(e.clone().into());
+            }
+        };
+        // Road and command at the grid point: the previous step's end values.
+        let first = checked_road(0.0, road(0.0)).and_then(|r| {
+            let c = if continuous {
+                checked_command(0.0, command(lanes, 0.0))?
             } else {
-                (c, c)
+                P::Input::default()
             };
-            Ok((r_mid, r_end, c_mid, c_end))
+            Ok((r, c))
         });
-        let (r_mid, r_end, c_mid, c_end) = match inputs {
-            Ok(v) => v,
+        let (mut r, mut c) = match first {
+            Ok(rc) => rc,
             Err(e) => return stop_all(lanes, e),
         };
-        // Stage by stage across the lanes, so that the lanes' chains overlap.
-        let held = |lane: &Lane<'_, '_, N, P, C>, cont: P::Input| {
-            if continuous { cont } else { lane.run.u }
-        };
+        let zero = SVector::<f64, N>::zeros();
+        // t_k, carried from the previous step's t_next (the same expression, computed once).
+        let mut t = grid_time(0, dt);
         let mut k1 = [zero; L];
-        let mut k2 = [zero; L];
-        let mut k3 = [zero; L];
-        let mut k4 = [zero; L];
-        for (l, k) in lanes.iter().zip(&mut k1) {
-            if l.stopped.is_none() {
-                *k = l.run.plant.derivative(&l.x, &l.run.u, &r);
-            }
-        }
-        for ((l, k), k_prev) in lanes.iter().zip(&mut k2).zip(&k1) {
-            if l.stopped.is_none() {
-                let xs = rk4_stage(&l.x, k_prev, half);
-                *k = l.run.plant.derivative(&xs, &held(l, c_mid), &r_mid);
-            }
-        }
-        for ((l, k), k_prev) in lanes.iter().zip(&mut k3).zip(&k2) {
-            if l.stopped.is_none() {
-                let xs = rk4_stage(&l.x, k_prev, half);
-                *k = l.run.plant.derivative(&xs, &held(l, c_mid), &r_mid);
-            }
-        }
-        for ((l, k), k_prev) in lanes.iter().zip(&mut k4).zip(&k3) {
-            if l.stopped.is_none() {
-                let xs = rk4_stage(&l.x, k_prev, h);
-                *k = l.run.plant.derivative(&xs, &held(l, c_end), &r_end);
-            }
-        }
-        for (i, lane) in lanes.iter_mut().enumerate() {
-            if lane.stopped.is_none() {
-                let next = rk4_combine(&lane.x, [&k1[i], &k2[i], &k3[i], &k4[i]], h);
-                match lane.run.plant.check(t_next, &next) {
-                    Ok(()) => lane.x = next,
-                    Err(e) => lane.stopped = Some(e.into()),
+        for k in 0..=n {
+            let mut live = 0;
+            for ((lane, k1), kernel) in lanes.iter_mut().zip(&mut k1).zip(kernels) {
+                if lane.stopped.is_some() {
+                    continue;
+                }
+                if continuous {
+                    lane.run.u = c;
+                }
+                let run = &mut lane.run;
+                // The first stage and the outputs at the grid point in one evaluation, unless
+                // the controller is about to change the command the stage integrates.
+                let due = run.update_due(k);
+                let measured = (!due).then(|| {
+                    let (dx, y) = kernel.derivative_outputs(&lane.x, &run.u, &r);
+                    *k1 = dx;
+                    y
+                });
+                let sampled = run.sample(&mut *lane.ctrl, (k, t), &lane.x, &r, measured);
+                match sampled {
+                    Ok(_) => {
+                        live += 1;
+                        if due {
+                            *k1 = kernel.derivative(&lane.x, &run.u, &r);
+                        }
+                    }
+                    Err(e) => lane.stopped = Some(e),
                 }
             }
+            if live == 0 {
+                return;
+            }
+            if let Err(e) = progress.poll(k, t) {
+                return stop_all(lanes, e);
+            }
+            if k == n {
+                break;
+            }
+            // t + h then equals the next grid time exactly (Sterbenz), so the end values serve as
+            // the next grid point's.
+            let t_next = grid_time(k + 1, dt);
+            let h = t_next - t;
+            let half = 0.5 * h;
+            let inputs = checked_road(t + half, road(t + half)).and_then(|r_mid| {
+                let r_end = checked_road(t + h, road(t + h))?;
+                let (c_mid, c_end) = if continuous {
+                    (
+                        checked_command(t + half, command(lanes, t + half))?,
+                        checked_command(t + h, command(lanes, t + h))?,
+                    )
+                } else {
+                    (c, c)
+                };
+                Ok((r_mid, r_end, c_mid, c_end))
+            });
+            let (r_mid, r_end, c_mid, c_end) = match inputs {
+                Ok(v) => v,
+                Err(e) => return stop_all(lanes, e),
+            };
+            // Stage by stage across the lanes, so that the lanes' chains overlap.
+            let held = |lane: &Lane<'_, '_, N, P, C>, cont: P::Input| {
+                if continuous { cont } else { lane.run.u }
+            };
+            let mut k2 = [zero; L];
+            let mut k3 = [zero; L];
+            let mut k4 = [zero; L];
+            for (((l, k), k_prev), f) in lanes.iter().zip(&mut k2).zip(&k1).zip(kernels) {
+                if l.stopped.is_none() {
+                    let xs = rk4_stage(&l.x, k_prev, half);
+                    *k = f.derivative(&xs, &held(l, c_mid), &r_mid);
+                }
+            }
+            for (((l, k), k_prev), f) in lanes.iter().zip(&mut k3).zip(&k2).zip(kernels) {
+                if l.stopped.is_none() {
+                    let xs = rk4_stage(&l.x, k_prev, half);
+                    *k = f.derivative(&xs, &held(l, c_mid), &r_mid);
+                }
+            }
+            for (((l, k), k_prev), f) in lanes.iter().zip(&mut k4).zip(&k3).zip(kernels) {
+                if l.stopped.is_none() {
+                    let xs = rk4_stage(&l.x, k_prev, h);
+                    *k = f.derivative(&xs, &held(l, c_end), &r_end);
+                }
+            }
+            for (i, lane) in lanes.iter_mut().enumerate() {
+                if lane.stopped.is_none() {
+                    let next = rk4_combine(&lane.x, [&k1[i], &k2[i], &k3[i], &k4[i]], h);
+                    match lane.run.plant.check(t_next, &next) {
+                        Ok(()) => lane.x = next,
+                        Err(e) => lane.stopped = Some(e.into()),
+                    }
+                }
+            }
+            r = r_end;
+            c = c_end;
+            t = t_next;
         }
-        r = r_end;
-        c = c_end;
-        t = t_next;
     }
 }
 
@@ -719,7 +781,7 @@ where
     if run.continuous {
         run.u = checked_command(0.0, ctrl.command_at(0.0).unwrap_or_default())?;
     }
-    run.sample(ctrl, 0, 0.0, x, &r0)?;
+    run.sample(ctrl, (0, 0.0), x, &r0, None)?;
     progress.poll(0, 0.0)?;
     while k < n {
         let seg_end = if run.continuous {
@@ -773,7 +835,7 @@ where
                 if run.continuous {
                     run.u = checked_command(tk, ctrl.command_at(tk).unwrap_or_default())?;
                 }
-                changed |= run.sample(ctrl, k, tk, &xk, &rk)?;
+                changed |= run.sample(ctrl, (k, tk), &xk, &rk, None)?;
                 progress.poll(k, tk)?;
             }
             t = t_new;

@@ -26,8 +26,9 @@
 
 use nalgebra::SVector;
 
+use super::kernel::{Kernel, KernelUser};
 use super::params::SealFriction;
-use super::quarter_car::{CAR_STATES, car_accels, car_outputs};
+use super::quarter_car::{CAR_STATES, car_accels_of, car_outputs_of};
 use super::valve::ValveOutputs;
 use super::{HydraulicParams, Outputs, Plant, QuarterCarParams, RoadSample};
 use crate::num::{exp, sgn, sqrt};
@@ -100,12 +101,17 @@ impl HydraulicParams {
 }
 
 impl SealFriction {
+    /// Whether both coefficients are ±0, so that [`SealFriction::force`] is exactly +0.
+    pub fn is_zero(&self) -> bool {
+        ((self.coulomb.to_bits() | self.viscous.to_bits()) << 1) == 0
+    }
+
     /// F_f(v) = F_c tanh(v / v_s) + b_f v, N, for relative velocity v = z_s' − z_u' in m/s.
     #[inline(always)]
     pub fn force(&self, v: f64) -> f64 {
         // Both coefficients ±0 (what `== 0.0` accepts) exactly when their bits without the
         // sign are zero: one integer test instead of two float compares, on every derivative.
-        if ((self.coulomb.to_bits() | self.viscous.to_bits()) << 1) == 0 {
+        if self.is_zero() {
             return 0.0;
         }
         // tanh x = 1 − 2/(e^(2x) + 1): exact at both tails (e^(2x) → ∞ gives 1, → 0 gives −1)
@@ -120,21 +126,138 @@ impl HydraulicQuarterCar {
     /// ([`super::valve::Valve::flow`]).
     #[inline(always)]
     pub fn orifice(&self, x_v: f64, p_l: f64) -> f64 {
-        let gamma = self.hyd.coefficients(x_v < 0.0).gamma;
-        self.hyd.valve.flow(gamma, self.hyd.ps, x_v, p_l)
+        self.orifice_of::<false>(x_v, p_l)
     }
 
     /// Force on the body A P_L − F_f(z_s' − z_u'), N.
     #[inline(always)]
     pub fn body_force(&self, x: &SVector<f64, 6>) -> f64 {
-        self.hyd.area * x[4] - self.hyd.friction.force(x[1] - x[3])
+        self.body_force_of::<false>(x)
     }
 
     /// Load-pressure rate P_L', Pa/s.
     #[inline(always)]
     pub fn pressure_rate(&self, x: &SVector<f64, 6>) -> f64 {
-        let c = self.hyd.coefficients(x[5] < 0.0);
-        -c.beta * x[4] - c.alpha * self.hyd.area * (x[1] - x[3]) + self.orifice(x[5], x[4])
+        self.pressure_rate_of::<false>(x)
+    }
+
+    /// Whether the model is the papers' (its [`HydraulicKernel`] leaves the absent elements out): no seal
+    /// friction, a strut of spring and damper alone, an unlimited valve with the same
+    /// coefficients in both spool directions (bit for bit, so selecting either is the same).
+    pub fn plain(&self) -> bool {
+        let h = &self.hyd;
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        h.friction.is_zero()
+            && self.car.suspension.linear_strut()
+            && h.valve.unlimited()
+            && same(h.alpha, h.alpha_neg)
+            && same(h.beta, h.beta_neg)
+            && same(h.gamma, h.gamma_neg)
+    }
+
+    // The model's terms, each with a `PLAIN` variant for a [`HydraulicQuarterCar::plain`]
+    // model that leaves out the tests of its absent elements: their contribution is an exact
+    // identity there (a friction force of +0 subtracted, clamps to ±∞, equal coefficients), so
+    // both variants give the same bits.
+
+    #[inline(always)]
+    fn coefficients_of<const PLAIN: bool>(&self, negative: bool) -> Coefficients {
+        self.hyd.coefficients(!PLAIN && negative)
+    }
+
+    #[inline(always)]
+    fn orifice_of<const PLAIN: bool>(&self, x_v: f64, p_l: f64) -> f64 {
+        let gamma = self.coefficients_of::<PLAIN>(x_v < 0.0).gamma;
+        self.hyd
+            .valve
+            .flow_of::<PLAIN>(gamma, self.hyd.ps, x_v, p_l)
+    }
+
+    #[inline(always)]
+    fn body_force_of<const PLAIN: bool>(&self, x: &SVector<f64, 6>) -> f64 {
+        if PLAIN {
+            // A P_L − (+0): the same value.
+            return self.hyd.area * x[4];
+        }
+        self.hyd.area * x[4] - self.hyd.friction.force(x[1] - x[3])
+    }
+
+    #[inline(always)]
+    fn pressure_rate_of<const PLAIN: bool>(&self, x: &SVector<f64, 6>) -> f64 {
+        let c = self.coefficients_of::<PLAIN>(x[5] < 0.0);
+        -c.beta * x[4] - c.alpha * self.hyd.area * (x[1] - x[3])
+            + self.orifice_of::<PLAIN>(x[5], x[4])
+    }
+
+    #[inline(always)]
+    fn derivative_of<const PLAIN: bool>(
+        &self,
+        x: &SVector<f64, 6>,
+        u: f64,
+        road: &RoadSample,
+    ) -> SVector<f64, 6> {
+        let f = self.body_force_of::<PLAIN>(x);
+        let (a_s, a_u) = car_accels_of::<PLAIN>(&self.car, x.as_slice(), f, road);
+        let p_dot = self.pressure_rate_of::<PLAIN>(x);
+        let x_v_dot = self.hyd.valve.spool_rate_of::<PLAIN>(u, x[5], self.hyd.tau);
+        SVector::from([x[1], a_s, x[3], a_u, p_dot, x_v_dot])
+    }
+
+    #[inline(always)]
+    fn outputs_of<const PLAIN: bool>(&self, x: &SVector<f64, 6>, road: &RoadSample) -> Outputs {
+        let f = self.body_force_of::<PLAIN>(x);
+        let mut y = car_outputs_of::<PLAIN>(&self.car, x.as_slice(), f, road);
+        y.valve = Some(ValveOutputs {
+            supply_exceeded: x[4].abs() >= self.hyd.ps,
+            spool_saturated: self.hyd.valve.saturated(x[5]),
+        });
+        y
+    }
+
+    // The grid point's first RK4 stage and its outputs: the accelerations of `car_outputs` are
+    // those of `car_accels` (the same expression on the same values), so the derivative is
+    // assembled from them instead of evaluating the body's forces twice.
+    #[inline(always)]
+    fn derivative_outputs_of<const PLAIN: bool>(
+        &self,
+        x: &SVector<f64, 6>,
+        u: f64,
+        road: &RoadSample,
+    ) -> (SVector<f64, 6>, Outputs) {
+        let y = self.outputs_of::<PLAIN>(x, road);
+        let p_dot = self.pressure_rate_of::<PLAIN>(x);
+        let x_v_dot = self.hyd.valve.spool_rate_of::<PLAIN>(u, x[5], self.hyd.tau);
+        let dx = SVector::from([
+            x[1],
+            y.sprung_accel,
+            x[3],
+            y.corners[0].wheel_accel,
+            p_dot,
+            x_v_dot,
+        ]);
+        (dx, y)
+    }
+}
+
+/// The hydraulic car's kernel (`plant/kernel.rs`): with `PLAIN` (a
+/// [`HydraulicQuarterCar::plain`] model) without the tests of the elements it does not have;
+/// either way the grid point's first stage and outputs in one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub struct HydraulicKernel<'a, const PLAIN: bool>(&'a HydraulicQuarterCar);
+
+impl<const PLAIN: bool> Kernel<6, HydraulicQuarterCar> for HydraulicKernel<'_, PLAIN> {
+    #[inline(always)]
+    fn derivative(&self, x: &SVector<f64, 6>, u: &f64, road: &RoadSample) -> SVector<f64, 6> {
+        self.0.derivative_of::<PLAIN>(x, *u, road)
+    }
+    #[inline(always)]
+    fn derivative_outputs(
+        &self,
+        x: &SVector<f64, 6>,
+        u: &f64,
+        road: &RoadSample,
+    ) -> (SVector<f64, 6>, Outputs) {
+        self.0.derivative_outputs_of::<PLAIN>(x, *u, road)
     }
 }
 
@@ -153,21 +276,26 @@ impl Plant<6> for HydraulicQuarterCar {
     // memory both ways.
     #[inline(always)]
     fn derivative(&self, x: &SVector<f64, 6>, u: &f64, road: &RoadSample) -> SVector<f64, 6> {
-        let (a_s, a_u) = car_accels(&self.car, x.as_slice(), self.body_force(x), road);
-        let p_dot = self.pressure_rate(x);
-        let x_v_dot = self.hyd.valve.spool_rate(*u, x[5], self.hyd.tau);
-        SVector::from([x[1], a_s, x[3], a_u, p_dot, x_v_dot])
+        self.derivative_of::<false>(x, *u, road)
     }
 
     // Inlined into the engine's grid-point work (once a step), as `derivative` is.
     #[inline(always)]
     fn outputs(&self, x: &SVector<f64, 6>, _u: &f64, road: &RoadSample) -> Outputs {
-        let mut y = car_outputs(&self.car, x.as_slice(), self.body_force(x), road);
-        y.valve = Some(ValveOutputs {
-            supply_exceeded: x[4].abs() >= self.hyd.ps,
-            spool_saturated: self.hyd.valve.saturated(x[5]),
-        });
-        y
+        self.outputs_of::<false>(x, road)
+    }
+
+    // Plain plants (every preset's) run on the plain kernel; one with friction, stops, a damper
+    // table, valve limits or an asymmetric valve among them on the full model.
+    fn with_kernels<U: KernelUser<6, Self, L>, const L: usize>(
+        plants: [&Self; L],
+        user: U,
+    ) -> U::Output {
+        if plants.iter().all(|p| p.plain()) {
+            user.run(plants.map(HydraulicKernel::<true>))
+        } else {
+            user.run(plants.map(HydraulicKernel::<false>))
+        }
     }
 
     fn input_feedthrough(&self) -> bool {

@@ -18,6 +18,7 @@ pub mod force_actuator;
 pub mod full_car;
 pub mod half_car;
 pub mod hydraulic;
+pub mod kernel;
 pub mod measurement;
 pub mod mr_damper;
 pub mod params;
@@ -38,6 +39,7 @@ pub use force_actuator::ForceActuatorQuarterCar;
 pub use full_car::{FullCar, FullCarParams};
 pub use half_car::{HalfCar, HalfCarParams};
 pub use hydraulic::HydraulicQuarterCar;
+pub use kernel::{AsIs, Kernel, KernelUser};
 pub use measurement::{HydraulicMeasurement, HydraulicSensors};
 pub use mr_damper::{MrDamper, MrState};
 pub use params::{HydraulicParams, QuarterCarParams};
@@ -197,6 +199,34 @@ pub trait Plant<const N: usize> {
     /// Outputs at state `x` under input `u` (cheap: no square roots or trig).
     fn outputs(&self, x: &SVector<f64, N>, u: &Self::Input, road: &Self::Road) -> Outputs;
 
+    /// [`Plant::derivative`] and [`Plant::outputs`] at the same point, each bit for bit what
+    /// its own method gives. The RK4 loop needs both at every grid point (the first stage and
+    /// the metrics' sample), and a model whose outputs are by-products of its derivative (the
+    /// accelerations, the strut and tyre forces) overrides this to compute them once.
+    #[inline(always)]
+    fn derivative_outputs(
+        &self,
+        x: &SVector<f64, N>,
+        u: &Self::Input,
+        road: &Self::Road,
+    ) -> (SVector<f64, N>, Outputs) {
+        (self.derivative(x, u, road), self.outputs(x, u, road))
+    }
+
+    /// Runs `user` with a [`Kernel`] for each of `plants` (plants of one model that differ
+    /// only in their parameters): by default the plants' own methods ([`AsIs`]); a model with
+    /// optional nonlinear elements overrides this to hand over an evaluation without the
+    /// elements that every plant has switched off (`plant/kernel.rs`).
+    fn with_kernels<U: KernelUser<N, Self, L>, const L: usize>(
+        plants: [&Self; L],
+        user: U,
+    ) -> U::Output
+    where
+        Self: Sized,
+    {
+        user.run(plants.map(AsIs))
+    }
+
     /// Whether `outputs` depends on the input directly (an ideal force does, a valve command
     /// reaches the body only through the pressure state).
     fn input_feedthrough(&self) -> bool;
@@ -250,11 +280,17 @@ pub const CORNER_DERIVED: [SignalInfo; 4] = [
 ];
 
 /// Error for the first non-finite state of `x`.
+#[inline]
 pub fn check_finite<const N: usize>(
     time: f64,
     x: &SVector<f64, N>,
     states: &[SignalInfo; N],
 ) -> Result<(), SimError> {
+    // One test for the common case (this runs after every step): a sum of finite numbers is
+    // finite unless it overflows, and then the search below finds nothing and passes it.
+    if x.iter().sum::<f64>().is_finite() {
+        return Ok(());
+    }
     for (i, v) in x.iter().enumerate() {
         if !v.is_finite() {
             return Err(SimError::NonFinite {

@@ -38,8 +38,22 @@ pub(crate) const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
 /// Sprung and unsprung accelerations of the 2-DOF mechanics under actuator force `f`, m/s².
 #[inline(always)]
 pub(crate) fn car_accels(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> (f64, f64) {
+    car_accels_of::<false>(p, x, f, road)
+}
+
+/// [`car_accels`]; with `LINEAR` for a strut that is only its spring and damper
+/// ([`super::Suspension::linear_strut`]), the same values without the absent elements' tests.
+#[inline(always)]
+pub(crate) fn car_accels_of<const LINEAR: bool>(
+    p: &QuarterCarParams,
+    x: &[f64],
+    f: f64,
+    road: &RoadSample,
+) -> (f64, f64) {
     let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
-    let susp = p.suspension.strut_force(p.ks, p.bs, zs - zu, vs - vu);
+    let susp = p
+        .suspension
+        .strut_force_of::<LINEAR>(p.ks, p.bs, zs - zu, vs - vu);
     let tyre = tyre_force(p, x, road);
     ((f - susp) / p.ms, (susp - tyre - f) / p.mu)
 }
@@ -60,7 +74,18 @@ fn tyre_force(p: &QuarterCarParams, x: &[f64], road: &RoadSample) -> f64 {
 /// Outputs of one quarter-car corner.
 #[inline(always)]
 pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> Outputs {
-    let (a_s, a_u) = car_accels(p, x, f, road);
+    car_outputs_of::<false>(p, x, f, road)
+}
+
+/// [`car_outputs`]; `LINEAR` as in [`car_accels_of`].
+#[inline(always)]
+pub(crate) fn car_outputs_of<const LINEAR: bool>(
+    p: &QuarterCarParams,
+    x: &[f64],
+    f: f64,
+    road: &RoadSample,
+) -> Outputs {
+    let (a_s, a_u) = car_accels_of::<LINEAR>(p, x, f, road);
     let mut corners = [CornerOutputs::default(); MAX_CORNERS];
     corners[0] = CornerOutputs {
         susp_travel: x[0] - x[2],
@@ -69,7 +94,7 @@ pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSa
         tyre_force: tyre_force(p, x, road),
         static_load: static_load(p),
         actuator_force: f,
-        stop_force: p.suspension.stops.force(x[0] - x[2]),
+        stop_force: p.suspension.stop_force_of::<LINEAR>(x[0] - x[2]),
         wheel_accel: a_u,
     };
     Outputs {

@@ -40,12 +40,47 @@ impl Suspension {
     /// k_s r + b_s v, the papers' expression, bit for bit.
     #[inline(always)]
     pub fn strut_force(&self, ks: f64, bs: f64, travel: f64, velocity: f64) -> f64 {
+        self.strut_force_of::<false>(ks, bs, travel, velocity)
+    }
+
+    /// Whether the strut is the linear spring and damper alone: no damper table and no end
+    /// stop (both clearances infinite, so the stop force is exactly 0 at every travel).
+    pub fn linear_strut(&self) -> bool {
+        self.damper.is_none()
+            && self.stops.bump_clearance == f64::INFINITY
+            && self.stops.rebound_clearance == f64::INFINITY
+    }
+
+    /// [`Suspension::strut_force`]; with `LINEAR` (only for a [`Suspension::linear_strut`])
+    /// without the tests of the elements that are absent — the same value.
+    #[inline(always)]
+    pub(crate) fn strut_force_of<const LINEAR: bool>(
+        &self,
+        ks: f64,
+        bs: f64,
+        travel: f64,
+        velocity: f64,
+    ) -> f64 {
+        if LINEAR {
+            return ks * travel + bs * velocity;
+        }
         let p = match &self.damper {
             None => ks * travel + bs * velocity,
             Some(t) => ks * travel + t.force(velocity),
         };
         let stop = self.stops.force(travel);
         if stop != 0.0 { p + stop } else { p }
+    }
+
+    /// The end stops' force P_stop at `travel`, N: 0 with `LINEAR` (a
+    /// [`Suspension::linear_strut`]).
+    #[inline(always)]
+    pub(crate) fn stop_force_of<const LINEAR: bool>(&self, travel: f64) -> f64 {
+        if LINEAR {
+            0.0
+        } else {
+            self.stops.force(travel)
+        }
     }
 
     /// Dynamic tyre force F_t, N, of a tyre whose linear law gives `linear` = k_t δ + b_t δ'

@@ -92,7 +92,15 @@ impl TyreContact {
     pub fn force(self, linear: f64, static_load: f64) -> f64 {
         match self {
             TyreContact::Bilateral => linear,
-            TyreContact::Unilateral => linear.min(static_load),
+            // min(linear, W) as a comparison: the same value (W > 0; a NaN `linear` gives W
+            // either way) without f64::min's NaN fix-up on every derivative.
+            TyreContact::Unilateral => {
+                if linear < static_load {
+                    linear
+                } else {
+                    static_load
+                }
+            }
         }
     }
 }

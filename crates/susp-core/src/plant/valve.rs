@@ -65,6 +65,13 @@ impl Valve {
         clamp(x_v, -self.spool_max, self.spool_max)
     }
 
+    /// Whether neither the command nor the stroke is limited (both infinite): the clamps are
+    /// then the identity, and the end stop cannot hold the spool (at |x_v| = ∞ the rate
+    /// (u − x_v)/τ points inward).
+    pub fn unlimited(&self) -> bool {
+        self.spool_max == f64::INFINITY && self.command_max == f64::INFINITY
+    }
+
     /// Whether the spool is at (or, within one step, past) its stroke limit.
     #[inline(always)]
     pub fn saturated(&self, x_v: f64) -> bool {
@@ -75,6 +82,16 @@ impl Valve {
     /// the end stop (|x_v| ≥ x_max and moving out), m/s.
     #[inline(always)]
     pub fn spool_rate(&self, u: f64, x_v: f64, tau: f64) -> f64 {
+        self.spool_rate_of::<false>(u, x_v, tau)
+    }
+
+    /// [`Valve::spool_rate`]; with `UNLIMITED` (only for an [`Valve::unlimited`] valve) without
+    /// the limits' tests — the same value.
+    #[inline(always)]
+    pub(crate) fn spool_rate_of<const UNLIMITED: bool>(&self, u: f64, x_v: f64, tau: f64) -> f64 {
+        if UNLIMITED {
+            return (u - x_v) / tau;
+        }
         let rate = (self.command(u) - x_v) / tau;
         if self.saturated(x_v) && rate * x_v > 0.0 {
             0.0
@@ -101,7 +118,19 @@ impl Valve {
     /// the papers' γ x_v √(P_s − sgn(x_v) P_L) bit for bit).
     #[inline(always)]
     pub fn flow(&self, gamma: f64, ps: f64, x_v: f64, p_l: f64) -> f64 {
-        let x_o = self.opening(x_v);
+        self.flow_of::<false>(gamma, ps, x_v, p_l)
+    }
+
+    /// [`Valve::flow`]; `UNLIMITED` as in [`Valve::spool_rate_of`] (the opening is x_v).
+    #[inline(always)]
+    pub(crate) fn flow_of<const UNLIMITED: bool>(
+        &self,
+        gamma: f64,
+        ps: f64,
+        x_v: f64,
+        p_l: f64,
+    ) -> f64 {
+        let x_o = if UNLIMITED { x_v } else { self.opening(x_v) };
         gamma * x_o * self.root(ps - sgn(x_o) * p_l)
     }
 }
