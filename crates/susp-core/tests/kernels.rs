@@ -1,15 +1,16 @@
 //! The run loop's derivative kernels (`plant/kernel.rs`): the hydraulic quarter car's plain
 //! kernel, chosen when friction, stops, a damper table, valve limits and valve asymmetry are all
-//! off, gives the plant's own derivative and outputs bit for bit — at ordinary states, at the
-//! supply pressure and the laminar band, at signed zeros and at non-finite values — and any of
-//! those elements switched on sends the run to the full model's kernel, which is the plant's own
-//! methods bit for bit too.
+//! off, and the linear quarter car's, chosen for a strut without stops or damper table, give the
+//! plant's own derivative and outputs bit for bit — at ordinary states, at the supply pressure
+//! and the laminar band, at signed zeros and at non-finite values — and any of those elements
+//! switched on sends the run to the full model's kernel, which is the plant's own methods bit
+//! for bit too.
 
 use nalgebra::SVector;
 use susp_core::plant::params::{ALLEYNE_HEDRICK, HASHEMIPOUR_2014, PASSENGER_CAR, Preset};
 use susp_core::plant::{
-    DamperTable, HydraulicQuarterCar, Kernel, KernelUser, Outputs, Plant, RoadSample, Stops,
-    TyreContact,
+    DamperTable, HydraulicQuarterCar, Kernel, KernelUser, Outputs, Plant, QuarterCar, RoadSample,
+    Stops, TyreContact,
 };
 
 type State = SVector<f64, 6>;
@@ -114,19 +115,25 @@ fn output_bits(y: &Outputs) -> Vec<u64> {
     let mut b = bits(&v);
     b.push(y.n_corners as u64);
     assert_eq!(y.semi_active, None);
-    let valve = y.valve.expect("a hydraulic model reports its valve");
-    b.push(u64::from(valve.supply_exceeded) << 1 | u64::from(valve.spool_saturated));
+    b.extend(
+        y.valve
+            .map(|v| u64::from(v.supply_exceeded) << 1 | u64::from(v.spool_saturated)),
+    );
     b
 }
 
-/// What a kernel computes at every point, and the kernel's type.
-struct Probe(Vec<(State, f64, RoadSample)>);
+/// What the kernel of the last lane computes at every point, and the kernel's type.
+struct Probe<const N: usize>(Vec<(SVector<f64, N>, f64, RoadSample)>);
 
 type Evaluated = (String, Vec<(Vec<u64>, Vec<u64>, Vec<u64>)>);
 
-impl KernelUser<6, HydraulicQuarterCar, 1> for Probe {
+impl<const N: usize, P, const L: usize> KernelUser<N, P, L> for Probe<N>
+where
+    P: Plant<N, Input = f64, Road = RoadSample>,
+{
     type Output = Evaluated;
-    fn run<K: Kernel<6, HydraulicQuarterCar>>(self, [k]: [K; 1]) -> Evaluated {
+    fn run<K: Kernel<N, P>>(self, kernels: [K; L]) -> Evaluated {
+        let k = &kernels[L - 1];
         let values = self
             .0
             .iter()
@@ -143,7 +150,10 @@ impl KernelUser<6, HydraulicQuarterCar, 1> for Probe {
     }
 }
 
-fn own_methods(p: &HydraulicQuarterCar, pts: &[(State, f64, RoadSample)]) -> Evaluated {
+fn own_methods<const N: usize, P: Plant<N, Input = f64, Road = RoadSample>>(
+    p: &P,
+    pts: &[(SVector<f64, N>, f64, RoadSample)],
+) -> Evaluated {
     let values = pts
         .iter()
         .map(|(x, u, r)| {
@@ -152,6 +162,19 @@ fn own_methods(p: &HydraulicQuarterCar, pts: &[(State, f64, RoadSample)]) -> Eva
         })
         .collect();
     ("own".to_string(), values)
+}
+
+/// The kernel `kind` of `P` named `name`, specialised (`true`) or not.
+fn is_kernel(kind: &str, name: &str, specialised: bool) -> bool {
+    kind.contains(name) && kind.ends_with(if specialised { "true>" } else { "false>" })
+}
+
+/// The points' first four states (the mechanics) with the command read as a force, N.
+fn car_points(ps: f64) -> Vec<(SVector<f64, 4>, f64, RoadSample)> {
+    points(ps)
+        .into_iter()
+        .map(|(x, u, r)| (x.fixed_rows::<4>(0).into_owned(), 1e6 * u, r))
+        .collect()
 }
 
 #[test]
@@ -163,7 +186,7 @@ fn the_plain_kernel_is_the_plant_bit_for_bit() {
             let pts = points(p.hyd.ps);
             let (kind, got) = HydraulicQuarterCar::with_kernels([&p], Probe(pts.clone()));
             assert!(
-                kind.contains("HydraulicKernel") && kind.ends_with("true>"),
+                is_kernel(&kind, "HydraulicKernel", true),
                 "{} runs on {kind}",
                 preset.name
             );
@@ -211,21 +234,42 @@ fn any_element_switched_on_runs_on_the_full_model() {
         let mut p = base;
         switch_on(&mut p, &table);
         assert!(!p.plain(), "{name}");
-        let (kind, got) = HydraulicQuarterCar::with_kernels([&base, &p], Lanes(pts.clone()));
-        assert!(
-            kind.contains("HydraulicKernel") && kind.ends_with("false>"),
-            "{name}: {kind}"
-        );
+        let (kind, got) = HydraulicQuarterCar::with_kernels([&base, &p], Probe(pts.clone()));
+        assert!(is_kernel(&kind, "HydraulicKernel", false), "{name}: {kind}");
         assert_eq!(got, own_methods(&p, &pts).1, "{name}");
     }
 }
 
-/// Two lanes: the kernel of the second, and its values.
-struct Lanes(Vec<(State, f64, RoadSample)>);
-
-impl KernelUser<6, HydraulicQuarterCar, 2> for Lanes {
-    type Output = Evaluated;
-    fn run<K: Kernel<6, HydraulicQuarterCar>>(self, [_, k]: [K; 2]) -> Evaluated {
-        Probe(self.0).run([k])
+#[test]
+fn the_linear_quarter_cars_kernel_is_the_plant_bit_for_bit_with_or_without_stops_and_table() {
+    let table = DamperTable::new(&[-1.0, 0.0, 1.0], &[-1500.0, 0.0, 900.0]).expect("valid");
+    let pts = car_points(ALLEYNE_HEDRICK.hydraulic.ps);
+    for preset in [&ALLEYNE_HEDRICK, &HASHEMIPOUR_2014, &PASSENGER_CAR] {
+        for contact in [TyreContact::Bilateral, TyreContact::Unilateral] {
+            let linear = QuarterCar {
+                p: plant(preset, contact).car,
+            };
+            let mut stops = linear;
+            stops.p.suspension.stops = Stops {
+                bump_clearance: 0.05,
+                ..Stops::NONE
+            };
+            let mut damper = linear;
+            damper.p.suspension.damper = Some(table);
+            for (car, specialised) in [(linear, true), (stops, false), (damper, false)] {
+                let (kind, got) = QuarterCar::with_kernels([&linear, &car], Probe(pts.clone()));
+                assert!(
+                    is_kernel(&kind, "QuarterCarKernel", specialised),
+                    "{} runs on {kind}",
+                    preset.name
+                );
+                assert_eq!(
+                    got,
+                    own_methods(&car, &pts).1,
+                    "{} {contact:?}",
+                    preset.name
+                );
+            }
+        }
     }
 }

@@ -152,15 +152,17 @@ where
 
     /// Everything that happens at grid point k: measure (or take the outputs `measured` at
     /// (x, held command, road)), maybe update the controller, accumulate metrics, maybe log.
-    /// Returns whether the held command changed.
+    /// A plant with input feedthrough is measured again under a new command, by `remeasure`
+    /// (its outputs at x and the road under that command). Returns whether the held command
+    /// changed.
     #[inline(always)]
     fn sample<C: Controller<N, P> + ?Sized>(
         &mut self,
         ctrl: &mut C,
         (k, t): (u64, f64),
-        x: &SVector<f64, N>,
-        road: &P::Road,
+        (x, road): (&SVector<f64, N>, &P::Road),
         measured: Option<Outputs>,
+        remeasure: impl FnOnce(&P::Input) -> Outputs,
     ) -> Result<bool, Error> {
         let mut y = measured.unwrap_or_else(|| self.plant.outputs(x, &self.u, road));
         let mut changed = false;
@@ -188,7 +190,7 @@ where
             logged?;
             // The controller measured with the held command; what follows sees the new one.
             if self.plant.input_feedthrough() {
-                y = self.plant.outputs(x, &self.u, road);
+                y = remeasure(&self.u);
             }
             changed = true;
         }
@@ -609,17 +611,25 @@ where
                 // The first stage and the outputs at the grid point in one evaluation, unless
                 // the controller is about to change the command the stage integrates.
                 let due = run.update_due(k);
+                let x = &lane.x;
                 let measured = (!due).then(|| {
-                    let (dx, y) = kernel.derivative_outputs(&lane.x, &run.u, &r);
+                    let (dx, y) = kernel.derivative_outputs(x, &run.u, &r);
                     *k1 = dx;
                     y
                 });
-                let sampled = run.sample(&mut *lane.ctrl, (k, t), &lane.x, &r, measured);
+                // A plant with feedthrough is measured again under the new command: k1 with it.
+                let mut k1_new = None;
+                let remeasure = |u: &P::Input| {
+                    let (dx, y) = kernel.derivative_outputs(x, u, &r);
+                    k1_new = Some(dx);
+                    y
+                };
+                let sampled = run.sample(&mut *lane.ctrl, (k, t), (x, &r), measured, remeasure);
                 match sampled {
                     Ok(_) => {
                         live += 1;
                         if due {
-                            *k1 = kernel.derivative(&lane.x, &run.u, &r);
+                            *k1 = k1_new.unwrap_or_else(|| kernel.derivative(x, &run.u, &r));
                         }
                     }
                     Err(e) => lane.stopped = Some(e),
@@ -781,7 +791,7 @@ where
     if run.continuous {
         run.u = checked_command(0.0, ctrl.command_at(0.0).unwrap_or_default())?;
     }
-    run.sample(ctrl, (0, 0.0), x, &r0, None)?;
+    run.sample(ctrl, (0, 0.0), (x, &r0), None, |u| plant.outputs(x, u, &r0))?;
     progress.poll(0, 0.0)?;
     while k < n {
         let seg_end = if run.continuous {
@@ -835,7 +845,9 @@ where
                 if run.continuous {
                     run.u = checked_command(tk, ctrl.command_at(tk).unwrap_or_default())?;
                 }
-                changed |= run.sample(ctrl, (k, tk), &xk, &rk, None)?;
+                changed |= run.sample(ctrl, (k, tk), (&xk, &rk), None, |u| {
+                    plant.outputs(&xk, u, &rk)
+                })?;
                 progress.poll(k, tk)?;
             }
             t = t_new;

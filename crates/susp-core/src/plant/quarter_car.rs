@@ -10,6 +10,7 @@
 
 use nalgebra::SVector;
 
+use super::kernel::{Kernel, KernelUser};
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
 use crate::GRAVITY;
 use crate::signal::SignalInfo;
@@ -109,6 +110,32 @@ pub(crate) fn car_outputs_of<const LINEAR: bool>(
     }
 }
 
+/// The linear quarter car's kernel (`plant/kernel.rs`): with `LINEAR` (a strut of spring and
+/// damper alone, [`super::Suspension::linear_strut`]) without the stop and damper-table tests;
+/// either way the grid point's first stage and outputs in one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub struct QuarterCarKernel<'a, const LINEAR: bool>(&'a QuarterCar);
+
+impl<const LINEAR: bool> Kernel<4, QuarterCar> for QuarterCarKernel<'_, LINEAR> {
+    #[inline(always)]
+    fn derivative(&self, x: &SVector<f64, 4>, u: &f64, road: &RoadSample) -> SVector<f64, 4> {
+        let (a_s, a_u) = car_accels_of::<LINEAR>(&self.0.p, x.as_slice(), *u, road);
+        SVector::from([x[1], a_s, x[3], a_u])
+    }
+    // The outputs' accelerations are `car_accels`' (the same expression on the same values).
+    #[inline(always)]
+    fn derivative_outputs(
+        &self,
+        x: &SVector<f64, 4>,
+        u: &f64,
+        road: &RoadSample,
+    ) -> (SVector<f64, 4>, Outputs) {
+        let y = car_outputs_of::<LINEAR>(&self.0.p, x.as_slice(), *u, road);
+        let dx = SVector::from([x[1], y.sprung_accel, x[3], y.corners[0].wheel_accel]);
+        (dx, y)
+    }
+}
+
 impl Plant<4> for QuarterCar {
     type Input = f64;
     type Road = RoadSample;
@@ -137,5 +164,18 @@ impl Plant<4> for QuarterCar {
 
     fn equilibrium(&self, road: &RoadSample) -> SVector<f64, 4> {
         SVector::from([road.height, 0.0, road.height, 0.0])
+    }
+
+    // Linear struts (every preset's) run on the linear kernel; stops or a damper table in
+    // any lane on the full model.
+    fn with_kernels<U: KernelUser<4, Self, L>, const L: usize>(
+        plants: [&Self; L],
+        user: U,
+    ) -> U::Output {
+        if plants.iter().all(|p| p.p.suspension.linear_strut()) {
+            user.run(plants.map(QuarterCarKernel::<true>))
+        } else {
+            user.run(plants.map(QuarterCarKernel::<false>))
+        }
     }
 }
