@@ -10,6 +10,7 @@
 
 use nalgebra::SVector;
 
+use super::kernel::{Kernel, KernelUser};
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
 use crate::GRAVITY;
 use crate::signal::SignalInfo;
@@ -38,8 +39,22 @@ pub(crate) const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
 /// Sprung and unsprung accelerations of the 2-DOF mechanics under actuator force `f`, m/s².
 #[inline(always)]
 pub(crate) fn car_accels(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> (f64, f64) {
+    car_accels_of::<false>(p, x, f, road)
+}
+
+/// [`car_accels`]; with `LINEAR` for a strut that is only its spring and damper
+/// ([`super::Suspension::linear_strut`]), the same values without the absent elements' tests.
+#[inline(always)]
+pub(crate) fn car_accels_of<const LINEAR: bool>(
+    p: &QuarterCarParams,
+    x: &[f64],
+    f: f64,
+    road: &RoadSample,
+) -> (f64, f64) {
     let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
-    let susp = p.suspension.strut_force(p.ks, p.bs, zs - zu, vs - vu);
+    let susp = p
+        .suspension
+        .strut_force_of::<LINEAR>(p.ks, p.bs, zs - zu, vs - vu);
     let tyre = tyre_force(p, x, road);
     ((f - susp) / p.ms, (susp - tyre - f) / p.mu)
 }
@@ -60,7 +75,18 @@ fn tyre_force(p: &QuarterCarParams, x: &[f64], road: &RoadSample) -> f64 {
 /// Outputs of one quarter-car corner.
 #[inline(always)]
 pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> Outputs {
-    let (a_s, a_u) = car_accels(p, x, f, road);
+    car_outputs_of::<false>(p, x, f, road)
+}
+
+/// [`car_outputs`]; `LINEAR` as in [`car_accels_of`].
+#[inline(always)]
+pub(crate) fn car_outputs_of<const LINEAR: bool>(
+    p: &QuarterCarParams,
+    x: &[f64],
+    f: f64,
+    road: &RoadSample,
+) -> Outputs {
+    let (a_s, a_u) = car_accels_of::<LINEAR>(p, x, f, road);
     let mut corners = [CornerOutputs::default(); MAX_CORNERS];
     corners[0] = CornerOutputs {
         susp_travel: x[0] - x[2],
@@ -69,7 +95,7 @@ pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSa
         tyre_force: tyre_force(p, x, road),
         static_load: static_load(p),
         actuator_force: f,
-        stop_force: p.suspension.stops.force(x[0] - x[2]),
+        stop_force: p.suspension.stop_force_of::<LINEAR>(x[0] - x[2]),
         wheel_accel: a_u,
     };
     Outputs {
@@ -81,6 +107,32 @@ pub(crate) fn car_outputs(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSa
         corners,
         valve: None,
         semi_active: None,
+    }
+}
+
+/// The linear quarter car's kernel (`plant/kernel.rs`): with `LINEAR` (a strut of spring and
+/// damper alone, [`super::Suspension::linear_strut`]) without the stop and damper-table tests;
+/// either way the grid point's first stage and outputs in one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub struct QuarterCarKernel<'a, const LINEAR: bool>(&'a QuarterCar);
+
+impl<const LINEAR: bool> Kernel<4, QuarterCar> for QuarterCarKernel<'_, LINEAR> {
+    #[inline(always)]
+    fn derivative(&self, x: &SVector<f64, 4>, u: &f64, road: &RoadSample) -> SVector<f64, 4> {
+        let (a_s, a_u) = car_accels_of::<LINEAR>(&self.0.p, x.as_slice(), *u, road);
+        SVector::from([x[1], a_s, x[3], a_u])
+    }
+    // The outputs' accelerations are `car_accels`' (the same expression on the same values).
+    #[inline(always)]
+    fn derivative_outputs(
+        &self,
+        x: &SVector<f64, 4>,
+        u: &f64,
+        road: &RoadSample,
+    ) -> (SVector<f64, 4>, Outputs) {
+        let y = car_outputs_of::<LINEAR>(&self.0.p, x.as_slice(), *u, road);
+        let dx = SVector::from([x[1], y.sprung_accel, x[3], y.corners[0].wheel_accel]);
+        (dx, y)
     }
 }
 
@@ -112,5 +164,18 @@ impl Plant<4> for QuarterCar {
 
     fn equilibrium(&self, road: &RoadSample) -> SVector<f64, 4> {
         SVector::from([road.height, 0.0, road.height, 0.0])
+    }
+
+    // Linear struts (every preset's) run on the linear kernel; stops or a damper table in
+    // any lane on the full model.
+    fn with_kernels<U: KernelUser<4, Self, L>, const L: usize>(
+        plants: [&Self; L],
+        user: U,
+    ) -> U::Output {
+        if plants.iter().all(|p| p.p.suspension.linear_strut()) {
+            user.run(plants.map(QuarterCarKernel::<true>))
+        } else {
+            user.run(plants.map(QuarterCarKernel::<false>))
+        }
     }
 }
