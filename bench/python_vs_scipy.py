@@ -5,7 +5,11 @@
    scenarios/examples/hydraulic-open-loop-valve.toml but integrated with Dormand-Prince 5(4):
    written in Python for scipy's ``solve_ivp`` (RK45, rtol 1e-6) and run through ``susp.run``
    with ``method = "dopri5"`` at the same tolerances. Both are timed in this process (best of
-   --repeat); the two trajectories are compared at the 1 kHz log samples.
+   --repeat); the two trajectories are compared at the 1 kHz log samples. A dopri5 run also
+   evaluates its metrics (RMS, W_k-weighted, peaks, limits) on the uniform grid of ``[sim] dt``
+   (dense output between the steps): susp is timed with the scenario's 10 kHz grid and with a
+   1 kHz grid, the output grid scipy is asked for (``t_eval``). The adaptive steps, and so the
+   trajectory, are the same on both grids (checked).
 
 2. Binding overhead: ``susp.run`` versus the CLI (``susp run --no-log``, a new process each time,
    as a user runs it) on a 10 s run of the same scenario with its own RK4 settings.
@@ -48,11 +52,14 @@ def best_of(n: int, f: Callable[[], Any]) -> tuple[float, Any]:
     return best, out
 
 
-def scenario_text(duration: float, method: str) -> str:
+def scenario_text(duration: float, method: str, dt: float | None = None) -> str:
     text = BASE.read_text()
     text = text.replace("duration = 5.0", f"duration = {duration}", 1)
     text = text.replace('method = "rk4"', f'method = "{method}"\nrtol = {RTOL}\natol = {ATOL}', 1)
     assert f"duration = {duration}" in text and f'method = "{method}"' in text
+    if dt is not None:
+        assert "dt = 1e-4" in text
+        text = text.replace("dt = 1e-4", f"dt = {dt}", 1)
     return text
 
 
@@ -88,7 +95,13 @@ STATES = ["z_s", "z_s_dot", "z_u", "z_u_dot", "p_l", "x_v"]
 def part1(repeat: int) -> None:
     text = scenario_text(5.0, "dopri5")
     t_susp, r = best_of(repeat, lambda: susp.run(text))
+    t_susp_out, r_out = best_of(repeat, lambda: susp.run(scenario_text(5.0, "dopri5", 1e-3)))
     t = r.signals["t"]
+    # The grid changes where the metrics are sampled, not the adaptive steps: the log samples
+    # agree up to the rounding of their times (k dt on two grids).
+    for name in STATES:
+        a, b = r.signals[name], r_out.signals[name]
+        assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(a)), name
     rhs = hydraulic_rhs(r.scenario)
     x0 = np.zeros(6)  # equilibrium on a flat road (plant.equilibrium)
 
@@ -100,8 +113,10 @@ def part1(repeat: int) -> None:
 
     print(f"1. hydraulic quarter car, 5 s, open-loop 0.5 mm 2 Hz valve sine; rtol {RTOL}, atol {ATOL}")
     print(f"   scipy solve_ivp RK45 (Python rhs): {t_scipy * 1e3:9.1f} ms  ({sol.nfev} rhs evaluations)")
-    print(f"   susp.run dopri5:                   {t_susp * 1e3:9.1f} ms")
-    print(f"   speed-up susp / scipy:             {t_scipy / t_susp:9.0f} x")
+    print(f"   susp.run dopri5, metrics on the 10 kHz grid: {t_susp * 1e3:9.1f} ms"
+          f"   speed-up susp / scipy: {t_scipy / t_susp:5.0f} x")
+    print(f"   susp.run dopri5, metrics on the  1 kHz grid: {t_susp_out * 1e3:9.1f} ms"
+          f"   speed-up susp / scipy: {t_scipy / t_susp_out:5.0f} x   (scipy's output grid)")
     # A tight reference tells tolerance-level differences from model differences.
     ref = solve_ivp(rhs, (0.0, float(t[-1])), x0, method="DOP853", rtol=1e-12, atol=1e-15, t_eval=t)
     print(f"   agreement at {len(t)} log samples: max |susp - scipy| (and / max |x|); each against a")
