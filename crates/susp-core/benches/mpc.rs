@@ -9,7 +9,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
-use susp_core::control::lq::mpc::Formulation;
+use susp_core::control::lq::mpc::{Formulation, QpSolver};
 use susp_core::control::{LqWeights, Mpc, MpcConfig};
 use susp_core::engine::{self, Hooks};
 use susp_core::metrics::MetricValue;
@@ -73,6 +73,7 @@ fn bench(c: &mut Criterion) {
                 preview_noise: 0.0,
                 preview_seed: 0,
                 formulation,
+                solver: QpSolver::Clarabel,
             };
             let p = params::preset("hashemipour-2014").expect("preset").car;
             let mut mpc = Mpc::new(&p, &cfg, 200.0, Some(0.08), None, 0).expect("design");

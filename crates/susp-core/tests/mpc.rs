@@ -4,7 +4,7 @@
 //! still yields a command, and the sparse and condensed QPs have the same minimiser.
 
 use nalgebra::SVector;
-use susp_core::control::lq::mpc::Formulation;
+use susp_core::control::lq::mpc::{Formulation, QpSolver};
 use susp_core::control::{LqCar, LqWeights, Mpc, MpcConfig};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::plant::QuarterCarParams;
@@ -40,6 +40,7 @@ fn config(force_max: f64, force_rate_max: f64, formulation: Formulation) -> MpcC
         preview_noise: 0.0,
         preview_seed: 0,
         formulation,
+        solver: QpSolver::Clarabel,
     }
 }
 

@@ -8,7 +8,7 @@
 //! `scripts/test.sh` runs this file with `--release`.
 
 use nalgebra::SVector;
-use susp_core::control::lq::mpc::{CornerLq, CornerMpc, Formulation};
+use susp_core::control::lq::mpc::{CornerLq, CornerMpc, Formulation, QpSolver};
 use susp_core::control::{LqWeights, MpcConfig};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::plant::full_car::IFAC_2008;
@@ -34,6 +34,7 @@ fn cfg(force_max: f64, force_rate_max: f64, preview: usize) -> MpcConfig {
         preview_noise: 0.0,
         preview_seed: 0,
         formulation: Formulation::Sparse,
+        solver: QpSolver::Clarabel,
     }
 }
 

@@ -10,6 +10,7 @@ mod gram;
 mod grid;
 #[cfg(feature = "std")]
 pub mod hinf;
+pub mod lq_ipm;
 mod lqr;
 mod lstsq;
 mod riccati;

@@ -11,7 +11,7 @@ use core::any::Any;
 use super::alleyne_hedrick::tracking_law;
 use super::{Law, ParseCx};
 use crate::control::hydraulic::force_tracking::{ForceTrackingLaw, ForceTrackingParams};
-use crate::control::lq::mpc::{CornerLq, CornerMpc, CornerPreview, Formulation};
+use crate::control::lq::mpc::{CornerLq, CornerMpc, CornerPreview, Formulation, QpSolver};
 use crate::control::lq::outer::{ForceTracked, LqLaw, LqOuter};
 use crate::control::two_loop::TwoLoop;
 use crate::control::two_loop::force_linearising::{ForceLinearising, InnerGains};
@@ -82,11 +82,13 @@ const LQ: [Key; 5] = [W_ACCEL, W_TRAVEL, W_TYRE, W_FORCE, FORCE_MAX];
 /// `kind = "lqr"`: the LQ keys, then the inner-loop keys of [`lq_inner::ALL`].
 pub const CTRL_LQR: &[Key] = &join::<14>(&LQ, &lq_inner::ALL);
 /// `kind = "mpc"`: the LQ keys, the MPC's own, then the inner-loop keys.
-pub const CTRL_MPC: &[Key] = &join::<21>(&join::<12>(&LQ, &MPC_OWN), &lq_inner::ALL);
+pub const CTRL_MPC: &[Key] = &join::<22>(&join::<13>(&LQ, &MPC_OWN), &lq_inner::ALL);
 /// QP formulations of `kind = "mpc"`.
 pub const MPC_FORMULATIONS: &[&str] = &["sparse", "condensed"];
+/// QP solvers of `kind = "mpc"`.
+pub const MPC_SOLVERS: &[&str] = &["clarabel", "riccati"];
 /// The MPC's own keys.
-const MPC_OWN: [Key; 7] = [
+const MPC_OWN: [Key; 8] = [
     pos(
         "force_rate_max",
         "N/s",
@@ -138,6 +140,12 @@ const MPC_OWN: [Key; 7] = [
         MPC_FORMULATIONS,
         Default::Str("sparse"),
         "QP posed with the states as variables (\"sparse\") or eliminated (\"condensed\"); same minimiser",
+    ),
+    choice(
+        "solver",
+        MPC_SOLVERS,
+        Default::Str("clarabel"),
+        "QP solver: Clarabel (reference) or the Riccati interior-point method (structure-exploiting, no_std); same minimiser to 1e-6 of force_max",
     ),
 ];
 
@@ -574,6 +582,17 @@ fn mpc_config(
             }
             Some("condensed") => Formulation::Condensed,
             _ => Formulation::Sparse,
+        },
+        solver: match t.choice(key!(CTRL_MPC, "solver"))? {
+            Some("riccati") if t.choice(key!(CTRL_MPC, "formulation"))? == Some("condensed") => {
+                return Err(t.error(
+                    "formulation",
+                    "formulation = \"condensed\" poses the QP to Clarabel; solver \"riccati\" always solves the stage-wise form".to_string(),
+                    Some("remove `formulation`, or use solver = \"clarabel\"".into()),
+                ));
+            }
+            Some("riccati") => QpSolver::Riccati,
+            _ => QpSolver::Clarabel,
         },
     })
 }

@@ -28,8 +28,12 @@
 //!
 //! Hard constraints per corner: |f_i| ≤ F_max, |f_i(k) − f_i(k−1)| ≤ Ḟ_max T; soft ones with
 //! exact-penalty slacks: |z_si − z_ui| ≤ L (1 + σ) on the absolute travel, and the dynamic tyre
-//! force k_t,i (z_ui − r_i) ≤ F_s,i (1 + τ) (no lift-off). The QP is sparse (states kept as
-//! variables) and built once; each sample updates q and b in place (presolve off).
+//! force k_t,i (z_ui − r_i) ≤ F_s,i (1 + τ) (no lift-off). For Clarabel the QP is sparse
+//! (states kept as variables) and built once; each sample updates q and b in place (presolve
+//! off). For the Riccati interior-point solver ([`crate::linalg::lq_ipm`], `solver =
+//! "riccati"`) the same problem is posed stage-wise in the same scaled states, each soft row
+//! normalised by its limit (travel/L, tyre force/F_s), so a unit slack is the same normalised
+//! violation and the minimiser is the same.
 //!
 //! # Preview
 //!
@@ -47,10 +51,12 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::qp::{Rows, Triplets, settings, solve};
-use super::{MpcConfig, QpRecord};
+use super::riccati::status;
+use super::{MpcConfig, QpRecord, QpSolver};
 use crate::SimError;
 use crate::control::lq::car::LqWeights;
 use crate::control::{Context, Controller};
+use crate::linalg::lq_ipm::{IpmSettings, LqProblem, SoftRows, Stage};
 use crate::linalg::{RiccatiError, dlqr};
 use crate::linear::jacobian::{jacobian, linearise, state_step};
 use crate::metrics::MetricSet;
@@ -297,10 +303,34 @@ pub struct CornerMpc<P, const N: usize, const C: usize> {
 
 struct Qp<const N: usize, const C: usize> {
     model: Scaled<N, C>,
-    solver: DefaultSolver<f64>,
-    q: Vec<f64>,
-    b: Vec<f64>,
-    b0: Vec<f64>,
+    solver: Solver<N, C>,
+}
+
+/// The QP on its solver, with the solver's per-sample data.
+enum Solver<const N: usize, const C: usize> {
+    Clarabel {
+        solver: Box<DefaultSolver<f64>>,
+        q: Vec<f64>,
+        b: Vec<f64>,
+        b0: Vec<f64>,
+    },
+    Riccati {
+        problem: Box<LqProblem<N, C, C>>,
+        stages: Vec<Stage<N, C, C>>,
+        settings: IpmSettings,
+        /// The travel limit L the travel rows are normalised by, m.
+        travel: f64,
+    },
+}
+
+/// What one solve gives the controller: status, iterations, the first scaled forces ũ_0 and
+/// the normalised travel and tyre slacks at the first predicted sample.
+struct Outcome<const C: usize> {
+    status: SolverStatus,
+    iterations: u32,
+    u0: SVector<f64, C>,
+    travel: SVector<f64, C>,
+    tyre: SVector<f64, C>,
 }
 
 impl<P, const N: usize, const C: usize> CornerMpc<P, N, C>
@@ -365,7 +395,10 @@ where
         expected_updates: usize,
     ) -> Self {
         let step = cfg.force_rate_max / rate;
-        let qp = build_qp(&lq, cfg, step, travel);
+        let qp = match cfg.solver {
+            QpSolver::Clarabel => build_qp(&lq, cfg, step, travel),
+            QpSolver::Riccati => build_riccati(&lq, cfg, step, travel),
+        };
         Self::with(
             lq,
             cfg.force_max,
@@ -461,7 +494,7 @@ where
             self.r[k] = self.r[k - 1];
         }
         let start = Instant::now();
-        update_and_solve(
+        let sol = update_and_solve(
             qp,
             &self.layout,
             &self.lq,
@@ -471,16 +504,14 @@ where
             self.force_max,
         );
         self.record.timed(start);
-        let sol = &qp.solver.solution;
         self.status = sol.status;
         self.iterations = sol.iterations;
         let solved = sol.status == SolverStatus::Solved;
-        let l = self.layout;
         let mut next = SVector::<f64, C>::zeros();
         let (mut travel_slack, mut tyre_slack) = (0.0f64, 0.0f64);
         for i in 0..C {
             let f = if solved {
-                self.force_max * sol.x[l.u::<C>(0, i)]
+                self.force_max * sol.u0[i]
             } else {
                 lqr[i]
             };
@@ -490,10 +521,9 @@ where
             next[i] = f.clamp(lo, hi);
             if solved {
                 if let Some(lim) = self.travel_limit {
-                    travel_slack = travel_slack.max(lim * sol.x[l.sigma::<N, C>(1, i)].max(0.0));
+                    travel_slack = travel_slack.max(lim * sol.travel[i].max(0.0));
                 }
-                tyre_slack =
-                    tyre_slack.max(self.lq.static_load[i] * sol.x[l.tau::<N, C>(1, i)].max(0.0));
+                tyre_slack = tyre_slack.max(self.lq.static_load[i] * sol.tyre[i].max(0.0));
             }
         }
         if !solved {
@@ -687,13 +717,71 @@ fn build_qp<const N: usize, const C: usize>(
     (
         Qp {
             model: sc,
-            solver,
-            q,
-            b0: b.clone(),
-            b,
+            solver: Solver::Clarabel {
+                solver: Box::new(solver),
+                q,
+                b0: b.clone(),
+                b,
+            },
         },
         l,
     )
+}
+
+/// The same problem posed stage-wise to the Riccati interior-point solver (module doc):
+/// Clarabel's P is twice the quadratic form, so Q = 2Q̂, N = 2N̂ F_max, R = 2R F_max², Q_f = 2Ŝ.
+fn build_riccati<const N: usize, const C: usize>(
+    lq: &CornerLq<N, C>,
+    cfg: &MpcConfig,
+    force_step: f64,
+    travel: Option<f64>,
+) -> (Qp<N, C>, Layout) {
+    let h = cfg.horizon;
+    let fs = cfg.force_max;
+    let sc = Scaled::new(lq, fs, h);
+    let lim = travel.unwrap_or(1.0);
+    let tyre =
+        SMatrix::<f64, C, N>::from_fn(|i, j| lq.kt[i] * sc.wheel[(i, j)] / lq.static_load[i]);
+    let problem = LqProblem {
+        a: sc.ad,
+        b: sc.bd * fs,
+        q: sc.q * 2.0,
+        n: sc.n * (2.0 * fs),
+        r: lq.r * (2.0 * fs * fs),
+        qf: sc.s * 2.0,
+        u_max: SVector::repeat(1.0),
+        du_max: SVector::repeat((force_step / fs).min(1e9)),
+        soft: [
+            SoftRows {
+                g: sc.travel / lim,
+                lower: travel.is_some(),
+                upper: travel.is_some(),
+            },
+            SoftRows {
+                g: tyre,
+                lower: false,
+                upper: true,
+            },
+        ],
+        penalty: cfg.slack_penalty,
+    };
+    let layout = Layout {
+        horizon: h,
+        travel: travel.is_some(),
+        rate_row: 0,
+        travel_row: 0,
+        tyre_row: 0,
+    };
+    let qp = Qp {
+        model: sc,
+        solver: Solver::Riccati {
+            problem: Box::new(problem),
+            stages: vec![Stage::default(); h],
+            settings: IpmSettings::default(),
+            travel: lim,
+        },
+    };
+    (qp, layout)
 }
 
 /// Writes this sample's data into q and b and solves: the measured x̃_0 (dynamics and cross term), the
@@ -707,26 +795,92 @@ fn update_and_solve<const N: usize, const C: usize>(
     held: &SVector<f64, C>,
     r: &[SVector<f64, C>],
     fs: f64,
-) {
-    let h = l.horizon;
+) -> Outcome<C> {
     let sc = &qp.model;
     let x0 = xt.component_mul(&sc.d_inv);
+    match &mut qp.solver {
+        Solver::Clarabel { solver, q, b, b0 } => {
+            clarabel_data(sc, l, lq, &x0, held, r, fs, q, b, b0);
+            solve(solver, q, b);
+            let sol = &solver.solution;
+            Outcome {
+                status: sol.status,
+                iterations: sol.iterations,
+                u0: SVector::from_fn(|i, _| sol.x[l.u::<C>(0, i)]),
+                travel: SVector::from_fn(|i, _| {
+                    if l.travel {
+                        sol.x[l.sigma::<N, C>(1, i)]
+                    } else {
+                        0.0
+                    }
+                }),
+                tyre: SVector::from_fn(|i, _| sol.x[l.tau::<N, C>(1, i)]),
+            }
+        }
+        Solver::Riccati {
+            problem,
+            stages,
+            settings,
+            travel: lim,
+        } => {
+            let lim = *lim;
+            for (k, st) in stages.iter_mut().enumerate() {
+                let rk = r[k + 1];
+                st.c = sc.ed * ((rk - r[k]) / lq.period);
+                let rest = lq.rest * rk;
+                let travel = lq.travel * rest;
+                let wheel = lq.wheel * rest - rk;
+                for i in 0..C {
+                    st.hi[0][i] = 1.0 - travel[i] / lim;
+                    st.lo[0][i] = -1.0 - travel[i] / lim;
+                    st.hi[1][i] = 1.0 - lq.kt[i] * wheel[i] / lq.static_load[i];
+                }
+            }
+            let res = problem.solve(stages, &x0, &(held / fs), settings);
+            let first = &stages[0];
+            let soft = &problem.soft;
+            Outcome {
+                status: status(res.status),
+                iterations: res.iterations,
+                u0: *first.u(),
+                travel: SVector::from_fn(|i, _| first.slack(0, i, soft)),
+                tyre: SVector::from_fn(|i, _| first.slack(1, i, soft)),
+            }
+        }
+    }
+}
+
+/// Clarabel's q and b for this sample (see [`update_and_solve`]).
+#[allow(clippy::too_many_arguments)]
+fn clarabel_data<const N: usize, const C: usize>(
+    sc: &Scaled<N, C>,
+    l: &Layout,
+    lq: &CornerLq<N, C>,
+    x0: &SVector<f64, N>,
+    held: &SVector<f64, C>,
+    r: &[SVector<f64, C>],
+    fs: f64,
+    q: &mut [f64],
+    b: &mut [f64],
+    b0: &[f64],
+) {
+    let h = l.horizon;
     let cross = sc.n.transpose() * x0;
     for i in 0..C {
-        qp.q[l.u::<C>(0, i)] = 2.0 * fs * cross[i];
+        q[l.u::<C>(0, i)] = 2.0 * fs * cross[i];
     }
-    qp.b.copy_from_slice(&qp.b0);
+    b.copy_from_slice(b0);
     let x1 = sc.ad * x0;
     for k in 0..h {
         let w = (r[k + 1] - r[k]) / lq.period;
         let d = sc.ed * w;
         for j in 0..N {
-            qp.b[N * k + j] += d[j] + if k == 0 { x1[j] } else { 0.0 };
+            b[N * k + j] += d[j] + if k == 0 { x1[j] } else { 0.0 };
         }
     }
     for i in 0..C {
-        qp.b[l.rate_row + 2 * i] += held[i] / fs;
-        qp.b[l.rate_row + 2 * i + 1] -= held[i] / fs;
+        b[l.rate_row + 2 * i] += held[i] / fs;
+        b[l.rate_row + 2 * i + 1] -= held[i] / fs;
     }
     for (k, rk) in r.iter().enumerate().take(h + 1).skip(1) {
         let rest = lq.rest * rk;
@@ -735,13 +889,12 @@ fn update_and_solve<const N: usize, const C: usize>(
         for i in 0..C {
             if l.travel {
                 let row = l.travel_row + 3 * (C * (k - 1) + i);
-                qp.b[row] -= travel[i];
-                qp.b[row + 1] += travel[i];
+                b[row] -= travel[i];
+                b[row + 1] += travel[i];
             }
-            qp.b[l.tyre_row + 2 * (C * (k - 1) + i)] -= lq.kt[i] * wheel[i];
+            b[l.tyre_row + 2 * (C * (k - 1) + i)] -= lq.kt[i] * wheel[i];
         }
     }
-    solve(&mut qp.solver, &qp.q, &qp.b);
 }
 
 const SIGNALS: [SignalInfo; 5] = [

@@ -1,4 +1,7 @@
-//! Constrained model-predictive control with road preview (std: the QP solver is Clarabel).
+//! Constrained model-predictive control with road preview (std). The QP is solved by Clarabel
+//! (the reference, [`qp`]) or by the Riccati interior-point method of
+//! [`crate::linalg::lq_ipm`] ([`riccati`]), chosen by [`QpSolver`]: same problem, same minimiser
+//! to the solvers' tolerances (`tests/mpc_solvers.rs`).
 //!
 //! At every sample the controller measures the relative state ξ_0 of the linear quarter car
 //! (see [`LqCar`]), reads `preview` samples of the road ahead, solves the QP of [`qp`] over
@@ -24,6 +27,7 @@
 
 pub mod corners;
 pub mod qp;
+pub mod riccati;
 
 use std::time::Instant;
 
@@ -45,6 +49,17 @@ use crate::road::Road;
 use crate::signal::SignalInfo;
 pub use corners::{CornerLq, CornerMpc, CornerPreview};
 pub use qp::{Formulation, MpcQp, QpLimits, QpResult};
+pub use riccati::RiccatiQp;
+
+/// Which solver solves the MPC's QP (`solver` key).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QpSolver {
+    /// Clarabel 0.11, the general conic interior-point solver: the reference.
+    Clarabel,
+    /// The primal-dual interior-point method with a Riccati recursion as its Newton step
+    /// ([`crate::linalg::lq_ipm`]): no_std, allocation-free, linear in the horizon.
+    Riccati,
+}
 
 /// `[controller] kind = "mpc"` settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,6 +82,8 @@ pub struct MpcConfig {
     pub preview_seed: u64,
     /// How the QP is posed to Clarabel.
     pub formulation: Formulation,
+    /// The QP solver.
+    pub solver: QpSolver,
 }
 
 /// A look-ahead road sensor: the road profile sampled ahead of the wheel, with optional noise.
@@ -180,9 +197,36 @@ impl QpRecord {
     }
 }
 
+/// The quarter-car QP on its solver.
+enum Backend {
+    Clarabel(MpcQp),
+    Riccati(RiccatiQp),
+}
+
+impl Backend {
+    fn car(&self) -> &LqCar {
+        match self {
+            Self::Clarabel(qp) => qp.car(),
+            Self::Riccati(qp) => qp.car(),
+        }
+    }
+    fn limits(&self) -> &QpLimits {
+        match self {
+            Self::Clarabel(qp) => qp.limits(),
+            Self::Riccati(qp) => qp.limits(),
+        }
+    }
+    fn solve(&mut self, xi: &SVector<f64, 4>, f_prev: f64, w: &[f64]) -> QpResult {
+        match self {
+            Self::Clarabel(qp) => qp.solve(xi, f_prev, w),
+            Self::Riccati(qp) => qp.solve(xi, f_prev, w),
+        }
+    }
+}
+
 /// The MPC controller on the linear quarter car.
 pub struct Mpc {
-    qp: MpcQp,
+    qp: Backend,
     cfg: MpcConfig,
     preview: Option<Preview>,
     w: Vec<f64>,
@@ -231,8 +275,12 @@ impl Mpc {
             penalty: cfg.slack_penalty,
             formulation: cfg.formulation,
         };
+        let qp = match cfg.solver {
+            QpSolver::Clarabel => Backend::Clarabel(MpcQp::new(car, &lim)),
+            QpSolver::Riccati => Backend::Riccati(RiccatiQp::new(car, &lim)),
+        };
         Self {
-            qp: MpcQp::new(car, &lim),
+            qp,
             cfg: *cfg,
             preview,
             w: vec![0.0; cfg.horizon + 1],
@@ -256,6 +304,13 @@ impl Mpc {
     /// The last QP's outcome.
     pub fn last(&self) -> Option<&QpResult> {
         self.last.as_ref()
+    }
+
+    /// Takes over from a law that held `force` (N): the next QP's rate limit starts from it
+    /// (bumpless transfer; the solver comparison of `tests/mpc_solvers.rs` keeps two MPCs on
+    /// the same held command this way).
+    pub fn hold(&mut self, force: f64) {
+        self.force = force;
     }
 
     /// One MPC step from relative state `xi` at time `t`, s: the force to hold, N.
