@@ -81,6 +81,10 @@ impl Default for IpmSettings {
 pub enum IpmStatus {
     /// All tolerances met.
     Solved,
+    /// A stage Hessian lost positive definiteness to rounding (the weights W of strongly
+    /// active rows reach 1e15 near the end) after the iterate had met the tolerances relaxed
+    /// 1000-fold (ε_r = 1000 ε, ε_gap,r = 1000 ε_gap): the iterate is returned.
+    ReducedAccuracy,
     /// The iteration limit was reached first.
     MaxIterations,
     /// A stage Hessian was not positive definite or an iterate was not finite.
@@ -548,22 +552,31 @@ impl<const N: usize, const C: usize, const S: usize> LqProblem<N, C, S> {
         // Complementarity pairs: λs on the 4C hard rows, λs and σμ on every soft side.
         let count = (h * (4 * C + 2 * S * (kinds[0].count() + kinds[1].count()))) as f64;
         let mut iterations = 0;
+        let fail = |relaxed: bool, iterations| IpmResult {
+            status: if relaxed {
+                IpmStatus::ReducedAccuracy
+            } else {
+                IpmStatus::NumericalError
+            },
+            iterations,
+        };
         loop {
             // Residuals and the reduced gradient (costate recursion).
             let (rp, rs) = self.residuals(stages, u_prev, &kinds);
             let rd = self.reduced_gradient(stages, x0, &kinds);
             let mu = self.gap(stages, &kinds, 0.0) / count;
             if !(rp.is_finite() && rd.0.is_finite() && mu.is_finite()) {
-                return IpmResult {
-                    status: IpmStatus::NumericalError,
-                    iterations,
-                };
+                return fail(false, iterations);
             }
-            if rp <= settings.tol
-                && rs <= settings.tol * (1.0 + self.penalty)
-                && rd.0 <= settings.tol * (1.0 + rd.1)
-                && mu <= settings.tol_gap
-            {
+            let met = |scale: f64| {
+                rp <= scale * settings.tol
+                    && rs <= scale * settings.tol * (1.0 + self.penalty)
+                    && rd.0 <= scale * settings.tol * (1.0 + rd.1)
+                    && mu <= scale * settings.tol_gap
+            };
+            // Whether this iterate meets the relaxed tolerances (see `ReducedAccuracy`).
+            let relaxed = met(1e3);
+            if met(1.0) {
                 return IpmResult {
                     status: IpmStatus::Solved,
                     iterations,
@@ -579,17 +592,14 @@ impl<const N: usize, const C: usize, const S: usize> LqProblem<N, C, S> {
             // Predictor (affine scaling).
             self.set_weights(stages, &kinds, 0.0, false);
             if !self.factor(stages) {
-                return IpmResult {
-                    status: IpmStatus::NumericalError,
-                    iterations,
-                };
+                return fail(relaxed, iterations);
             }
             self.newton(stages, x0, &kinds);
             let a_aff = self.max_step(stages, &kinds, 1.0);
             let mu_aff = self.gap(stages, &kinds, a_aff) / count;
             let centre = (mu_aff / mu).powi(3).min(1.0);
             // Corrector with centring: same factorisation, new right-hand side.
-            self.set_weights(stages, &kinds, centre * mu, true);
+            self.set_weights(stages, &kinds, centre * mu, a_aff > 0.1);
             self.newton(stages, x0, &kinds);
             let alpha = (0.995 * self.max_step(stages, &kinds, 1.0 / 0.995)).min(1.0);
             for st in stages.iter_mut() {
@@ -751,13 +761,14 @@ impl<const N: usize, const C: usize, const S: usize> LqProblem<N, C, S> {
             // T = Bᵀ P_xx + P_xpᵀ; M_uu = R̃ + W + T B + Bᵀ P_xp + P_pp; M_ux = Nᵀ + T A.
             let t = self.b.transpose() * pxx + pxp.transpose();
             let w = SMatrix::<f64, C, C>::from_diagonal(&stages[k].w_rate);
-            let mut muu = self.r
+            // G: the input Hessian without the rate rows' weight W.
+            let mut g = self.r
                 + SMatrix::<f64, C, C>::from_diagonal(&stages[k].r_diag)
-                + w
                 + t * self.b
                 + self.b.transpose() * pxp
                 + ppp;
-            muu = (muu + muu.transpose()) * 0.5;
+            g = (g + g.transpose()) * 0.5;
+            let muu = g + w;
             let mux = self.n.transpose() + t * self.a;
             let Some(chol) = Cholesky::new(muu) else {
                 return false;
@@ -785,7 +796,13 @@ impl<const N: usize, const C: usize, const S: usize> LqProblem<N, C, S> {
                 pxx = q_prev + apa - yx.transpose() * yx;
                 pxx = (pxx + pxx.transpose()) * 0.5;
                 pxp = -(yx.transpose() * yp);
-                ppp = w - yp.transpose() * yp;
+                // W − W M_uu⁻¹ W = W M_uu⁻¹ G: the difference form cancels catastrophically
+                // when a rate row is active (W ≫ G), leaving P_pp indefinite.
+                let z = lt
+                    .solve_upper_triangular(&l.solve_lower_triangular(&g).unwrap_or(g))
+                    .unwrap_or(g);
+                ppp = w * z;
+                ppp = (ppp + ppp.transpose()) * 0.5;
             }
         }
         true

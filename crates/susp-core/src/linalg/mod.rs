@@ -2,7 +2,8 @@
 //! `solve` (Gauss–Jordan), least squares (Householder QR), symmetric (Jacobi) and
 //! general (Francis QR, [`eigenvalues`]) eigenvalues, [`expm`], the Riccati equations
 //! ([`care`], [`dare`], in `riccati/`) and the LQR/LQE designs built on them ([`lqr`], [`dlqr`],
-//! [`lqe`]); with `std`, H∞ synthesis by γ-iteration on two Riccati equations (`hinf`).
+//! [`lqe`]); the MPC's constrained LQ solver, an interior-point method with a Riccati Newton
+//! step ([`lq_ipm`]); with `std`, H∞ synthesis by γ-iteration on two Riccati equations (`hinf`).
 
 mod eig;
 mod expm;

@@ -402,7 +402,7 @@ impl Law for LqSpec {
         },
         ControllerInfo {
             name: "mpc",
-            doc: "constrained MPC on Clarabel: force and rate limits, soft travel and lift-off limits, road preview; on actuator models its force is tracked by the inner force loop",
+            doc: "constrained MPC (QP on Clarabel, or the Riccati interior-point solver): force and rate limits, soft travel and lift-off limits, road preview; on actuator models its force is tracked by the inner force loop",
             models: LQ_MODELS,
             keys: CTRL_MPC,
             nominal: true,

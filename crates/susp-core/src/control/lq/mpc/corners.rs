@@ -50,8 +50,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::qp::{Rows, Triplets, settings, solve};
-use super::riccati::status;
+use super::qp::{Rows, Triplets, settings, settings_with_tolerance, solve};
+use super::riccati::{status, tolerance};
 use super::{MpcConfig, QpRecord, QpSolver};
 use crate::SimError;
 use crate::control::lq::car::LqWeights;
@@ -295,6 +295,8 @@ pub struct CornerMpc<P, const N: usize, const C: usize> {
     layout: Layout,
     r: Vec<SVector<f64, C>>,
     force: SVector<f64, C>,
+    /// The last QP's first forces before the projection onto the hard box, N.
+    first: SVector<f64, C>,
     status: SolverStatus,
     iterations: u32,
     slack: (f64, f64),
@@ -447,6 +449,7 @@ where
             r: vec![SVector::zeros(); layout.horizon + 1],
             layout,
             force: SVector::zeros(),
+            first: SVector::zeros(),
             status: SolverStatus::Unsolved,
             iterations: 0,
             slack: (0.0, 0.0),
@@ -462,6 +465,29 @@ where
     /// Samples whose QP was not solved (LQR fallback).
     pub fn failures(&self) -> u64 {
         self.record.failures()
+    }
+
+    /// The last QP's status and first forces (N) as the solver returned them, before the
+    /// projection onto the hard box.
+    pub fn qp_forces(&self) -> (SolverStatus, [f64; C]) {
+        (self.status, self.first.into())
+    }
+
+    /// Sets the QP solver's tolerance, as [`super::Mpc::set_tolerance`] (no effect on the LQR).
+    pub fn set_tolerance(&mut self, tol: f64) {
+        match self.qp.as_mut().map(|qp| &mut qp.solver) {
+            Some(Solver::Clarabel { solver, .. }) => solver
+                .update_settings(settings_with_tolerance(tol))
+                .expect("only tolerances change"),
+            Some(Solver::Riccati { settings, .. }) => *settings = tolerance(tol),
+            None => {}
+        }
+    }
+
+    /// Takes over from a law that held `forces` (N): the next QP's rate limits start from them
+    /// (bumpless transfer; `tests/mpc_solvers.rs` keeps two MPCs on the same held forces).
+    pub fn hold(&mut self, forces: [f64; C]) {
+        self.force = SVector::from(forces);
     }
 
     /// The forces allowed for corner `i` this sample (force limit, and one sample's rate limit
@@ -507,6 +533,7 @@ where
         self.status = sol.status;
         self.iterations = sol.iterations;
         let solved = sol.status == SolverStatus::Solved;
+        self.first = sol.u0 * self.force_max;
         let mut next = SVector::<f64, C>::zeros();
         let (mut travel_slack, mut tyre_slack) = (0.0f64, 0.0f64);
         for i in 0..C {

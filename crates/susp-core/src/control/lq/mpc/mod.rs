@@ -216,6 +216,12 @@ impl Backend {
             Self::Riccati(qp) => qp.limits(),
         }
     }
+    fn set_tolerance(&mut self, tol: f64) {
+        match self {
+            Self::Clarabel(qp) => qp.set_tolerance(tol),
+            Self::Riccati(qp) => qp.set_tolerance(tol),
+        }
+    }
     fn solve(&mut self, xi: &SVector<f64, 4>, f_prev: f64, w: &[f64]) -> QpResult {
         match self {
             Self::Clarabel(qp) => qp.solve(xi, f_prev, w),
@@ -304,6 +310,12 @@ impl Mpc {
     /// The last QP's outcome.
     pub fn last(&self) -> Option<&QpResult> {
         self.last.as_ref()
+    }
+
+    /// Sets the QP solver's tolerance (Clarabel's gap and feasibility tolerances, default 1e-8;
+    /// the Riccati solver's ε, default 1e-9): the solver comparison solves to 1e-12.
+    pub fn set_tolerance(&mut self, tol: f64) {
+        self.qp.set_tolerance(tol);
     }
 
     /// Takes over from a law that held `force` (N): the next QP's rate limit starts from it

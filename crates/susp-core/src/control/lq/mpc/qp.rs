@@ -122,6 +122,18 @@ pub(super) fn settings() -> DefaultSettings<f64> {
     }
 }
 
+/// [`settings`] with the gap and feasibility tolerances set to `tol` (the defaults are 1e-8).
+pub(super) fn settings_with_tolerance(tol: f64) -> DefaultSettings<f64> {
+    DefaultSettings {
+        tol_gap_abs: tol,
+        tol_gap_rel: tol,
+        tol_feas: tol,
+        tol_ktratio: tol.max(1e-12).sqrt() * 1e-2,
+        max_iter: 400,
+        ..settings()
+    }
+}
+
 /// Hands this sample's q and b to `solver` in place and solves.
 pub(super) fn solve<D: VectorProblemDataUpdate<f64>>(
     solver: &mut DefaultSolver<f64>,
@@ -300,6 +312,13 @@ impl MpcQp {
     /// The QP's limits.
     pub fn limits(&self) -> &QpLimits {
         &self.lim
+    }
+
+    /// Sets Clarabel's gap and feasibility tolerances to `tol` (default 1e-8).
+    pub fn set_tolerance(&mut self, tol: f64) {
+        self.solver
+            .update_settings(settings_with_tolerance(tol))
+            .expect("only tolerances change");
     }
 
     /// Solves for measured state `xi`, held command `f_prev` (N) and road velocities `w`

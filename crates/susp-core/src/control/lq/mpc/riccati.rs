@@ -16,11 +16,23 @@ use crate::control::lq::car::LqCar;
 use crate::linalg::lq_ipm::{IpmSettings, IpmStatus, LqProblem, SoftRows, Stage};
 
 /// The status Clarabel would report for the same outcome (the MPC's fallback and `qp_status`).
+/// A [`IpmStatus::ReducedAccuracy`] iterate counts as solved: it met complementarity 1e-9 and
+/// feasibility 1e-6, the accuracy class of Clarabel's own `Solved` (gap 1e-8), and the MPC's
+/// first move is then within the comparison's 1e-6 F_max (`tests/mpc_solvers.rs`).
 pub fn status(s: IpmStatus) -> SolverStatus {
     match s {
-        IpmStatus::Solved => SolverStatus::Solved,
+        IpmStatus::Solved | IpmStatus::ReducedAccuracy => SolverStatus::Solved,
         IpmStatus::MaxIterations => SolverStatus::MaxIterations,
         IpmStatus::NumericalError => SolverStatus::NumericalError,
+    }
+}
+
+/// Settings with tolerance ε = `tol` and ε_gap = `tol`/1000 (the defaults' ratio).
+pub fn tolerance(tol: f64) -> IpmSettings {
+    IpmSettings {
+        tol,
+        tol_gap: tol * 1e-3,
+        max_iterations: 200,
     }
 }
 
@@ -86,6 +98,11 @@ impl RiccatiQp {
     /// The QP's limits.
     pub fn limits(&self) -> &QpLimits {
         &self.lim
+    }
+
+    /// Sets the solver's tolerance ε to `tol` (default 1e-9) and ε_gap to `tol`/1000.
+    pub fn set_tolerance(&mut self, tol: f64) {
+        self.settings = tolerance(tol);
     }
 
     /// Solves for measured state `xi`, held command `f_prev` (N) and road velocities `w`
