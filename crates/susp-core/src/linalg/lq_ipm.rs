@@ -597,7 +597,8 @@ impl<const N: usize, const C: usize, const S: usize> LqProblem<N, C, S> {
             self.newton(stages, x0, &kinds);
             let a_aff = self.max_step(stages, &kinds, 1.0);
             let mu_aff = self.gap(stages, &kinds, a_aff) / count;
-            let centre = (mu_aff / mu).powi(3).min(1.0);
+            let ratio = mu_aff / mu;
+            let centre = (ratio * ratio * ratio).min(1.0);
             // Corrector with centring: same factorisation, new right-hand side.
             self.set_weights(stages, &kinds, centre * mu, a_aff > 0.1);
             self.newton(stages, x0, &kinds);

@@ -197,10 +197,10 @@ impl QpRecord {
     }
 }
 
-/// The quarter-car QP on its solver.
+/// The quarter-car QP on its solver (both boxed: kilobytes each, built once).
 enum Backend {
-    Clarabel(MpcQp),
-    Riccati(RiccatiQp),
+    Clarabel(Box<MpcQp>),
+    Riccati(Box<RiccatiQp>),
 }
 
 impl Backend {
@@ -282,8 +282,8 @@ impl Mpc {
             formulation: cfg.formulation,
         };
         let qp = match cfg.solver {
-            QpSolver::Clarabel => Backend::Clarabel(MpcQp::new(car, &lim)),
-            QpSolver::Riccati => Backend::Riccati(RiccatiQp::new(car, &lim)),
+            QpSolver::Clarabel => Backend::Clarabel(Box::new(MpcQp::new(car, &lim))),
+            QpSolver::Riccati => Backend::Riccati(Box::new(RiccatiQp::new(car, &lim))),
         };
         Self {
             qp,
