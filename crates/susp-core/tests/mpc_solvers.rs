@@ -15,7 +15,10 @@
 //! closed-loop metric of the two runs through the engine (the scenario with `solver` set, each
 //! solver at its default tolerance) must agree to `METRICS_TOL` (solve times excepted).
 //!
-//! The full-car cases run in release only (Clarabel's 520-variable QP is slow unoptimised).
+//! The comparisons run in release only (`cargo test --release --test mpc_solvers`, ≈ 1 min):
+//! Clarabel at 1e-12 over thousands of samples, and its 520-variable full-car QP, take too long
+//! unoptimised; a debug build runs the Riccati full-car MPC on its own and the solver's unit
+//! tests (`linalg::lq_ipm`).
 
 use clarabel::solver::SolverStatus;
 use susp_core::SimError;
@@ -359,6 +362,10 @@ const QUARTER: [&str; 5] = [
 ];
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "Clarabel at 1e-12 on thousands of samples is slow unoptimised: run with --release"
+)]
 fn quarter_car_first_moves_agree_on_every_mpc_scenario() {
     for file in QUARTER {
         let scn = scenario(file, &[]);
@@ -367,6 +374,10 @@ fn quarter_car_first_moves_agree_on_every_mpc_scenario() {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "Clarabel at 1e-12 on thousands of samples is slow unoptimised: run with --release"
+)]
 fn quarter_car_first_moves_agree_with_every_limit_binding() {
     for file in ["bump-mpc", "bump-mpc-preview"] {
         let scn = tight(file, 0.05);
@@ -381,6 +392,10 @@ fn quarter_car_first_moves_agree_with_every_limit_binding() {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "Clarabel at 1e-12 on thousands of samples is slow unoptimised: run with --release"
+)]
 fn quarter_car_closed_loop_metrics_agree() {
     for file in QUARTER.iter().chain(&[
         "bump-mpc-force-actuator",
