@@ -7,7 +7,7 @@
 //! the numerics optimised, which the dev profile does (the workspace's Cargo.toml).
 
 use nalgebra::SVector;
-use susp_core::control::lq::mpc::{CornerLq, CornerMpc, Formulation};
+use susp_core::control::lq::mpc::{CornerLq, CornerMpc, Formulation, QpSolver};
 use susp_core::control::{LqWeights, MpcConfig};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::plant::full_car::IFAC_2008;
@@ -33,6 +33,7 @@ fn cfg(force_max: f64, force_rate_max: f64, preview: usize) -> MpcConfig {
         preview_noise: 0.0,
         preview_seed: 0,
         formulation: Formulation::Sparse,
+        solver: QpSolver::Clarabel,
     }
 }
 
