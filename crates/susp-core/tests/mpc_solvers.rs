@@ -15,10 +15,9 @@
 //! closed-loop metric of the two runs through the engine (the scenario with `solver` set, each
 //! solver at its default tolerance) must agree to `METRICS_TOL` (solve times excepted).
 //!
-//! The comparisons run in release only (`cargo test --release --test mpc_solvers`, ≈ 1 min):
-//! Clarabel at 1e-12 over thousands of samples, and its 520-variable full-car QP, take too long
-//! unoptimised; a debug build runs the Riccati full-car MPC on its own and the solver's unit
-//! tests (`linalg::lq_ipm`).
+//! Clarabel at 1e-12 over thousands of samples, and its 520-variable full-car QP, would take
+//! minutes unoptimised; the dev profile compiles the numerics optimised (the workspace's
+//! Cargo.toml), so every comparison runs under plain `cargo test`.
 
 use clarabel::solver::SolverStatus;
 use susp_core::SimError;
@@ -362,10 +361,6 @@ const QUARTER: [&str; 5] = [
 ];
 
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "Clarabel at 1e-12 on thousands of samples is slow unoptimised: run with --release"
-)]
 fn quarter_car_first_moves_agree_on_every_mpc_scenario() {
     for file in QUARTER {
         let scn = scenario(file, &[]);
@@ -374,10 +369,6 @@ fn quarter_car_first_moves_agree_on_every_mpc_scenario() {
 }
 
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "Clarabel at 1e-12 on thousands of samples is slow unoptimised: run with --release"
-)]
 fn quarter_car_first_moves_agree_with_every_limit_binding() {
     for file in ["bump-mpc", "bump-mpc-preview"] {
         let scn = tight(file, 0.05);
@@ -392,10 +383,6 @@ fn quarter_car_first_moves_agree_with_every_limit_binding() {
 }
 
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "Clarabel at 1e-12 on thousands of samples is slow unoptimised: run with --release"
-)]
 fn quarter_car_closed_loop_metrics_agree() {
     for file in QUARTER.iter().chain(&[
         "bump-mpc-force-actuator",
@@ -409,10 +396,6 @@ fn quarter_car_closed_loop_metrics_agree() {
 }
 
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "Clarabel's full-car QP takes minutes unoptimised: run with --release"
-)]
 fn full_car_first_moves_agree() {
     for scn in [
         scenario("full-car-bump-mpc", &[]),
@@ -429,10 +412,6 @@ fn full_car_first_moves_agree() {
 }
 
 #[test]
-#[cfg_attr(
-    debug_assertions,
-    ignore = "Clarabel's full-car QP takes minutes unoptimised: run with --release"
-)]
 fn full_car_closed_loop_metrics_agree() {
     for scn in [
         scenario("full-car-bump-mpc", &[]),
