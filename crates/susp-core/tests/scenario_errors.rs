@@ -382,6 +382,8 @@ class = "Z"
 speed = 20.0
 "#;
     let e = err(t);
+    // "Z" is one edit from every class: no letter is a better guess than another.
+    assert_eq!(e.help, None, "{e}");
     check(
         &e,
         "road.class",

@@ -44,9 +44,6 @@ pub trait ExternalLaw {
     fn update(&mut self, t: f64, measured: &[f64], command: &mut [f64]) -> Result<(), SimError>;
 }
 
-/// The kind name of an external law in errors.
-pub const EXTERNAL: &str = "external";
-
 /// Runs the scenario with `law` in place of its `[controller]` kind, on the same plant, road and
 /// grid; the recorders get what they get from [`super::run`].
 ///

@@ -205,7 +205,10 @@ pub(crate) fn nearest<'k>(name: &str, valid: impl IntoIterator<Item = &'k str>) 
                 v,
             )
         })
-        .filter(|(d, v)| *d <= 2.max(v.len() / 3))
+        // Not a total rewrite: every one-letter road class is one edit from any other letter.
+        .filter(|(d, v)| {
+            *d <= 2.max(v.len() / 3) && *d < name.chars().count().max(v.chars().count())
+        })
         .min_by_key(|(d, _)| *d)
         .map(|(_, v)| v)
 }

@@ -188,7 +188,7 @@ macro_rules! registry {
         pub const CONTROLLERS: &[ControllerInfo] =
             &concat::<{ 0 $(+ <$ty as Law>::KINDS.len())* }>(&[$(<$ty as Law>::KINDS),*]);
 
-        /// The kinds that command semi-active dampers ([`Law::SEMI_ACTIVE`]).
+        /// The kinds that command semi-active dampers (`Law::SEMI_ACTIVE`).
         pub const SEMI_ACTIVE_KINDS: &[&str] = &{
             const LISTS: &[(&[ControllerInfo], bool)] = &[$((<$ty as Law>::KINDS, <$ty as Law>::SEMI_ACTIVE)),*];
             const LEN: usize = {
