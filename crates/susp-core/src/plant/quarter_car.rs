@@ -11,6 +11,7 @@
 use nalgebra::SVector;
 
 use super::kernel::{Kernel, KernelUser};
+use super::kernel_x4::QuarterCarX4;
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
 use crate::GRAVITY;
 use crate::signal::SignalInfo;
@@ -61,7 +62,7 @@ pub(crate) fn car_accels_of<const LINEAR: bool>(
 
 /// Static tyre load of the quarter car, (m_s + m_u) g, N.
 #[inline(always)]
-fn static_load(p: &QuarterCarParams) -> f64 {
+pub(crate) fn static_load(p: &QuarterCarParams) -> f64 {
     (p.ms + p.mu) * GRAVITY
 }
 
@@ -87,15 +88,34 @@ pub(crate) fn car_outputs_of<const LINEAR: bool>(
     road: &RoadSample,
 ) -> Outputs {
     let (a_s, a_u) = car_accels_of::<LINEAR>(p, x, f, road);
+    let loads = [
+        tyre_force(p, x, road),
+        static_load(p),
+        p.suspension.stop_force_of::<LINEAR>(x[0] - x[2]),
+    ];
+    quarter_outputs([x[0], x[1], x[2], x[3]], road, f, loads, (a_s, a_u))
+}
+
+/// The outputs of a quarter car at states `x` = (z_s, z_s', z_u, z_u') on `road` from what its
+/// derivative computes: the actuator force `f`, the tyre force, static load and stop force
+/// `loads`, and the body's and wheel's accelerations (also the f64×4 kernels', `kernel_x4.rs`).
+#[inline(always)]
+pub(crate) fn quarter_outputs(
+    x: [f64; 4],
+    road: &RoadSample,
+    f: f64,
+    [tyre_force, static_load, stop_force]: [f64; 3],
+    (a_s, a_u): (f64, f64),
+) -> Outputs {
     let mut corners = [CornerOutputs::default(); MAX_CORNERS];
     corners[0] = CornerOutputs {
         susp_travel: x[0] - x[2],
         susp_velocity: x[1] - x[3],
         tyre_deflection: x[2] - road.height,
-        tyre_force: tyre_force(p, x, road),
-        static_load: static_load(p),
+        tyre_force,
+        static_load,
         actuator_force: f,
-        stop_force: p.suspension.stop_force_of::<LINEAR>(x[0] - x[2]),
+        stop_force,
         wheel_accel: a_u,
     };
     Outputs {
@@ -112,11 +132,12 @@ pub(crate) fn car_outputs_of<const LINEAR: bool>(
 
 /// The linear quarter car's kernel (`plant/kernel.rs`): with `LINEAR` (a strut of spring and
 /// damper alone, [`super::Suspension::linear_strut`]) without the stop and damper-table tests;
-/// either way the grid point's first stage and outputs in one evaluation.
+/// either way the grid point's first stage and outputs in one evaluation. A copy of the plant,
+/// as [`super::hydraulic::HydraulicKernel`] holds, for the same reason.
 #[derive(Debug, Clone, Copy)]
-pub struct QuarterCarKernel<'a, const LINEAR: bool>(&'a QuarterCar);
+pub struct QuarterCarKernel<const LINEAR: bool>(QuarterCar);
 
-impl<const LINEAR: bool> Kernel<4, QuarterCar> for QuarterCarKernel<'_, LINEAR> {
+impl<const LINEAR: bool> Kernel<4, QuarterCar> for QuarterCarKernel<LINEAR> {
     #[inline(always)]
     fn derivative(&self, x: &SVector<f64, 4>, u: &f64, road: &RoadSample) -> SVector<f64, 4> {
         let (a_s, a_u) = car_accels_of::<LINEAR>(&self.0.p, x.as_slice(), *u, road);
@@ -173,9 +194,9 @@ impl Plant<4> for QuarterCar {
         user: U,
     ) -> U::Output {
         if plants.iter().all(|p| p.p.suspension.linear_strut()) {
-            user.run(plants.map(QuarterCarKernel::<true>))
+            user.run_x4::<_, QuarterCarX4>(plants.map(|p| QuarterCarKernel::<true>(*p)))
         } else {
-            user.run(plants.map(QuarterCarKernel::<false>))
+            user.run(plants.map(|p| QuarterCarKernel::<false>(*p)))
         }
     }
 }
