@@ -147,7 +147,7 @@ fn hinf_controller_beats_passive_and_reports_broken_designs() {
 
     let text = include_str!("../../../scenarios/examples/hinf-bump.toml");
     let scn = Scenario::parse(text, None).unwrap();
-    let ControllerKind::Hinf(susp_core::scenario::HinfSpec::Quarter(law)) = &scn.controller.kind
+    let ControllerKind::Hinf(susp_core::scenario::HinfSpec::Quarter(law)) = &*scn.controller.kind
     else {
         panic!("an hinf scenario");
     };

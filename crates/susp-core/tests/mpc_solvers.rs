@@ -82,7 +82,7 @@ fn mpc_spec(scn: &Scenario) -> (MpcConfig, &susp_core::scenario::LqProblem) {
     let ControllerKind::Lq(LqSpec {
         law: LqDesign::Mpc { cfg, design },
         ..
-    }) = &scn.controller.kind
+    }) = &*scn.controller.kind
     else {
         panic!("{}: an mpc scenario", scn.name);
     };

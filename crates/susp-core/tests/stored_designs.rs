@@ -44,7 +44,7 @@ fn multi_corner_designs_are_the_actuated_nominal_models() {
                 weights, design, ..
             },
             inner: None,
-        }) = &scn.controller.kind
+        }) = &*scn.controller.kind
         else {
             panic!("an lqr scenario");
         };
@@ -79,7 +79,7 @@ fn inner_loop_design_is_sampled_at_the_engines_law_rate() {
     let ControllerKind::Lq(LqSpec {
         law: LqDesign::Mpc { cfg, design },
         inner: Some((_, every)),
-    }) = &scn.controller.kind
+    }) = &*scn.controller.kind
     else {
         panic!("an mpc over an inner loop");
     };
@@ -95,7 +95,7 @@ fn a_design_of_another_model_is_an_error_of_the_run() {
     let ControllerKind::Lq(LqSpec {
         law: LqDesign::Mpc { design, .. },
         ..
-    }) = &quarter.controller.kind
+    }) = &*quarter.controller.kind
     else {
         panic!("an mpc over an inner loop");
     };
@@ -103,7 +103,7 @@ fn a_design_of_another_model_is_an_error_of_the_run() {
     if let ControllerKind::Lq(LqSpec {
         law: LqDesign::Lqr { design, .. },
         ..
-    }) = &mut scn.controller.kind
+    }) = std::sync::Arc::make_mut(&mut scn.controller.kind)
     {
         *design = wrong;
     }

@@ -178,8 +178,9 @@ fn _sweep_chunk<'py>(
             .map_err(pyo3::exceptions::PyValueError::new_err)?,
         Some(c) => {
             let mut raw = Vec::new();
+            let study = scn.study().map_err(|e| scenario_err(py, &e))?;
             for i in start..stop.max(start) {
-                let (sample, s) = scn.sample_scenario(i).map_err(|e| scenario_err(py, &e))?;
+                let (sample, s) = study.sample(i).map_err(|e| scenario_err(py, &e))?;
                 raw.push((sample, run_with(py, &s, c)?));
             }
             raw

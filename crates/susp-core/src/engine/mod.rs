@@ -129,7 +129,7 @@ pub fn run(
     recorders: &mut [&mut dyn Recorder],
     hooks: &mut Hooks<'_>,
 ) -> Result<MetricSet, Error> {
-    drive_with(scn, &mut &scn.controller.kind, recorders, hooks)
+    drive_with(scn, &mut &*scn.controller.kind, recorders, hooks)
 }
 
 /// What closes the loop of a run on the plant the scenario names: the scenario's `[controller]`

@@ -28,7 +28,7 @@ pub use error::ScenarioError;
 use keys::key;
 pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
 pub use perturbation::{
-    Choice, Dist, ParamRange, Perturbation, STUDY_TABLES, Sample, Sampling, StudyValue,
+    Choice, Dist, ParamRange, Perturbation, STUDY_TABLES, Sample, Sampling, Study, StudyValue,
 };
 pub use reader::{MAX_SOURCE_BYTES, number_text};
 use reader::{Source, Table, nearest, quoted};
@@ -245,8 +245,9 @@ pub enum Tracks {
 /// `[controller]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerSpec {
-    /// Law and its parameters.
-    pub kind: ControllerKind,
+    /// Law and its parameters, with the design solved while validating; shared by the samples
+    /// of a study that leave the design's inputs as they were (`perturbation.rs`).
+    pub kind: std::sync::Arc<ControllerKind>,
     /// Sample rate, Hz (None: every grid step).
     pub rate: Option<f64>,
     /// The controller's nominal model: the vehicle's preset (or `[controller] preset`) with the
@@ -414,6 +415,20 @@ pub(crate) fn parse_root(
     root: &DeTable<'_>,
     span: std::ops::Range<usize>,
 ) -> Result<Scenario, ScenarioError> {
+    parse_doc(src, root, span, None)
+}
+
+/// Reads the document `root`; with `edit`, as a sample of the study of `edit.base`: the edit's
+/// values are read in place of the document's, the `[perturbation]` is left out, and the base's
+/// controller is kept when the sample leaves its design's inputs as they were
+/// ([`perturbation::Edit::kept_controller`]).
+pub(crate) fn parse_doc(
+    src: &Source<'_>,
+    root: &DeTable<'_>,
+    span: std::ops::Range<usize>,
+    edit: Option<&perturbation::Edit<'_>>,
+) -> Result<Scenario, ScenarioError> {
+    let set = |table: &str| edit.map_or(&[][..], |e| e.values(table));
     for (k, v) in root.iter() {
         let name: &str = k.get_ref().as_ref();
         let known_table = keys::TABLES.contains(&name);
@@ -471,15 +486,19 @@ pub(crate) fn parse_root(
 
     let mut sim_t = sub(src, root, "sim", span.clone())?;
     let sim = parse_sim(&mut sim_t)?;
-    let mut veh_t = sub(src, root, "vehicle", span.clone())?;
+    let mut veh_t = sub(src, root, "vehicle", span.clone())?.with_set(set("vehicle"));
     let vehicle = parse_vehicle(&mut veh_t)?;
-    let mut road_t = sub(src, root, "road", span.clone())?;
+    let mut road_t = sub(src, root, "road", span.clone())?.with_set(set("road"));
     let road = parse_road(&mut road_t, &vehicle)?;
     multi_corner::check_road(&road_t, &road, vehicle.model)?;
     numerics::check_road(&road_t, &road, &sim)?;
-    let mut ctl_t = sub(src, root, "controller", span.clone())?;
-    let controller = parse_controller(&mut ctl_t, &vehicle, &sim)?;
-    let mut lim_t = sub(src, root, "limits", span.clone())?;
+    let mut ctl_t = sub(src, root, "controller", span.clone())?.with_set(set("controller"));
+    let kept = edit.and_then(|e| e.kept_controller(&vehicle));
+    let controller = match kept {
+        Some(c) => c.clone(),
+        None => parse_controller(&mut ctl_t, &vehicle, &sim)?,
+    };
+    let mut lim_t = sub(src, root, "limits", span.clone())?.with_set(set("limits"));
     let travel_limit = lim_t.real(key!(keys::LIMITS, "travel"), None)?;
     let mut met_t = sub(src, root, "metrics", span.clone())?;
     let window = met_t.pair(key!(keys::METRICS, "window"))?;
@@ -551,24 +570,36 @@ pub(crate) fn parse_root(
         (met_t, &[keys::METRICS][..]),
     ] {
         let path = t.path.clone();
+        if let (Some(_), Some(e), "controller") = (kept, edit, path.as_str()) {
+            // The kept design's table was read with it.
+            if let Some(table) = e.base.resolved.get("controller") {
+                resolved.insert(path, table.clone());
+            }
+            continue;
+        }
         let context = context_of(&path, &resolved_kind(&t));
         let table = t.finish(keys, &context)?;
         if !table.is_empty() {
             resolved.insert(path, toml::Value::Table(table));
         }
     }
-    let mut pert_t = sub(src, root, "perturbation", span.clone())?;
-    let studied = perturbation::Studied {
-        groups: [
-            ("vehicle", &vehicle_keys[1..]),
-            ("road", road_keys),
-            ("controller", controller_keys),
-            ("limits", &[keys::LIMITS]),
-        ],
-        resolved: &resolved,
+    let perturbation = if edit.is_some() {
+        None
+    } else {
+        let mut pert_t = sub(src, root, "perturbation", span.clone())?;
+        let studied = perturbation::Studied {
+            groups: [
+                ("vehicle", &vehicle_keys[1..]),
+                ("road", road_keys),
+                ("controller", controller_keys),
+                ("limits", &[keys::LIMITS]),
+            ],
+            resolved: &resolved,
+        };
+        let perturbation = perturbation::parse(&mut pert_t, root, &studied, &road)?;
+        pert_t.finish(&[keys::PERTURBATION], " in [perturbation]")?;
+        perturbation
     };
-    let perturbation = perturbation::parse(&mut pert_t, root, &studied, &road)?;
-    pert_t.finish(&[keys::PERTURBATION], " in [perturbation]")?;
     Ok(Scenario {
         name,
         description,
@@ -1058,7 +1089,7 @@ fn parse_controller(
         rate,
     };
     Ok(ControllerSpec {
-        kind: ControllerKind::parse(kind, t, &cx)?,
+        kind: std::sync::Arc::new(ControllerKind::parse(kind, t, &cx)?),
         rate,
         nominal,
     })

@@ -821,6 +821,68 @@ fn sub_table<'t>(doc: &'t mut toml::Table, name: &str) -> Option<&'t mut toml::T
         .as_table_mut()
 }
 
+/// An error of `scn`'s study that no line of its file causes.
+fn unlocated(scn: &Scenario, message: String) -> ScenarioError {
+    ScenarioError {
+        file: scn.file.clone(),
+        line: 0,
+        column: 0,
+        key: String::new(),
+        message,
+        help: None,
+    }
+}
+
+/// What a sample changes of the validated scenario `base`: the values it sets, by table of
+/// [`STUDY_TABLES`] (a sample's road seed is `road.seed`).
+pub(crate) struct Edit<'a> {
+    /// The study's scenario.
+    pub base: &'a Scenario,
+    /// `(key, value)` pairs of each of [`STUDY_TABLES`], in that order.
+    sets: [Vec<(&'a str, toml::Value)>; 4],
+}
+
+impl Edit<'_> {
+    /// The values set in `table` (none for a table a study does not vary).
+    pub fn values(&self, table: &str) -> &[(&str, toml::Value)] {
+        STUDY_TABLES
+            .iter()
+            .position(|t| *t == table)
+            .map_or(&[][..], |i| &self.sets[i])
+    }
+
+    /// The base's controller, design included, when the sample cannot change it: it sets no
+    /// `[controller]` key, and the kind is designed on its nominal model, which the sample's
+    /// `[vehicle]` values do not reach (`vehicle` is the sample's: the design reads of it only
+    /// what [`super::registry::ParseCx::vehicle`] lists, compared here).
+    pub fn kept_controller(&self, vehicle: &super::Vehicle) -> Option<&super::ControllerSpec> {
+        let base = self.base;
+        let info = super::registry::CONTROLLERS
+            .iter()
+            .find(|c| c.name == base.controller.name())?;
+        let same_vehicle = vehicle.model == base.vehicle.model
+            && vehicle.actuator == base.vehicle.actuator
+            && vehicle.damper.is_some() == base.vehicle.damper.is_some();
+        (info.nominal && same_vehicle && self.values("controller").is_empty())
+            .then_some(&base.controller)
+    }
+}
+
+/// The samples of a study, built from its validated scenario with changed parameters.
+///
+/// The scenario's document is read once, when the study starts; a sample re-reads its tables
+/// through the parser with its values set over the document's ([`Self::with_params`]), so it
+/// is validated like a hand-edited file, and keeps the base's controller design when its values
+/// do not reach the design's inputs (a `[vehicle]` study of a kind designed on its nominal
+/// model: its DARE, CARE, Kalman gain, H∞ synthesis or MPC set-up is solved once a study).
+pub struct Study<'s> {
+    base: &'s Scenario,
+    /// The scenario's document.
+    doc: Spanned<DeTable<'s>>,
+    /// The document without `[perturbation]`, for each sample's [`Scenario::source`].
+    plain: toml::Table,
+}
+
 impl Scenario {
     /// The `[road] seed` of an ISO 8608 road (0 for other roads).
     pub fn road_seed(&self) -> u64 {
@@ -830,58 +892,68 @@ impl Scenario {
         }
     }
 
-    /// This scenario without its `[perturbation]`, with keys set to `values` (`(name, value)`
-    /// pairs; a bare name is a `[vehicle]` key, a dotted one `TABLE.KEY`) and, if given, the
-    /// ISO 8608 road seed replaced.
-    ///
-    /// The values go through the scenario parser like a hand-edited file, so every key of the
-    /// table is accepted (whoever added it), out-of-range values and a step too long for the
-    /// perturbed plant's fastest mode are errors, and the controller's nominal model, read from
-    /// the preset and `[controller]`, stays as it was unless a `controller.` key is set.
+    /// The study of this scenario: its document read once, for [`Study::sample`].
+    pub fn study(&self) -> Result<Study<'_>, ScenarioError> {
+        let err = |message: String| unlocated(self, message);
+        let doc = DeTable::parse(&self.source)
+            .map_err(|e| err(format!("cannot re-read the scenario: {}", e.message())))?;
+        let mut plain: toml::Table =
+            serde::Deserialize::deserialize(toml::de::Deserializer::from(doc.clone()))
+                .map_err(|e| err(format!("cannot re-read the scenario: {e}")))?;
+        plain.remove("perturbation");
+        Ok(Study {
+            base: self,
+            doc,
+            plain,
+        })
+    }
+
+    /// This scenario without its `[perturbation]`, with keys set to `values` and the road seed
+    /// replaced ([`Study::with_params`]).
     pub fn with_params(
         &self,
         values: &[(&str, toml::Value)],
         road_seed: Option<u64>,
     ) -> Result<Scenario, ScenarioError> {
-        let err = |message: String| ScenarioError {
-            file: self.file.clone(),
-            line: 0,
-            column: 0,
-            key: String::new(),
-            message,
-            help: None,
-        };
-        let mut doc: toml::Table = self
-            .source
-            .parse()
-            .map_err(|e| err(format!("cannot re-read the scenario: {e}")))?;
-        doc.remove("perturbation");
-        for (name, v) in values {
-            let (table, key) = name.split_once('.').unwrap_or(("vehicle", name));
-            sub_table(&mut doc, table)
-                .ok_or_else(|| err(format!("[{table}] is not a table")))?
-                .insert(key.to_owned(), v.clone());
-        }
-        if let Some(seed) = road_seed {
-            let seed = i64::try_from(seed).map_err(|_| err(format!("road seed {seed} > 2^63")))?;
-            sub_table(&mut doc, "road")
-                .ok_or_else(|| err("[road] is not a table".into()))?
-                .insert("seed".into(), toml::Value::Integer(seed));
-        }
-        Scenario::from_table(&doc, self.file.as_deref())
+        self.study()?.with_params(values, road_seed)
     }
 
-    /// Sample `index` of this scenario's study as a plain scenario.
+    /// Sample `index` of this scenario's study as a plain scenario ([`Study::sample`]; a study
+    /// of many samples reads its document once with [`Self::study`]).
     pub fn sample_scenario(&self, index: usize) -> Result<(Sample, Scenario), ScenarioError> {
-        let p = self.perturbation.as_ref().ok_or_else(|| ScenarioError {
-            file: self.file.clone(),
-            line: 0,
-            column: 0,
-            key: "perturbation".into(),
-            message: "the scenario has no [perturbation] table".into(),
-            help: None,
-        })?;
-        let s = p.sample(index, self.road_seed());
+        self.study()?.sample(index)
+    }
+
+    /// This scenario without its `[perturbation]`: the nominal run of a study.
+    pub fn nominal(&self) -> Result<Scenario, ScenarioError> {
+        if self.perturbation.is_none() {
+            return Ok(self.clone());
+        }
+        self.with_params(&[], None)
+    }
+}
+
+impl<'s> Study<'s> {
+    /// The study's scenario.
+    pub fn base(&self) -> &'s Scenario {
+        self.base
+    }
+
+    fn err(&self, message: String) -> ScenarioError {
+        unlocated(self.base, message)
+    }
+
+    /// Sample `index` of the study as a plain scenario.
+    pub fn sample(&self, index: usize) -> Result<(Sample, Scenario), ScenarioError> {
+        let p = self
+            .base
+            .perturbation
+            .as_ref()
+            .ok_or_else(|| ScenarioError {
+                key: "perturbation".into(),
+                ..self.err("the scenario has no [perturbation] table".into())
+            })?;
+        let s = p.sample(index, self.base.road_seed());
         let pairs: Vec<(&str, toml::Value)> = p
             .params
             .iter()
@@ -892,11 +964,69 @@ impl Scenario {
         Ok((s, scn))
     }
 
-    /// This scenario without its `[perturbation]`: the nominal run of a study.
-    pub fn nominal(&self) -> Result<Scenario, ScenarioError> {
-        if self.perturbation.is_none() {
-            return Ok(self.clone());
+    /// The scenario without its `[perturbation]`, with keys set to `values` (`(name, value)`
+    /// pairs; a bare name is a `[vehicle]` key, a dotted one `TABLE.KEY` of [`STUDY_TABLES`])
+    /// and, if given, the ISO 8608 road seed replaced.
+    ///
+    /// The values go through the scenario parser like a hand-edited file, so every key of the
+    /// table is accepted (whoever added it), out-of-range values and a step too long for the
+    /// perturbed plant's fastest mode are errors, and the controller's nominal model, read from
+    /// the preset and `[controller]`, stays as it was unless a `controller.` key is set. The
+    /// tables are read from the study's document with the values set over it, without a text
+    /// to parse; a sample they refuse is read again as the text of the edited document, so its
+    /// error is located in that text exactly as a hand-edited file's would be.
+    pub fn with_params(
+        &self,
+        values: &[(&str, toml::Value)],
+        road_seed: Option<u64>,
+    ) -> Result<Scenario, ScenarioError> {
+        let mut doc = self.plain.clone();
+        let mut sets: [Vec<(&str, toml::Value)>; 4] = Default::default();
+        let mut studied = true;
+        for (name, v) in values {
+            let (table, key) = name.split_once('.').unwrap_or(("vehicle", name));
+            sub_table(&mut doc, table)
+                .ok_or_else(|| self.err(format!("[{table}] is not a table")))?
+                .insert(key.to_owned(), v.clone());
+            match STUDY_TABLES.iter().position(|t| *t == table) {
+                Some(i) => sets[i].push((key, v.clone())),
+                None => studied = false,
+            }
         }
-        self.with_params(&[], None)
+        if let Some(seed) = road_seed {
+            let seed =
+                i64::try_from(seed).map_err(|_| self.err(format!("road seed {seed} > 2^63")))?;
+            sub_table(&mut doc, "road")
+                .ok_or_else(|| self.err("[road] is not a table".into()))?
+                .insert("seed".into(), toml::Value::Integer(seed));
+            sets[1].retain(|(k, _)| *k != "seed");
+            sets[1].push(("seed", toml::Value::Integer(seed)));
+        }
+        let source = toml::to_string(&doc)
+            .map_err(|e| self.err(format!("cannot represent the scenario as TOML: {e}")))?;
+        let edit = Edit {
+            base: self.base,
+            sets,
+        };
+        let file = self.base.file.as_deref();
+        if !studied {
+            return Scenario::parse(&source, file);
+        }
+        let src = super::reader::Source::single(&self.base.source, file, super::registry::is_known);
+        match super::parse_doc(&src, self.doc.get_ref(), self.doc.span(), Some(&edit)) {
+            Ok(mut scn) => {
+                scn.source = source;
+                Ok(scn)
+            }
+            // The edited document as text, read as a file: the error where it says.
+            Err(refused) => {
+                let read = Scenario::parse(&source, file);
+                debug_assert!(
+                    read.is_err(),
+                    "the text accepts a sample the study refused: {refused}"
+                );
+                read
+            }
+        }
     }
 }

@@ -277,9 +277,19 @@ pub(crate) struct Table<'a, 'i> {
     pub path: String,
     span: Range<usize>,
     map: Option<&'a DeTable<'i>>,
+    /// Values set over the document's ([`Table::with_set`]).
+    set: &'a [(&'a str, toml::Value)],
+    /// Which of `set` a typed read took.
+    set_read: Vec<bool>,
     used: Vec<String>,
     /// Resolved values, in read order.
     pub out: toml::Table,
+}
+
+/// A key's value as read: from the document, or set over it.
+enum Raw<'a, 'i> {
+    Doc(&'a Spanned<DeValue<'i>>),
+    Set(&'a toml::Value),
 }
 
 impl<'a, 'i> Table<'a, 'i> {
@@ -294,9 +304,20 @@ impl<'a, 'i> Table<'a, 'i> {
             path: path.to_owned(),
             span,
             map,
+            set: &[],
+            set_read: Vec::new(),
             used: Vec::new(),
             out: toml::Table::new(),
         }
+    }
+
+    /// The table with `set` read in place of the document's values of those keys (real,
+    /// integer and choice keys): a study's sample reads its changed values through the parser
+    /// of the table, without a text to parse (`perturbation.rs`).
+    pub fn with_set(mut self, set: &'a [(&'a str, toml::Value)]) -> Self {
+        self.set = set;
+        self.set_read = vec![false; set.len()];
+        self
     }
 
     pub fn full_key(&self, key: &str) -> String {
@@ -327,8 +348,38 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 
     pub fn has(&self, name: &str) -> bool {
-        self.map
-            .is_some_and(|m| m.iter().any(|(k, _)| k.get_ref().as_ref() == name))
+        self.set.iter().any(|(k, _)| *k == name)
+            || self
+                .map
+                .is_some_and(|m| m.iter().any(|(k, _)| k.get_ref().as_ref() == name))
+    }
+
+    /// The value of `name`, set or from the document, marking it used.
+    fn value(&mut self, name: &str) -> Option<Raw<'a, 'i>> {
+        let set = self.set;
+        match set.iter().position(|(k, _)| *k == name) {
+            Some(i) => {
+                self.set_read[i] = true;
+                self.used.push(name.to_owned());
+                Some(Raw::Set(&set[i].1))
+            }
+            None => self.raw(name).map(Raw::Doc),
+        }
+    }
+
+    /// A set value of the wrong type: the study that set it checked its key's kind, so this is
+    /// reported like a wrong value in the file.
+    fn wrong_set(&self, key: &Key, v: &toml::Value) -> ScenarioError {
+        self.error(
+            key.name,
+            format!(
+                "expected {} ({}), got {} {v}",
+                describe(key),
+                key.doc,
+                v.type_str()
+            ),
+            None,
+        )
     }
 
     /// Span of `name`'s value, or of the table when absent.
@@ -403,9 +454,20 @@ impl<'a, 'i> Table<'a, 'i> {
         let Kind::Real { min, max, min_open } = key.kind else {
             unreachable!("{} is not real", key.name)
         };
-        let value = match self.raw(key.name) {
-            Some(v) => {
-                let x = number(v.get_ref()).ok_or_else(|| self.wrong(key, v))?;
+        let value = match self.value(key.name) {
+            Some(raw) => {
+                let (x, span) = match raw {
+                    Raw::Doc(v) => (
+                        number(v.get_ref()).ok_or_else(|| self.wrong(key, v))?,
+                        v.span(),
+                    ),
+                    Raw::Set(v) => (
+                        v.as_float()
+                            .or(v.as_integer().map(|i| i as f64))
+                            .ok_or_else(|| self.wrong_set(key, v))?,
+                        self.span_of(key.name),
+                    ),
+                };
                 let below = if min_open { x <= min } else { x < min };
                 if !x.is_finite() || below || x > max {
                     let unit = if key.unit.is_empty() {
@@ -414,7 +476,7 @@ impl<'a, 'i> Table<'a, 'i> {
                         format!(" {}", key.unit)
                     };
                     return Err(self.src.error(
-                        &v.span(),
+                        &span,
                         &self.full_key(key.name),
                         format!(
                             "{}{unit} is out of range: {} must be {}",
@@ -449,16 +511,25 @@ impl<'a, 'i> Table<'a, 'i> {
         let Kind::Int { min, max } = key.kind else {
             unreachable!("{} is not an integer", key.name)
         };
-        let value = match self.raw(key.name) {
-            Some(v) => {
-                let x = match v.get_ref() {
-                    DeValue::Integer(i) => parse_int(i.as_str(), i.radix()),
-                    _ => None,
-                }
-                .ok_or_else(|| self.wrong(key, v))?;
+        let value = match self.value(key.name) {
+            Some(raw) => {
+                let (x, span) = match raw {
+                    Raw::Doc(v) => (
+                        match v.get_ref() {
+                            DeValue::Integer(i) => parse_int(i.as_str(), i.radix()),
+                            _ => None,
+                        }
+                        .ok_or_else(|| self.wrong(key, v))?,
+                        v.span(),
+                    ),
+                    Raw::Set(v) => (
+                        v.as_integer().ok_or_else(|| self.wrong_set(key, v))?,
+                        self.span_of(key.name),
+                    ),
+                };
                 if x < min || x > max {
                     return Err(self.src.error(
-                        &v.span(),
+                        &span,
                         &self.full_key(key.name),
                         format!("{x} is out of range: {} must be {}", key.doc, describe(key)),
                         None,
@@ -483,16 +554,25 @@ impl<'a, 'i> Table<'a, 'i> {
         let Kind::Choice(opts) = key.kind else {
             unreachable!("{} is not a choice", key.name)
         };
-        let value = match self.raw(key.name) {
-            Some(v) => {
-                let s = v.get_ref().as_str().ok_or_else(|| self.wrong(key, v))?;
+        let value = match self.value(key.name) {
+            Some(raw) => {
+                let (s, span) = match raw {
+                    Raw::Doc(v) => (
+                        v.get_ref().as_str().ok_or_else(|| self.wrong(key, v))?,
+                        v.span(),
+                    ),
+                    Raw::Set(v) => (
+                        v.as_str().ok_or_else(|| self.wrong_set(key, v))?,
+                        self.span_of(key.name),
+                    ),
+                };
                 match opts.iter().find(|o| **o == s) {
                     Some(o) => Some(*o),
                     None => {
                         let help = nearest(s, opts.iter().copied())
                             .map(|n| format!("did you mean \"{n}\"?"));
                         return Err(self.src.error(
-                            &v.span(),
+                            &span,
                             &self.full_key(key.name),
                             format!("unknown {} \"{s}\": expected {}", key.doc, describe(key)),
                             help,
@@ -733,6 +813,15 @@ impl<'a, 'i> Table<'a, 'i> {
 
     /// Rejects every key that was not read, suggesting the nearest of `valid`.
     pub fn finish(self, valid: &[&[Key]], context: &str) -> Result<toml::Table, ScenarioError> {
+        // A set value that no typed read took (a key this scenario does not read, or one read
+        // as text or a list) would leave the document's value in force unnoticed.
+        if let Some(((k, _), _)) = self.set.iter().zip(&self.set_read).find(|(_, r)| !**r) {
+            return Err(self.error(
+                k,
+                format!("`{k}` is not read as a number or an option{context}"),
+                None,
+            ));
+        }
         if let Some(map) = self.map {
             for (k, _) in map.iter() {
                 let name: &str = k.get_ref().as_ref();

@@ -29,7 +29,7 @@ pub use stats::{EXACT_QUANTILES, Summary};
 use super::lanes::{LANES, run_lanes};
 use super::{Error, Hooks, KeepRunning, McapRecorder, Recorder, log_metadata, run};
 use crate::metrics::MetricSet;
-use crate::scenario::{Perturbation, Sample, Scenario};
+use crate::scenario::{Perturbation, Sample, Scenario, Study};
 
 /// How to run a study.
 #[derive(Default)]
@@ -94,7 +94,7 @@ impl SampleLogs {
 
 /// Runs one sample; `None` when `cancel` interrupted it or a sample log failed.
 fn run_raw(
-    base: &Scenario,
+    study: &Study<'_>,
     index: usize,
     logs: Option<&SampleLogs>,
     cancel: Option<&AtomicBool>,
@@ -102,9 +102,10 @@ fn run_raw(
     if stopped(cancel) || logs.is_some_and(SampleLogs::failed) {
         return None;
     }
-    match base.sample_scenario(index) {
+    match study.sample(index) {
         Ok((sample, scn)) => run_sample(sample, &scn, logs, cancel),
         Err(e) => {
+            let base = study.base();
             let p = base.perturbation.as_ref()?;
             Some((p.sample(index, base.road_seed()), Err(e.to_string())))
         }
@@ -158,14 +159,14 @@ fn interrupted_or(
 /// they form a full group that [`run_lanes`] covers and nothing is logged, else one by one.
 /// Either way each sample's result is the same.
 fn run_group(
-    base: &Scenario,
+    study: &Study<'_>,
     range: Range<usize>,
     logs: Option<&SampleLogs>,
     cancel: Option<&AtomicBool>,
 ) -> Vec<Option<RawSample>> {
     let one_by_one = |range: Range<usize>| {
         range
-            .map(|i| run_raw(base, i, logs, cancel))
+            .map(|i| run_raw(study, i, logs, cancel))
             .collect::<Vec<_>>()
     };
     if logs.is_some() || range.len() != LANES || stopped(cancel) {
@@ -173,7 +174,7 @@ fn run_group(
     }
     let mut built = Vec::with_capacity(LANES);
     for i in range.clone() {
-        match base.sample_scenario(i) {
+        match study.sample(i) {
             Ok(x) => built.push(x),
             // The sample runs alone to report its error.
             Err(_) => return one_by_one(range),
@@ -222,11 +223,12 @@ pub fn run_chunk(
             range.start, range.end
         ));
     }
+    let study = base.study().map_err(|e| e.to_string())?;
     let pool = pool(jobs)?;
     Ok(pool.install(|| {
         groups(range)
             .into_par_iter()
-            .flat_map_iter(|g| run_group(base, g, None, None).into_iter().flatten())
+            .flat_map_iter(|g| run_group(&study, g, None, None).into_iter().flatten())
             .collect()
     }))
 }
@@ -258,6 +260,7 @@ pub fn sweep(
         .as_ref()
         .ok_or("the scenario has no [perturbation] table")?;
     let total = p.len();
+    let study = base.study().map_err(|e| e.to_string())?;
     let pool = pool(opts.jobs)?;
     let mut summary = Summary::new(base, nominal, opts.keep_samples);
     let names = summary.metrics().to_vec();
@@ -276,7 +279,7 @@ pub fn sweep(
                 .into_par_iter()
                 .flat_map_iter(|g| {
                     let len = g.len();
-                    let rs = run_group(base, g, logs.as_ref(), opts.cancel);
+                    let rs = run_group(&study, g, logs.as_ref(), opts.cancel);
                     let n = done.fetch_add(len, Ordering::Relaxed) + len;
                     if let Some(f) = opts.progress {
                         f(n);

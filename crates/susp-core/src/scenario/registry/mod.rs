@@ -51,7 +51,10 @@ use super::Scenario;
 /// What a kind's parser knows besides its own keys.
 #[derive(Debug, Clone, Copy)]
 pub struct ParseCx<'a> {
-    /// The simulated vehicle.
+    /// The simulated vehicle. A kind with a nominal model (`ControllerInfo::nominal`) reads
+    /// of it only its model, its corner actuators and whether it has a semi-active damper: a
+    /// study's sample that changes other `[vehicle]` values keeps the design
+    /// (`perturbation.rs`, `Edit::kept_controller`).
     pub vehicle: &'a Vehicle,
     /// The controller's nominal model: the `[controller]` preset and parameters for a kind that
     /// carries one (`ControllerInfo::nominal`), else a copy of the vehicle.
