@@ -52,7 +52,7 @@
 //! use susp_core::road::RoadSample;
 //!
 //! let car = QuarterCar { p: params::ALLEYNE_HEDRICK.car };
-//! let mut law = Skyhook::new(3000.0); // N s/m
+//! let mut law = Skyhook::new(3000.0, car); // N s/m, on its model of the car
 //! let road = RoadSample::default(); // flat
 //! let mut x = car.equilibrium(&road);
 //! x[0] = 0.01; // z_s, m

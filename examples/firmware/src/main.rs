@@ -143,7 +143,7 @@ fn run() -> Result<(), Failure> {
         log_every: 10,
     };
     measured("skyhook", || {
-        closed_loop("skyhook", &car, &mut Skyhook::new(3000.0), sine, &grid)
+        closed_loop("skyhook", &car, &mut Skyhook::new(3000.0, car), sine, &grid)
     })?;
 
     // examples/firmware/scenarios/sliding.toml: the registry's defaults of

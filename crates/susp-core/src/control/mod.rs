@@ -26,7 +26,6 @@ pub mod state_feedback;
 pub mod two_loop;
 
 pub use corner::backstepping::{Backstepping, BacksteppingGains};
-pub use corner::skyhook::CornerSkyhook;
 pub use hydraulic::adaptive_force_tracking::AdaptiveForceTracking;
 pub use hydraulic::adaptive_regional::AdaptiveRegional;
 pub use hydraulic::lyapunov::{Lyapunov, LyapunovGains};

@@ -221,6 +221,36 @@ where
     }
 }
 
+impl<const N: usize, const C: usize, P> CornerRun<'_, '_, '_, N, C, P>
+where
+    P: MultiCorner<N, C>,
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default + RoadValues,
+{
+    /// Runs the corner law `build` makes from the controller's model of the plant; the kind
+    /// `kind` cannot drive the model when it makes none.
+    pub(crate) fn simulate_corner_law<L: Controller<N, P>>(
+        self,
+        kind: &'static str,
+        build: impl FnOnce(P) -> Option<L>,
+    ) -> Result<MetricSet, Error> {
+        let model = self.scn.vehicle.model;
+        let Self {
+            scn,
+            plant,
+            nominal,
+            feet,
+            recorders,
+            hooks,
+        } = self;
+        let Some(mut law) = build(nominal) else {
+            return Err(unsupported(kind, model));
+        };
+        let road = feet.road(&scn.road);
+        simulate(&scn.config, plant, &mut law, road, recorders, hooks)
+    }
+}
+
 /// A design that failed although the parser designed it first (so this is not reached from a
 /// validated scenario).
 pub(crate) fn design_failed(what: &'static str) -> Error {

@@ -370,7 +370,7 @@ where
 /// let metrics = simulate(
 ///     &cfg,
 ///     &car,
-///     &mut Skyhook::new(3000.0),                                    // N s/m
+///     &mut Skyhook::new(3000.0, car),                               // N s/m
 ///     |t| road.sample(t),
 ///     &mut [],                                                      // no recorder
 ///     &mut Hooks::default(),

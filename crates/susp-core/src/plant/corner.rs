@@ -60,16 +60,131 @@ pub struct CornerMotion<const C: usize> {
     pub vu: [f64; C],
 }
 
-/// Forces of the corner springs, dampers, tyres and actuators.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct CornerForces<const C: usize> {
-    /// Net vertical force on the body at each corner, F_i = −P_i + f_i, N.
-    pub body: [f64; C],
-    /// Wheel accelerations z_ui'', m/s².
-    pub wheel_accel: [f64; C],
+/// The linear law of a corner's tyre, k_t δ + b_t δ' or k_t δ alone: a type, not a value, so
+/// the corner models' undamped tyre has no damping term at all (0 · δ' would turn a −0.0
+/// deflection force into +0.0 and an infinite rate into NaN).
+pub(crate) trait TyreLaw: Copy {
+    /// The linear tyre force at deflection `defl` = z_u − z_r and its rate `rate`, N.
+    fn linear(self, kt: f64, defl: f64, rate: f64) -> f64;
+    /// The force on the wheel, P − f − F_t, N, summed in the order its models always have (the
+    /// orders differ in the last bit, and the shipped scenarios' metrics pin both).
+    fn wheel_force(susp: f64, f: f64, tyre: f64) -> f64;
 }
 
-/// Body forces and wheel accelerations of the corners (module doc).
+/// The tyre of the multi-corner models (IFAC 2008): a spring, k_t δ.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SpringTyre;
+
+impl TyreLaw for SpringTyre {
+    #[inline(always)]
+    fn linear(self, kt: f64, defl: f64, _rate: f64) -> f64 {
+        kt * defl
+    }
+    #[inline(always)]
+    fn wheel_force(susp: f64, f: f64, tyre: f64) -> f64 {
+        susp - f - tyre
+    }
+}
+
+/// The quarter cars' tyre: a spring and a damper b_t (N s/m), k_t δ + b_t δ'.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct DampedTyre(pub f64);
+
+impl TyreLaw for DampedTyre {
+    #[inline(always)]
+    fn linear(self, kt: f64, defl: f64, rate: f64) -> f64 {
+        kt * defl + self.0 * rate
+    }
+    #[inline(always)]
+    fn wheel_force(susp: f64, f: f64, tyre: f64) -> f64 {
+        susp - tyre - f
+    }
+}
+
+/// Heights and velocities of one corner's body point and wheel, m and m/s.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CornerPoint {
+    /// Body corner height z_s.
+    pub zs: f64,
+    /// Body corner velocity z_s'.
+    pub vs: f64,
+    /// Wheel height z_u.
+    pub zu: f64,
+    /// Wheel velocity z_u'.
+    pub vu: f64,
+}
+
+impl<const C: usize> CornerMotion<C> {
+    /// Corner `i`'s body point and wheel.
+    #[inline(always)]
+    pub(crate) fn point(&self, i: usize) -> CornerPoint {
+        CornerPoint {
+            zs: self.zs[i],
+            vs: self.vs[i],
+            zu: self.zu[i],
+            vu: self.vu[i],
+        }
+    }
+}
+
+/// One corner's forces (module doc), the same for every model: strut, tyre and actuator.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CornerForce {
+    /// Net vertical force on the body at the corner, F = −P + f, N.
+    pub body: f64,
+    /// Wheel acceleration z_u'', m/s².
+    pub wheel_accel: f64,
+    /// Dynamic tyre force F_t under the contact law, N.
+    pub tyre: f64,
+}
+
+/// The corner's forces at `m` under actuator force `f` (up on the body) on `road`, with the
+/// tyre's static load `static_load` (N); with `LINEAR` for a strut of spring and damper alone
+/// ([`Suspension::linear_strut`], `plant/kernel.rs`) without the absent elements' tests.
+#[inline(always)]
+pub(crate) fn corner_force<const LINEAR: bool, T: TyreLaw>(
+    p: &CornerParams,
+    tyre: T,
+    m: &CornerPoint,
+    f: f64,
+    road: &RoadSample,
+    static_load: f64,
+) -> CornerForce {
+    let susp = p
+        .suspension
+        .strut_force_of::<LINEAR>(p.ks, p.bs, m.zs - m.zu, m.vs - m.vu);
+    let linear = tyre.linear(p.kt, m.zu - road.height, m.vu - road.velocity);
+    let tyre = p.suspension.tyre_force(linear, static_load);
+    CornerForce {
+        body: f - susp,
+        wheel_accel: T::wheel_force(susp, f, tyre) / p.mu,
+        tyre,
+    }
+}
+
+/// The outputs of one corner whose forces `c` [`corner_force`] gave at `m`.
+#[inline(always)]
+pub(crate) fn corner_output<const LINEAR: bool>(
+    p: &CornerParams,
+    m: &CornerPoint,
+    c: &CornerForce,
+    f: f64,
+    road: &RoadSample,
+    static_load: f64,
+) -> CornerOutputs {
+    CornerOutputs {
+        susp_travel: m.zs - m.zu,
+        susp_velocity: m.vs - m.vu,
+        tyre_deflection: m.zu - road.height,
+        tyre_force: c.tyre,
+        static_load,
+        actuator_force: f,
+        stop_force: p.suspension.stop_force_of::<LINEAR>(m.zs - m.zu),
+        wheel_accel: c.wheel_accel,
+    }
+}
+
+/// The forces of every corner of a multi-corner model ([`corner_force`] with its spring tyre).
 #[inline(always)]
 pub(crate) fn corner_forces<const C: usize>(
     corners: &[CornerParams; C],
@@ -77,56 +192,39 @@ pub(crate) fn corner_forces<const C: usize>(
     f: &[f64; C],
     road: &[RoadSample; C],
     static_load: &[f64; C],
-) -> CornerForces<C> {
-    let mut out = CornerForces {
-        body: [0.0; C],
-        wheel_accel: [0.0; C],
-    };
-    for i in 0..C {
-        let p = &corners[i];
-        let susp = p.susp_force(m.zs[i], m.vs[i], m.zu[i], m.vu[i]);
-        out.body[i] = f[i] - susp;
-        out.wheel_accel[i] = (susp - f[i] - tyre_force(p, m, road, static_load, i)) / p.mu;
-    }
-    out
+) -> [CornerForce; C] {
+    core::array::from_fn(|i| {
+        corner_force::<false, _>(
+            &corners[i],
+            SpringTyre,
+            &m.point(i),
+            f[i],
+            &road[i],
+            static_load[i],
+        )
+    })
 }
 
-/// Dynamic tyre force of corner `i`, N: k_t (z_u − z_r) under the corner's contact law.
-#[inline(always)]
-fn tyre_force<const C: usize>(
-    p: &CornerParams,
-    m: &CornerMotion<C>,
-    road: &[RoadSample; C],
-    static_load: &[f64; C],
-    i: usize,
-) -> f64 {
-    let defl = m.zu[i] - road[i].height;
-    p.suspension.tyre_force(p.kt * defl, static_load[i])
-}
-
-/// Per-corner outputs (travel, tyre deflection and force, static load, actuator force).
+/// Per-corner outputs of a multi-corner model ([`corner_output`] of each corner).
 #[inline(always)]
 pub(crate) fn corner_outputs<const C: usize>(
     corners: &[CornerParams; C],
     m: &CornerMotion<C>,
+    fc: &[CornerForce; C],
     f: &[f64; C],
     road: &[RoadSample; C],
     static_load: &[f64; C],
-    wheel_accel: &[f64; C],
 ) -> [CornerOutputs; MAX_CORNERS] {
     let mut out = [CornerOutputs::default(); MAX_CORNERS];
     for i in 0..C {
-        let defl = m.zu[i] - road[i].height;
-        out[i] = CornerOutputs {
-            susp_travel: m.zs[i] - m.zu[i],
-            susp_velocity: m.vs[i] - m.vu[i],
-            tyre_deflection: defl,
-            tyre_force: tyre_force(&corners[i], m, road, static_load, i),
-            static_load: static_load[i],
-            actuator_force: f[i],
-            stop_force: corners[i].suspension.stops.force(m.zs[i] - m.zu[i]),
-            wheel_accel: wheel_accel[i],
-        };
+        out[i] = corner_output::<false>(
+            &corners[i],
+            &m.point(i),
+            &fc[i],
+            f[i],
+            &road[i],
+            static_load[i],
+        );
     }
     out
 }
@@ -158,22 +256,57 @@ pub(crate) fn write_derived(y: &Outputs, roll: bool, out: &mut [f64]) {
     }
 }
 
-/// A plant whose body rests on `C` suspension corners, each with its own force actuator: what
-/// corner-wise laws need to know of it.
-pub trait MultiCorner<const N: usize, const C: usize>:
-    Plant<N, Input = [f64; C], Road = [RoadSample; C]>
+/// A model's input when it is one actuator force per corner (N, up on the body and down on the
+/// wheel): the quarter car's `f64`, a multi-corner model's `[f64; C]`.
+pub trait CornerInput<const C: usize>: InputVector {
+    /// The input applying force `f[i]` at corner i.
+    fn from_corners(f: [f64; C]) -> Self;
+}
+
+impl CornerInput<1> for f64 {
+    #[inline(always)]
+    fn from_corners(f: [f64; 1]) -> f64 {
+        f[0]
+    }
+}
+
+impl<const C: usize> CornerInput<C> for [f64; C]
 where
     [f64; C]: InputVector,
-    [RoadSample; C]: Default,
+{
+    #[inline(always)]
+    fn from_corners(f: [f64; C]) -> [f64; C] {
+        f
+    }
+}
+
+/// The corner view of a model: a body on `C` suspension corners ([`CornerParams`], a force
+/// input in each strut), what corner-wise laws (sky-hook, the semi-active laws) and elements
+/// (a semi-active damper in every strut) are written against. The quarter car is its one-corner
+/// case (C = 1, its input the one force); the half and full car add [`MultiCorner`]. Plain
+/// data (`Copy`), as every plant: a law keeps a copy as its nominal model.
+pub trait CornerModel<const N: usize, const C: usize>:
+    Plant<N, Input: CornerInput<C>> + Copy
 {
     /// Body (sprung) mass m_s, kg.
     fn body_mass(&self) -> f64;
-    /// The corners' parameters.
-    fn corners(&self) -> &[CornerParams; C];
     /// Body heave z and heave velocity z' at the centre of gravity, m and m/s.
     fn heave(&self, x: &SVector<f64, N>) -> (f64, f64);
     /// Heights and velocities of the body corners and the wheels.
     fn motion(&self, x: &SVector<f64, N>) -> CornerMotion<C>;
+}
+
+/// A model whose body rests on `C > 1` suspension corners, each with its own force actuator,
+/// driven by one force and one road sample per corner: what the multi-corner laws (the LQ
+/// designs, backstepping) and the corner actuators ([`super::corner_actuator::Actuated`]) need.
+pub trait MultiCorner<const N: usize, const C: usize>:
+    CornerModel<N, C> + Plant<N, Input = [f64; C], Road = [RoadSample; C]>
+where
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default,
+{
+    /// The corners' parameters.
+    fn corners(&self) -> &[CornerParams; C];
     /// The model's state names followed by those of the C actuator force states (what
     /// [`super::corner_actuator::Actuated`] integrates when the actuators lag).
     fn states_with_forces(&self) -> &'static [SignalInfo];

@@ -21,7 +21,7 @@
 
 use nalgebra::SVector;
 
-use super::corner::{CornerMotion, CornerParams, MultiCorner};
+use super::corner::{CornerModel, CornerMotion, CornerParams, MultiCorner};
 use super::{Outputs, Plant, RoadSample};
 use crate::SimError;
 use crate::num::clamp;
@@ -196,7 +196,7 @@ where
     }
 }
 
-impl<P, const N: usize, const C: usize, const M: usize> MultiCorner<M, C> for Actuated<P, N, C>
+impl<P, const N: usize, const C: usize, const M: usize> CornerModel<M, C> for Actuated<P, N, C>
 where
     P: MultiCorner<N, C>,
     [f64; C]: InputVector,
@@ -205,14 +205,22 @@ where
     fn body_mass(&self) -> f64 {
         self.plant.body_mass()
     }
-    fn corners(&self) -> &[CornerParams; C] {
-        self.plant.corners()
-    }
     fn heave(&self, x: &SVector<f64, M>) -> (f64, f64) {
         self.plant.heave(&Self::inner(x))
     }
     fn motion(&self, x: &SVector<f64, M>) -> CornerMotion<C> {
         self.plant.motion(&Self::inner(x))
+    }
+}
+
+impl<P, const N: usize, const C: usize, const M: usize> MultiCorner<M, C> for Actuated<P, N, C>
+where
+    P: MultiCorner<N, C>,
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default,
+{
+    fn corners(&self) -> &[CornerParams; C] {
+        self.plant.corners()
     }
     fn states_with_forces(&self) -> &'static [SignalInfo] {
         self.plant.states_with_forces()

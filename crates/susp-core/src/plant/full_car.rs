@@ -35,8 +35,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::corner::{
-    BODY_DERIVED, CornerMotion, CornerParams, MultiCorner, corner_forces, corner_outputs,
-    write_derived,
+    BODY_DERIVED, CornerForce, CornerModel, CornerMotion, CornerParams, MultiCorner, corner_forces,
+    corner_outputs, write_derived,
 };
 use super::corner_actuator::with_force_states;
 use super::params::PASSENGER_CAR;
@@ -197,21 +197,21 @@ impl FullCar {
         x: &SVector<f64, 14>,
         u: &[f64; 4],
         road: &[RoadSample; 4],
-    ) -> (CornerMotion<4>, [f64; 3], [f64; 4]) {
+    ) -> (CornerMotion<4>, [f64; 3], [CornerForce; 4]) {
         let (m, ct, cp) = self.kinematics(x);
         let fc = corner_forces(&self.corners, &m, u, road, &self.static_load);
         let (mut heave, mut pitch, mut roll) = (0.0, 0.0, 0.0);
         for i in 0..4 {
-            heave += fc.body[i];
-            pitch += self.x_arm[i] * fc.body[i];
-            roll += self.y_arm[i] * fc.body[i];
+            heave += fc[i].body;
+            pitch += self.x_arm[i] * fc[i].body;
+            roll += self.y_arm[i] * fc[i].body;
         }
         let body = [
             heave / self.p.ms,
             ct * pitch / self.p.i_pitch,
             cp * roll / self.p.i_roll,
         ];
-        (m, body, fc.wheel_accel)
+        (m, body, fc)
     }
 
     /// Linear stiffness matrix K (7×7, coordinates z, θ, φ, z_u1..4) at θ = φ = 0.
@@ -303,7 +303,7 @@ impl Plant<14> for FullCar {
         u: &[f64; 4],
         road: &[RoadSample; 4],
     ) -> SVector<f64, 14> {
-        let (_, body, wheel) = self.accels(x, u, road);
+        let (_, body, fc) = self.accels(x, u, road);
         let mut d = SVector::<f64, 14>::zeros();
         for j in 0..3 {
             d[2 * j] = x[2 * j + 1];
@@ -311,20 +311,20 @@ impl Plant<14> for FullCar {
         }
         for i in 0..4 {
             d[6 + 2 * i] = x[7 + 2 * i];
-            d[7 + 2 * i] = wheel[i];
+            d[7 + 2 * i] = fc[i].wheel_accel;
         }
         d
     }
 
     fn outputs(&self, x: &SVector<f64, 14>, u: &[f64; 4], road: &[RoadSample; 4]) -> Outputs {
-        let (m, body, wheel) = self.accels(x, u, road);
+        let (m, body, fc) = self.accels(x, u, road);
         Outputs {
             sprung_accel: body[0],
             sprung_velocity: x[1],
             pitch_accel: body[1],
             roll_accel: body[2],
             n_corners: 4,
-            corners: corner_outputs(&self.corners, &m, u, road, &self.static_load, &wheel),
+            corners: corner_outputs(&self.corners, &m, &fc, u, road, &self.static_load),
             valve: None,
             semi_active: None,
         }
@@ -365,18 +365,21 @@ impl Plant<14> for FullCar {
     }
 }
 
-impl MultiCorner<14, 4> for FullCar {
+impl CornerModel<14, 4> for FullCar {
     fn body_mass(&self) -> f64 {
         self.p.ms
-    }
-    fn corners(&self) -> &[CornerParams; 4] {
-        &self.corners
     }
     fn heave(&self, x: &SVector<f64, 14>) -> (f64, f64) {
         (x[0], x[1])
     }
     fn motion(&self, x: &SVector<f64, 14>) -> CornerMotion<4> {
         self.kinematics(x).0
+    }
+}
+
+impl MultiCorner<14, 4> for FullCar {
+    fn corners(&self) -> &[CornerParams; 4] {
+        &self.corners
     }
     fn states_with_forces(&self) -> &'static [SignalInfo] {
         &STATES_WITH_FORCES

@@ -17,8 +17,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::corner::{
-    BODY_DERIVED, CornerMotion, CornerParams, MultiCorner, corner_forces, corner_outputs,
-    write_derived,
+    BODY_DERIVED, CornerForce, CornerModel, CornerMotion, CornerParams, MultiCorner, corner_forces,
+    corner_outputs, write_derived,
 };
 use super::corner_actuator::with_force_states;
 use super::full_car::{IFAC_2008, PASSENGER_CAR_FULL, corner_fields};
@@ -116,12 +116,12 @@ impl HalfCar {
         x: &SVector<f64, 8>,
         u: &[f64; 2],
         road: &[RoadSample; 2],
-    ) -> (CornerMotion<2>, [f64; 2], [f64; 2]) {
+    ) -> (CornerMotion<2>, [f64; 2], [CornerForce; 2]) {
         let (m, ct) = self.kinematics(x);
         let fc = corner_forces(&self.corners, &m, u, road, &self.static_load);
-        let heave = (fc.body[0] + fc.body[1]) / self.p.ms;
-        let pitch = ct * (self.x_arm[0] * fc.body[0] + self.x_arm[1] * fc.body[1]) / self.p.i_pitch;
-        (m, [heave, pitch], fc.wheel_accel)
+        let heave = (fc[0].body + fc[1].body) / self.p.ms;
+        let pitch = ct * (self.x_arm[0] * fc[0].body + self.x_arm[1] * fc[1].body) / self.p.i_pitch;
+        (m, [heave, pitch], fc)
     }
 }
 
@@ -175,19 +175,20 @@ impl Plant<8> for HalfCar {
         u: &[f64; 2],
         road: &[RoadSample; 2],
     ) -> SVector<f64, 8> {
-        let (_, body, wheel) = self.accels(x, u, road);
+        let (_, body, fc) = self.accels(x, u, road);
+        let wheel = [fc[0].wheel_accel, fc[1].wheel_accel];
         SVector::from([x[1], body[0], x[3], body[1], x[5], wheel[0], x[7], wheel[1]])
     }
 
     fn outputs(&self, x: &SVector<f64, 8>, u: &[f64; 2], road: &[RoadSample; 2]) -> Outputs {
-        let (m, body, wheel) = self.accels(x, u, road);
+        let (m, body, fc) = self.accels(x, u, road);
         Outputs {
             sprung_accel: body[0],
             sprung_velocity: x[1],
             pitch_accel: body[1],
             roll_accel: 0.0,
             n_corners: 2,
-            corners: corner_outputs(&self.corners, &m, u, road, &self.static_load, &wheel),
+            corners: corner_outputs(&self.corners, &m, &fc, u, road, &self.static_load),
             valve: None,
             semi_active: None,
         }
@@ -223,18 +224,21 @@ impl Plant<8> for HalfCar {
     }
 }
 
-impl MultiCorner<8, 2> for HalfCar {
+impl CornerModel<8, 2> for HalfCar {
     fn body_mass(&self) -> f64 {
         self.p.ms
-    }
-    fn corners(&self) -> &[CornerParams; 2] {
-        &self.corners
     }
     fn heave(&self, x: &SVector<f64, 8>) -> (f64, f64) {
         (x[0], x[1])
     }
     fn motion(&self, x: &SVector<f64, 8>) -> CornerMotion<2> {
         self.kinematics(x).0
+    }
+}
+
+impl MultiCorner<8, 2> for HalfCar {
+    fn corners(&self) -> &[CornerParams; 2] {
+        &self.corners
     }
     fn states_with_forces(&self) -> &'static [SignalInfo] {
         &STATES_WITH_FORCES

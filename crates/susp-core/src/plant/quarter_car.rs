@@ -10,6 +10,10 @@
 
 use nalgebra::SVector;
 
+use super::corner::{
+    CornerForce, CornerModel, CornerMotion, CornerParams, CornerPoint, DampedTyre, corner_force,
+    corner_output,
+};
 use super::kernel::{Kernel, KernelUser};
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
 use crate::GRAVITY;
@@ -36,6 +40,57 @@ pub(crate) const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
     "actuator force, up on the body and down on the wheel",
 )];
 
+impl QuarterCarParams {
+    /// The car's one suspension corner (its tyre damping b_t stays with the quarter car's
+    /// [`DampedTyre`]).
+    #[inline(always)]
+    pub fn corner(&self) -> CornerParams {
+        CornerParams {
+            mu: self.mu,
+            ks: self.ks,
+            bs: self.bs,
+            kt: self.kt,
+            suspension: self.suspension,
+        }
+    }
+}
+
+/// The corner point of the state x = (z_s, z_s', z_u, z_u').
+#[inline(always)]
+fn point(x: &[f64]) -> CornerPoint {
+    CornerPoint {
+        zs: x[0],
+        vs: x[1],
+        zu: x[2],
+        vu: x[3],
+    }
+}
+
+/// Static tyre load of the quarter car, (m_s + m_u) g, N.
+#[inline(always)]
+fn static_load(p: &QuarterCarParams) -> f64 {
+    (p.ms + p.mu) * GRAVITY
+}
+
+/// The forces of the car's corner ([`corner_force`], the multi-corner models' corner with the
+/// tyre damped by b_t).
+#[inline(always)]
+fn force_of<const LINEAR: bool>(
+    p: &QuarterCarParams,
+    x: &[f64],
+    f: f64,
+    road: &RoadSample,
+) -> CornerForce {
+    corner_force::<LINEAR, _>(
+        &p.corner(),
+        DampedTyre(p.bt),
+        &point(x),
+        f,
+        road,
+        static_load(p),
+    )
+}
+
 /// Sprung and unsprung accelerations of the 2-DOF mechanics under actuator force `f`, m/s².
 #[inline(always)]
 pub(crate) fn car_accels(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> (f64, f64) {
@@ -51,25 +106,8 @@ pub(crate) fn car_accels_of<const LINEAR: bool>(
     f: f64,
     road: &RoadSample,
 ) -> (f64, f64) {
-    let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
-    let susp = p
-        .suspension
-        .strut_force_of::<LINEAR>(p.ks, p.bs, zs - zu, vs - vu);
-    let tyre = tyre_force(p, x, road);
-    ((f - susp) / p.ms, (susp - tyre - f) / p.mu)
-}
-
-/// Static tyre load of the quarter car, (m_s + m_u) g, N.
-#[inline(always)]
-fn static_load(p: &QuarterCarParams) -> f64 {
-    (p.ms + p.mu) * GRAVITY
-}
-
-/// Dynamic tyre force under the contact law of `p.suspension`, N.
-#[inline(always)]
-fn tyre_force(p: &QuarterCarParams, x: &[f64], road: &RoadSample) -> f64 {
-    let linear = p.kt * (x[2] - road.height) + p.bt * (x[3] - road.velocity);
-    p.suspension.tyre_force(linear, static_load(p))
+    let c = force_of::<LINEAR>(p, x, f, road);
+    (c.body / p.ms, c.wheel_accel)
 }
 
 /// Outputs of one quarter-car corner.
@@ -86,20 +124,11 @@ pub(crate) fn car_outputs_of<const LINEAR: bool>(
     f: f64,
     road: &RoadSample,
 ) -> Outputs {
-    let (a_s, a_u) = car_accels_of::<LINEAR>(p, x, f, road);
+    let c = force_of::<LINEAR>(p, x, f, road);
     let mut corners = [CornerOutputs::default(); MAX_CORNERS];
-    corners[0] = CornerOutputs {
-        susp_travel: x[0] - x[2],
-        susp_velocity: x[1] - x[3],
-        tyre_deflection: x[2] - road.height,
-        tyre_force: tyre_force(p, x, road),
-        static_load: static_load(p),
-        actuator_force: f,
-        stop_force: p.suspension.stop_force_of::<LINEAR>(x[0] - x[2]),
-        wheel_accel: a_u,
-    };
+    corners[0] = corner_output::<LINEAR>(&p.corner(), &point(x), &c, f, road, static_load(p));
     Outputs {
-        sprung_accel: a_s,
+        sprung_accel: c.body / p.ms,
         sprung_velocity: x[1],
         pitch_accel: 0.0,
         roll_accel: 0.0,
@@ -176,6 +205,26 @@ impl Plant<4> for QuarterCar {
             user.run(plants.map(QuarterCarKernel::<true>))
         } else {
             user.run(plants.map(QuarterCarKernel::<false>))
+        }
+    }
+}
+
+/// The quarter car is the one-corner model: its body point is the sprung mass, its input the
+/// one actuator force.
+impl CornerModel<4, 1> for QuarterCar {
+    fn body_mass(&self) -> f64 {
+        self.p.ms
+    }
+    fn heave(&self, x: &SVector<f64, 4>) -> (f64, f64) {
+        (x[0], x[1])
+    }
+    #[inline(always)]
+    fn motion(&self, x: &SVector<f64, 4>) -> CornerMotion<1> {
+        CornerMotion {
+            zs: [x[0]],
+            vs: [x[1]],
+            zu: [x[2]],
+            vu: [x[3]],
         }
     }
 }

@@ -31,7 +31,7 @@
 
 use nalgebra::SVector;
 
-use super::corner::{CornerMotion, CornerParams, MultiCorner};
+use super::corner::{CornerInput, CornerModel, CornerMotion, CornerParams};
 use super::full_car::{self, FullCar, FullCarParams};
 use super::half_car::{self, HalfCar, HalfCarParams};
 use super::params::QuarterCarParams;
@@ -100,50 +100,24 @@ pub trait DamperDevice: Copy + core::fmt::Debug {
     }
 }
 
-/// A model whose struts a semi-active damper can sit in: its strut motion per corner and the
-/// input that applies a force at each corner (up on the body, down on the wheel).
-pub trait Struts<const N: usize, const C: usize>: Plant<N> {
+/// A model whose struts a semi-active damper can sit in: a corner model ([`CornerModel`]: its
+/// strut motion per corner and the input applying a force at each) whose state names are known
+/// at compile time.
+pub trait Struts<const N: usize, const C: usize>: CornerModel<N, C> {
     /// The model's state names (N entries).
     const STATE_NAMES: &'static [SignalInfo];
-    /// Body-corner and wheel heights and velocities.
-    fn struts(&self, x: &SVector<f64, N>) -> CornerMotion<C>;
-    /// The input applying force `f[i]` (N) at corner i.
-    fn force_input(f: [f64; C]) -> Self::Input;
 }
 
 impl Struts<4, 1> for QuarterCar {
     const STATE_NAMES: &'static [SignalInfo] = &CAR_STATES;
-    fn struts(&self, x: &SVector<f64, 4>) -> CornerMotion<1> {
-        CornerMotion {
-            zs: [x[0]],
-            vs: [x[1]],
-            zu: [x[2]],
-            vu: [x[3]],
-        }
-    }
-    fn force_input(f: [f64; 1]) -> f64 {
-        f[0]
-    }
 }
 
 impl Struts<14, 4> for FullCar {
     const STATE_NAMES: &'static [SignalInfo] = &full_car::STATES;
-    fn struts(&self, x: &SVector<f64, 14>) -> CornerMotion<4> {
-        self.motion(x)
-    }
-    fn force_input(f: [f64; 4]) -> [f64; 4] {
-        f
-    }
 }
 
 impl Struts<8, 2> for HalfCar {
     const STATE_NAMES: &'static [SignalInfo] = &half_car::STATES;
-    fn struts(&self, x: &SVector<f64, 8>) -> CornerMotion<2> {
-        self.motion(x)
-    }
-    fn force_input(f: [f64; 2]) -> [f64; 2] {
-        f
-    }
 }
 
 /// Parameters whose struts lose their own damper (b_s = 0, no damper table): what the device
@@ -276,7 +250,7 @@ where
     /// Strut motion of every corner.
     #[inline(always)]
     fn motions(&self, inner: &SVector<f64, N>) -> (CornerMotion<C>, [StrutMotion; C]) {
-        let m = self.plant.struts(inner);
+        let m = self.plant.motion(inner);
         let s = core::array::from_fn(|i| StrutMotion {
             travel: m.zs[i] - m.zu[i],
             velocity: m.vs[i] - m.vu[i],
@@ -311,11 +285,11 @@ where
         const H: f64 = 1e-4;
         let inner = Self::model_state(x);
         let (m, s) = self.motions(&inner);
-        let f = P::force_input(self.body_forces(x, &s));
+        let f = P::Input::from_corners(self.body_forces(x, &s));
         let dx = self.plant.derivative(&inner, &f, road);
         let y = self.plant.outputs(&inner, &f, road);
-        let ahead = self.plant.struts(&(inner + dx * H));
-        let behind = self.plant.struts(&(inner - dx * H));
+        let ahead = self.plant.motion(&(inner + dx * H));
+        let behind = self.plant.motion(&(inner - dx * H));
         core::array::from_fn(|i| StrutSensors {
             body_velocity: m.vs[i],
             body_accel: (ahead.vs[i] - behind.vs[i]) / (2.0 * H),
@@ -348,7 +322,9 @@ where
         let inner = Self::model_state(x);
         let (_, s) = self.motions(&inner);
         let f = self.body_forces(x, &s);
-        let dm = self.plant.derivative(&inner, &P::force_input(f), road);
+        let dm = self
+            .plant
+            .derivative(&inner, &P::Input::from_corners(f), road);
         let mut out = SVector::<f64, M>::zeros();
         out.as_mut_slice()[..N].copy_from_slice(dm.as_slice());
         for i in 0..C {
@@ -363,9 +339,11 @@ where
     fn outputs(&self, x: &SVector<f64, M>, u: &[f64; C], road: &P::Road) -> Outputs {
         let inner = Self::model_state(x);
         let (_, s) = self.motions(&inner);
-        let mut y = self
-            .plant
-            .outputs(&inner, &P::force_input(self.body_forces(x, &s)), road);
+        let mut y = self.plant.outputs(
+            &inner,
+            &P::Input::from_corners(self.body_forces(x, &s)),
+            road,
+        );
         let (lo, hi) = self.device.command_range();
         let mut sa = SemiActiveOutputs::default();
         for i in 0..C {

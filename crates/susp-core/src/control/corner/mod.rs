@@ -1,4 +1,3 @@
 //! Laws of the multi-corner models ([`crate::plant::MultiCorner`]): one force per corner.
 
 pub mod backstepping;
-pub mod skyhook;

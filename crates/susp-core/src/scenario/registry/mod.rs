@@ -7,8 +7,9 @@
 //! them all; the [`ControllerKind`] enum, the `kind` key's choices, the `susp list` catalogue, the
 //! known-key set and the dispatch of single runs, sweep lanes and the multi-corner models are all
 //! derived from it, and so is `susp linearize` (a linear kind says how it closes the loop:
-//! `Law::linear_quarter`, `Law::linear_corners`). Adding a controller: its law in `control/`,
-//! its file here, one line in the list, its tests.
+//! `Law::linear_quarter`, `Law::linear_corners`). A law written once for every corner model
+//! (sky-hook) gives `Law::corner_law` instead of the per-model arms. Adding a controller: its
+//! law in `control/`, its file here, one line in the list, its tests.
 
 mod alleyne_hedrick;
 mod backstepping;
@@ -39,11 +40,12 @@ use super::keys::{
 };
 use super::reader::Table;
 use super::{ScenarioError, Sim, Vehicle};
+use crate::control::{Controller, Passive};
 use crate::engine::lanes::{LANES, LaneResults};
 use crate::engine::{CornerRun, Error, Hooks, QuarterRun, RoadFn, RoadValues, SemiPlant, SemiRun};
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
 use crate::metrics::MetricSet;
-use crate::plant::{MultiCorner, RoadSample};
+use crate::plant::{CornerModel, MultiCorner, RoadSample};
 use crate::signal::InputVector;
 
 use super::Scenario;
@@ -92,12 +94,32 @@ pub(crate) trait Law: Sized + Clone + PartialEq + core::fmt::Debug {
         Self::KINDS.first().map_or("", |k| k.name)
     }
 
-    /// Runs the law on a one-corner (quarter-car) model.
-    fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
-        Err(run.unsupported(self.name()))
+    /// A law written once for every corner model ([`CornerModel`]: the quarter car and the
+    /// multi-corner models), built on `nominal`, the controller's model of the plant. A kind
+    /// that has one needs no `quarter` or `corners` of its own: their defaults run it (and,
+    /// with [`Law::LINEAR_CORNER_LAW`], so do `linear_quarter` and `linear_corners`). None:
+    /// the kind runs through its own arms.
+    fn corner_law<const N: usize, const C: usize, P: CornerModel<N, C>>(
+        &self,
+        _nominal: P,
+    ) -> Option<impl Controller<N, P> + Clone> {
+        None::<Passive>
     }
 
-    /// Runs the law on a multi-corner model.
+    /// Whether [`Law::corner_law`] is a static linear feedback (its loop can be linearised).
+    const LINEAR_CORNER_LAW: bool = false;
+
+    /// Runs the law on a one-corner (quarter-car) model (default: the [`Law::corner_law`] on
+    /// the linear quarter car).
+    fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
+        let car = run.quarter_car();
+        match self.corner_law(car) {
+            Some(mut law) => run.simulate(&car, &mut law),
+            None => Err(run.unsupported(self.name())),
+        }
+    }
+
+    /// Runs the law on a multi-corner model (default: the [`Law::corner_law`]).
     fn corners<const N: usize, const C: usize, P>(
         &self,
         run: CornerRun<'_, '_, '_, N, C, P>,
@@ -107,7 +129,8 @@ pub(crate) trait Law: Sized + Clone + PartialEq + core::fmt::Debug {
         [f64; C]: InputVector,
         [RoadSample; C]: core::default::Default + RoadValues,
     {
-        Err(run.unsupported(self.name()))
+        let name = self.name();
+        run.simulate_corner_law(name, |nominal| self.corner_law(nominal))
     }
 
     /// Whether the kind's laws command semi-active dampers (`[vehicle] damper` other than
@@ -133,23 +156,29 @@ pub(crate) trait Law: Sized + Clone + PartialEq + core::fmt::Debug {
     }
 
     /// The loop this law closes on a quarter-car model, linearised at rest (`susp linearize`);
-    /// None: the law is not linear.
-    fn linear_quarter(&self, _lin: &QuarterLinear) -> Option<Result<LinearModel, LinearError>> {
-        None
+    /// None: the law is not linear (default: a linear [`Law::corner_law`] on the linear car).
+    fn linear_quarter(&self, lin: &QuarterLinear) -> Option<Result<LinearModel, LinearError>> {
+        let law = self
+            .corner_law(lin.car)
+            .filter(|_| Self::LINEAR_CORNER_LAW)?;
+        Some(lin.closed(self.name(), move || law.clone()))
     }
 
     /// The loop this law closes on a multi-corner model, linearised at rest; None: the law is
-    /// not linear.
+    /// not linear (default: a linear [`Law::corner_law`] on the nominal model).
     fn linear_corners<const N: usize, const C: usize, P>(
         &self,
-        _lin: &CornerLinear<'_, N, C, P>,
+        lin: &CornerLinear<'_, N, C, P>,
     ) -> Option<Result<LinearModel, LinearError>>
     where
         P: MultiCorner<N, C> + Copy,
         [f64; C]: InputVector,
         [RoadSample; C]: core::default::Default,
     {
-        None
+        let law = self
+            .corner_law(lin.nominal)
+            .filter(|_| Self::LINEAR_CORNER_LAW)?;
+        Some(lin.closed(self.name(), move || law.clone()))
     }
 }
 

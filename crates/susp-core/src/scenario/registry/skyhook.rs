@@ -1,16 +1,12 @@
-//! `kind = "skyhook"`: the ideal sky-hook damper, on the quarter car and at every corner of the
-//! multi-corner models.
+//! `kind = "skyhook"`: the ideal sky-hook damper at every corner of every corner model (the
+//! quarter car's one, the half and full car's each): one law, [`Skyhook`].
 
 use super::{Law, ParseCx};
-use crate::control::{CornerSkyhook, Skyhook};
-use crate::engine::{CornerRun, Error, QuarterRun, RoadValues};
-use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
-use crate::metrics::MetricSet;
-use crate::plant::{MultiCorner, RoadSample};
+use crate::control::{Controller, Skyhook};
+use crate::plant::CornerModel;
 use crate::scenario::ScenarioError;
 use crate::scenario::keys::{ControllerInfo, Default, Key, key, real};
 use crate::scenario::reader::Table;
-use crate::signal::InputVector;
 
 /// `kind = "skyhook"`.
 pub const CTRL_SKYHOOK: &[Key] = &[real(
@@ -44,36 +40,12 @@ impl Law for SkyhookSpec {
         })
     }
 
-    fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
-        let car = run.quarter_car();
-        run.simulate(&car, &mut Skyhook::new(self.c_sky))
-    }
+    const LINEAR_CORNER_LAW: bool = true;
 
-    fn corners<const N: usize, const C: usize, P>(
+    fn corner_law<const N: usize, const C: usize, P: CornerModel<N, C>>(
         &self,
-        run: CornerRun<'_, '_, '_, N, C, P>,
-    ) -> Result<MetricSet, Error>
-    where
-        P: MultiCorner<N, C>,
-        [f64; C]: InputVector,
-        [RoadSample; C]: core::default::Default + RoadValues,
-    {
-        run.simulate_with(|nominal| CornerSkyhook::new(self.c_sky, nominal))
-    }
-
-    fn linear_quarter(&self, lin: &QuarterLinear) -> Option<Result<LinearModel, LinearError>> {
-        Some(lin.closed("skyhook", || Skyhook::new(self.c_sky)))
-    }
-
-    fn linear_corners<const N: usize, const C: usize, P>(
-        &self,
-        lin: &CornerLinear<'_, N, C, P>,
-    ) -> Option<Result<LinearModel, LinearError>>
-    where
-        P: MultiCorner<N, C> + Copy,
-        [f64; C]: InputVector,
-        [RoadSample; C]: core::default::Default,
-    {
-        Some(lin.closed("skyhook", || CornerSkyhook::new(self.c_sky, lin.nominal)))
+        nominal: P,
+    ) -> Option<impl Controller<N, P> + Clone> {
+        Some(Skyhook::new(self.c_sky, nominal))
     }
 }
