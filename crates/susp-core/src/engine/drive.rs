@@ -201,32 +201,9 @@ where
         self,
         build: impl FnOnce(P) -> L,
     ) -> Result<MetricSet, Error> {
-        let Self {
-            scn,
-            plant,
-            nominal,
-            feet,
-            recorders,
-            hooks,
-        } = self;
-        let road = feet.road(&scn.road);
-        simulate(
-            &scn.config,
-            plant,
-            &mut build(nominal),
-            road,
-            recorders,
-            hooks,
-        )
+        self.try_simulate_with(|nominal| Ok(build(nominal)))
     }
-}
 
-impl<const N: usize, const C: usize, P> CornerRun<'_, '_, '_, N, C, P>
-where
-    P: MultiCorner<N, C>,
-    [f64; C]: InputVector,
-    [RoadSample; C]: Default + RoadValues,
-{
     /// Runs the corner law `build` makes from the controller's model of the plant; the kind
     /// `kind` cannot drive the model when it makes none.
     pub(crate) fn simulate_corner_law<L: Controller<N, P>>(
@@ -235,6 +212,14 @@ where
         build: impl FnOnce(P) -> Option<L>,
     ) -> Result<MetricSet, Error> {
         let model = self.scn.vehicle.model;
+        self.try_simulate_with(|nominal| build(nominal).ok_or_else(|| unsupported(kind, model)))
+    }
+
+    /// Runs the law `build` makes from the controller's model of the plant, or its error.
+    fn try_simulate_with<L: Controller<N, P>>(
+        self,
+        build: impl FnOnce(P) -> Result<L, Error>,
+    ) -> Result<MetricSet, Error> {
         let Self {
             scn,
             plant,
@@ -243,9 +228,7 @@ where
             recorders,
             hooks,
         } = self;
-        let Some(mut law) = build(nominal) else {
-            return Err(unsupported(kind, model));
-        };
+        let mut law = build(nominal)?;
         let road = feet.road(&scn.road);
         simulate(&scn.config, plant, &mut law, road, recorders, hooks)
     }

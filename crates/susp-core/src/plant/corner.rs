@@ -1,20 +1,24 @@
-//! What every multi-corner model (half car, full car) shares: the suspension corner between a
-//! rigid body and one wheel, and the [`MultiCorner`] view of a model that corner-wise control
-//! laws (per-corner sky-hook, the IFAC 2008 backstepping law) are written against.
+//! The suspension corner between a rigid body and one wheel, written once for every model, and
+//! the corner view of a model that corner-wise laws and elements are written against: the
+//! quarter car is a one-corner model ([`CornerModel`] with C = 1), the half and full car add
+//! [`MultiCorner`] (per-corner sky-hook, the IFAC 2008 backstepping law, the LQ designs).
 //!
 //! One corner i (IFAC 2008, eqs. 4–7, in the sign convention of `plant/mod.rs`):
 //!
 //! ```text
 //! P_i  = k_si (z_si − z_ui) + b_si (z_si' − z_ui')      suspension force, compression < 0
 //! F_i  = −P_i + f_i                                     force on the body at the corner, up
-//! m_ui z_ui'' = P_i − f_i − k_ti (z_ui − z_ri)          wheel
+//! m_ui z_ui'' = P_i − f_i − F_ti                        wheel
+//! F_ti = k_ti (z_ui − z_ri) [+ b_ti (z_ui' − z_ri')]    tyre
 //! ```
 //!
-//! with f_i the actuator force (up on the body, down on the wheel). Tyres are springs without
-//! damping, as in the paper; their contact law (bilateral in the paper, unilateral by default in
-//! a scenario) and the other nonlinear elements are those of every model
-//! ([`super::suspension::Suspension`], called here as in the quarter car).
-//! The tyre term k_ti (z_ui − z_ri) above is then F_ti of [`super::tyre`].
+//! with f_i the actuator force (up on the body, down on the wheel). The multi-corner models'
+//! tyres are springs without damping, as in the paper ([`SpringTyre`]); the quarter cars' are
+//! damped by b_t (Hashemipour et al. 2014, Alleyne & Hedrick: [`DampedTyre`]). The tyre's contact
+//! law (bilateral in the papers, unilateral by default in a scenario) and the other nonlinear
+//! elements are those of [`super::suspension::Suspension`]; F_ti is then the contact force of
+//! [`super::tyre`]. [`corner_force`] evaluates one corner: the quarter cars' derivative
+//! (`quarter_car::car_accels_of`) and the half and full car's ([`corner_forces`]) call it.
 
 use nalgebra::SVector;
 
@@ -35,16 +39,6 @@ pub struct CornerParams {
     pub kt: f64,
     /// Nonlinear corner elements (the paper's model: [`Suspension::LINEAR`]).
     pub suspension: Suspension,
-}
-
-impl CornerParams {
-    /// Suspension force P = k_s (z_s − z_u) + D(z_s' − z_u') + P_stop, N (extension positive;
-    /// [`Suspension::strut_force`]: D is b_s v or the damper table).
-    #[inline(always)]
-    pub fn susp_force(&self, zs: f64, vs: f64, zu: f64, vu: f64) -> f64 {
-        self.suspension
-            .strut_force(self.ks, self.bs, zs - zu, vs - vu)
-    }
 }
 
 /// Corner kinematics of a body state: heights and velocities of the body at each corner.

@@ -201,10 +201,10 @@ impl FullCar {
         let (m, ct, cp) = self.kinematics(x);
         let fc = corner_forces(&self.corners, &m, u, road, &self.static_load);
         let (mut heave, mut pitch, mut roll) = (0.0, 0.0, 0.0);
-        for i in 0..4 {
-            heave += fc[i].body;
-            pitch += self.x_arm[i] * fc[i].body;
-            roll += self.y_arm[i] * fc[i].body;
+        for (i, c) in fc.iter().enumerate() {
+            heave += c.body;
+            pitch += self.x_arm[i] * c.body;
+            roll += self.y_arm[i] * c.body;
         }
         let body = [
             heave / self.p.ms,

@@ -7,6 +7,10 @@
 //!
 //! States x = (z_s, z_s', z_u, z_u') in m and m/s; input F in N (up on the body, down on the
 //! wheel). Source: the common model of Hashemipour et al. 2014 and Alleyne & Hedrick.
+//!
+//! It is the one-corner model ([`CornerModel`]`<4, 1>`): its mechanics are the corner of
+//! `plant/corner.rs` ([`corner_force`] with the tyre damped by b_t), the body the sprung mass,
+//! so every corner law (sky-hook) runs on it as on the half and full car.
 
 use nalgebra::SVector;
 

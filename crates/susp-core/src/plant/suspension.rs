@@ -1,7 +1,7 @@
-//! The nonlinear elements of one suspension corner, written once and called by every model (the
-//! quarter cars through `quarter_car::car_accels`, the half and full car through
-//! `corner::corner_forces`): the tyre's contact ([`super::tyre`]), the strut's end stops
-//! ([`super::stops`]) and a nonlinear damper ([`super::damper`]).
+//! The nonlinear elements of one suspension corner, written once and called by every model's
+//! corner (`corner::corner_force`, which the quarter cars and the half and full car evaluate):
+//! the tyre's contact ([`super::tyre`]), the strut's end stops ([`super::stops`]) and a
+//! nonlinear damper ([`super::damper`]).
 //!
 //! ```text
 //! P = k_s r + D(r') + P_stop(r)        strut force, extension positive (r = z_s − z_u)

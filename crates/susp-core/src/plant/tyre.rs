@@ -1,5 +1,6 @@
 //! The tyre's vertical contact, written once for every model (the quarter cars through
-//! `quarter_car::car_accels`, the half and full car through `corner::corner_forces`).
+//! `quarter_car::car_accels`, the half and full car through `corner::corner_forces`, both
+//! evaluating one corner with `corner::corner_force`).
 //!
 //! Heights are measured from static equilibrium, so the tyre's static load W (N) is balanced by
 //! gravity and the models carry only the dynamic force F_t = k_t δ + b_t δ', δ = z_u − z_r
