@@ -201,6 +201,25 @@ where
         self,
         build: impl FnOnce(P) -> L,
     ) -> Result<MetricSet, Error> {
+        self.try_simulate_with(|nominal| Ok(build(nominal)))
+    }
+
+    /// Runs the corner law `build` makes from the controller's model of the plant; the kind
+    /// `kind` cannot drive the model when it makes none.
+    pub(crate) fn simulate_corner_law<L: Controller<N, P>>(
+        self,
+        kind: &'static str,
+        build: impl FnOnce(P) -> Option<L>,
+    ) -> Result<MetricSet, Error> {
+        let model = self.scn.vehicle.model;
+        self.try_simulate_with(|nominal| build(nominal).ok_or_else(|| unsupported(kind, model)))
+    }
+
+    /// Runs the law `build` makes from the controller's model of the plant, or its error.
+    fn try_simulate_with<L: Controller<N, P>>(
+        self,
+        build: impl FnOnce(P) -> Result<L, Error>,
+    ) -> Result<MetricSet, Error> {
         let Self {
             scn,
             plant,
@@ -209,15 +228,9 @@ where
             recorders,
             hooks,
         } = self;
+        let mut law = build(nominal)?;
         let road = feet.road(&scn.road);
-        simulate(
-            &scn.config,
-            plant,
-            &mut build(nominal),
-            road,
-            recorders,
-            hooks,
-        )
+        simulate(&scn.config, plant, &mut law, road, recorders, hooks)
     }
 }
 

@@ -7,9 +7,17 @@
 //!
 //! States x = (z_s, z_s', z_u, z_u') in m and m/s; input F in N (up on the body, down on the
 //! wheel). Source: the common model of Hashemipour et al. 2014 and Alleyne & Hedrick.
+//!
+//! It is the one-corner model ([`CornerModel`]`<4, 1>`): its mechanics are the corner of
+//! `plant/corner.rs` ([`corner_force`] with the tyre damped by b_t), the body the sprung mass,
+//! so every corner law (sky-hook) runs on it as on the half and full car.
 
 use nalgebra::SVector;
 
+use super::corner::{
+    CornerForce, CornerModel, CornerMotion, CornerParams, CornerPoint, DampedTyre, corner_force,
+    corner_output,
+};
 use super::kernel::{Kernel, KernelUser};
 use super::kernel_x4::QuarterCarX4;
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
@@ -37,6 +45,57 @@ pub(crate) const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
     "actuator force, up on the body and down on the wheel",
 )];
 
+impl QuarterCarParams {
+    /// The car's one suspension corner (its tyre damping b_t stays with the quarter car's
+    /// [`DampedTyre`]).
+    #[inline(always)]
+    pub fn corner(&self) -> CornerParams {
+        CornerParams {
+            mu: self.mu,
+            ks: self.ks,
+            bs: self.bs,
+            kt: self.kt,
+            suspension: self.suspension,
+        }
+    }
+}
+
+/// The corner point of the state x = (z_s, z_s', z_u, z_u').
+#[inline(always)]
+fn point(x: &[f64]) -> CornerPoint {
+    CornerPoint {
+        zs: x[0],
+        vs: x[1],
+        zu: x[2],
+        vu: x[3],
+    }
+}
+
+/// Static tyre load of the quarter car, (m_s + m_u) g, N.
+#[inline(always)]
+pub(crate) fn static_load(p: &QuarterCarParams) -> f64 {
+    (p.ms + p.mu) * GRAVITY
+}
+
+/// The forces of the car's corner ([`corner_force`], the multi-corner models' corner with the
+/// tyre damped by b_t).
+#[inline(always)]
+fn force_of<const LINEAR: bool>(
+    p: &QuarterCarParams,
+    x: &[f64],
+    f: f64,
+    road: &RoadSample,
+) -> CornerForce {
+    corner_force::<LINEAR, _>(
+        &p.corner(),
+        DampedTyre(p.bt),
+        &point(x),
+        f,
+        road,
+        static_load(p),
+    )
+}
+
 /// Sprung and unsprung accelerations of the 2-DOF mechanics under actuator force `f`, m/s².
 #[inline(always)]
 pub(crate) fn car_accels(p: &QuarterCarParams, x: &[f64], f: f64, road: &RoadSample) -> (f64, f64) {
@@ -52,25 +111,8 @@ pub(crate) fn car_accels_of<const LINEAR: bool>(
     f: f64,
     road: &RoadSample,
 ) -> (f64, f64) {
-    let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
-    let susp = p
-        .suspension
-        .strut_force_of::<LINEAR>(p.ks, p.bs, zs - zu, vs - vu);
-    let tyre = tyre_force(p, x, road);
-    ((f - susp) / p.ms, (susp - tyre - f) / p.mu)
-}
-
-/// Static tyre load of the quarter car, (m_s + m_u) g, N.
-#[inline(always)]
-pub(crate) fn static_load(p: &QuarterCarParams) -> f64 {
-    (p.ms + p.mu) * GRAVITY
-}
-
-/// Dynamic tyre force under the contact law of `p.suspension`, N.
-#[inline(always)]
-fn tyre_force(p: &QuarterCarParams, x: &[f64], road: &RoadSample) -> f64 {
-    let linear = p.kt * (x[2] - road.height) + p.bt * (x[3] - road.velocity);
-    p.suspension.tyre_force(linear, static_load(p))
+    let c = force_of::<LINEAR>(p, x, f, road);
+    (c.body / p.ms, c.wheel_accel)
 }
 
 /// Outputs of one quarter-car corner.
@@ -87,18 +129,25 @@ pub(crate) fn car_outputs_of<const LINEAR: bool>(
     f: f64,
     road: &RoadSample,
 ) -> Outputs {
-    let (a_s, a_u) = car_accels_of::<LINEAR>(p, x, f, road);
-    let loads = [
-        tyre_force(p, x, road),
-        static_load(p),
-        p.suspension.stop_force_of::<LINEAR>(x[0] - x[2]),
-    ];
-    quarter_outputs([x[0], x[1], x[2], x[3]], road, f, loads, (a_s, a_u))
+    let c = force_of::<LINEAR>(p, x, f, road);
+    let mut corners = [CornerOutputs::default(); MAX_CORNERS];
+    corners[0] = corner_output::<LINEAR>(&p.corner(), &point(x), &c, f, road, static_load(p));
+    Outputs {
+        sprung_accel: c.body / p.ms,
+        sprung_velocity: x[1],
+        pitch_accel: 0.0,
+        roll_accel: 0.0,
+        n_corners: 1,
+        corners,
+        valve: None,
+        semi_active: None,
+    }
 }
 
-/// The outputs of a quarter car at states `x` = (z_s, z_s', z_u, z_u') on `road` from what its
-/// derivative computes: the actuator force `f`, the tyre force, static load and stop force
-/// `loads`, and the body's and wheel's accelerations (also the f64×4 kernels', `kernel_x4.rs`).
+/// The outputs of a quarter car at states `x` = (z_s, z_s', z_u, z_u') on `road` from what the
+/// f64×4 kernels' derivative computes (`kernel_x4.rs`, lane by lane): the actuator force `f`,
+/// the tyre force, static load and stop force `loads`, and the body's and wheel's accelerations
+/// — the fields [`car_outputs_of`] gives.
 #[inline(always)]
 pub(crate) fn quarter_outputs(
     x: [f64; 4],
@@ -197,6 +246,26 @@ impl Plant<4> for QuarterCar {
             user.run_x4::<_, QuarterCarX4>(plants.map(|p| QuarterCarKernel::<true>(*p)))
         } else {
             user.run(plants.map(|p| QuarterCarKernel::<false>(*p)))
+        }
+    }
+}
+
+/// The quarter car is the one-corner model: its body point is the sprung mass, its input the
+/// one actuator force.
+impl CornerModel<4, 1> for QuarterCar {
+    fn body_mass(&self) -> f64 {
+        self.p.ms
+    }
+    fn heave(&self, x: &SVector<f64, 4>) -> (f64, f64) {
+        (x[0], x[1])
+    }
+    #[inline(always)]
+    fn motion(&self, x: &SVector<f64, 4>) -> CornerMotion<1> {
+        CornerMotion {
+            zs: [x[0]],
+            vs: [x[1]],
+            zu: [x[2]],
+            vu: [x[3]],
         }
     }
 }
