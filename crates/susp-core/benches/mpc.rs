@@ -13,6 +13,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use susp_core::control::lq::mpc::{Formulation, QpSolver};
+use susp_core::control::lq::outer::LqLaw;
 use susp_core::control::{LqWeights, Mpc, MpcConfig};
 use susp_core::engine::{self, Hooks};
 use susp_core::metrics::MetricValue;
@@ -107,7 +108,7 @@ fn bench(c: &mut Criterion) {
         let mut mpc = Mpc::new(&p, &cfg, 200.0, Some(0.08), None, 0).expect("design");
         let xi = SVector::from([0.02, 0.3, 0.002, -0.5]);
         c.bench_function(&format!("mpc_step_h20_{name}"), |b| {
-            b.iter(|| mpc.step(0.0, std::hint::black_box(&xi)))
+            b.iter(|| mpc.force(0.0, std::hint::black_box(&xi)))
         });
     }
 }

@@ -5,7 +5,8 @@
 
 use nalgebra::SVector;
 use susp_core::control::lq::mpc::{Formulation, QpSolver};
-use susp_core::control::{LqCar, LqWeights, Mpc, MpcConfig};
+use susp_core::control::lq::outer::LqLaw;
+use susp_core::control::{LqWeights, Mpc, MpcConfig};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::plant::QuarterCarParams;
 use susp_core::scenario::Scenario;
@@ -66,9 +67,9 @@ fn unconstrained_is_lqr(formulation: Formulation) {
     ];
     for s in states {
         let xi = SVector::from(s);
-        let want = car.lqr_force(&xi);
+        let want = car.lqr_forces(&xi)[0];
         // A fresh solve from a held command equal to the LQR force keeps the rate box centred.
-        let got = mpc.step(0.0, &xi);
+        let got = mpc.force(0.0, &xi);
         let r = mpc.last().unwrap();
         assert_eq!(format!("{:?}", r.status), "Solved");
         assert_eq!(r.travel_slack, 0.0_f64.max(r.travel_slack));
@@ -94,12 +95,12 @@ fn infeasible_still_commands(formulation: Formulation) {
     let f_max = 100.0;
     let cfg = config(f_max, 1e9, formulation);
     let mut mpc = Mpc::new(&params(), &cfg, 200.0, Some(travel), None, 4).unwrap();
-    let car: LqCar = *mpc.model();
+    let car = *mpc.model();
     let xi = SVector::from([0.049, 3.0, 0.0, -3.0]);
     // |ξ_{1,1}| ≥ |(A_d ξ_0)_1| − |B_d,1| F_max > L for every admissible F_0.
     let reach_min = (car.ad * xi)[0].abs() - car.bd[0].abs() * f_max;
     assert!(reach_min > travel, "not infeasible: {reach_min} m");
-    let f = mpc.step(0.0, &xi);
+    let f = mpc.force(0.0, &xi);
     let r = *mpc.last().unwrap();
     assert_eq!(format!("{:?}", r.status), "Solved");
     assert!(f.is_finite() && f.abs() <= f_max);
@@ -221,7 +222,7 @@ fn sparse_and_condensed_have_the_same_minimiser() {
             duration: 0.2,
             start: 0.05,
         };
-        let pv = susp_core::control::Preview::new(Box::new(road), 0.0, 0);
+        let pv = susp_core::control::Preview::of_road(Box::new(road), 0.0, 0);
         Mpc::new(&params(), &cfg, 200.0, Some(0.06), Some(pv), 8).unwrap()
     };
     let (mut sparse, mut condensed) = (mk(Formulation::Sparse), mk(Formulation::Condensed));
@@ -235,7 +236,7 @@ fn sparse_and_condensed_have_the_same_minimiser() {
     for (i, s) in states.iter().enumerate() {
         let xi = SVector::from(*s);
         let t = 0.02 * i as f64;
-        let (a, b) = (sparse.step(t, &xi), condensed.step(t, &xi));
+        let (a, b) = (sparse.force(t, &xi), condensed.force(t, &xi));
         let (ra, rb) = (*sparse.last().unwrap(), *condensed.last().unwrap());
         assert_eq!(format!("{:?}", rb.status), "Solved");
         assert!(

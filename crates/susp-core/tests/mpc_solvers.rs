@@ -21,7 +21,7 @@
 
 use clarabel::solver::SolverStatus;
 use susp_core::SimError;
-use susp_core::control::lq::mpc::{CornerMpc, CornerPreview, QpSolver};
+use susp_core::control::lq::mpc::QpSolver;
 use susp_core::control::{Context, Controller, Mpc, MpcConfig, Preview};
 use susp_core::engine::multi_corner::{FULL_CAR_WHEELS, corner_road};
 use susp_core::engine::{self, Hooks, build_road, simulate};
@@ -143,8 +143,8 @@ impl Seen {
 
 /// The quarter-car MPC pair: Clarabel closes the loop, Riccati solves the same QPs.
 struct QuarterTwin {
-    main: Mpc,
-    other: Mpc,
+    main: Mpc<4, 1>,
+    other: Mpc<4, 1>,
     /// F_max and Ḟ_max T, N.
     limits: (f64, f64),
     seen: Seen,
@@ -152,13 +152,14 @@ struct QuarterTwin {
 
 impl Controller<4, QuarterCar> for QuarterTwin {
     fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
-        let held = self.main.desired_force().unwrap();
-        self.other.hold(held);
+        let held = Controller::<4, QuarterCar>::desired_force(&self.main).unwrap();
+        self.other.hold([held]);
         let f = self.main.update(cx)?;
         self.other.update(cx)?;
         let (a, b) = (self.main.last().unwrap(), self.other.last().unwrap());
         let slack = a.travel_slack > 1e-6 || a.tyre_slack > 1e-3;
-        let moves = [(a.force, b.force, held)];
+        let ((_, fa), (_, fb)) = (self.main.qp_forces(), self.other.qp_forces());
+        let moves = [(fa[0], fb[0], held)];
         self.seen
             .sample([a.status, b.status], &moves, self.limits, slack);
         Ok(f)
@@ -174,10 +175,10 @@ fn quarter_twin(scn: &Scenario) -> Seen {
     let car = design.quarter().unwrap();
     let build = |solver, tol| {
         let preview = (cfg.preview > 0)
-            .then(|| Preview::new(build_road(&scn.road), cfg.preview_noise, cfg.preview_seed));
+            .then(|| Preview::of_road(build_road(&scn.road), cfg.preview_noise, cfg.preview_seed));
         let updates = (scn.sim.duration * rate(scn)).ceil() as usize + 1;
         let mut mpc = Mpc::designed(
-            car,
+            &car.model(),
             &with_solver(cfg, solver),
             scn.travel_limit,
             preview,
@@ -213,16 +214,16 @@ fn quarter_twin(scn: &Scenario) -> Seen {
 type Car = Actuated<FullCar, 14, 4>;
 
 /// The full-car MPC pair.
-struct CornerTwin<P> {
-    main: CornerMpc<P, 14, 4>,
-    other: CornerMpc<P, 14, 4>,
+struct CornerTwin {
+    main: Mpc<14, 4>,
+    other: Mpc<14, 4>,
     held: [f64; 4],
     /// F_max and Ḟ_max T, N.
     limits: (f64, f64),
     seen: Seen,
 }
 
-impl Controller<14, Car> for CornerTwin<Car> {
+impl Controller<14, Car> for CornerTwin {
     fn update(&mut self, cx: &Context<'_, 14, Car>) -> Result<[f64; 4], SimError> {
         self.other.hold(self.held);
         let f = self.main.update(cx)?;
@@ -248,12 +249,11 @@ fn full_car_twin(scn: &Scenario) -> Seen {
     let road = || corner_road(&scn.road, FULL_CAR_WHEELS, p.a + p.b, p.c + p.d);
     let build = |solver, tol| {
         let sensor = (cfg.preview > 0)
-            .then(|| CornerPreview::new(Box::new(road()), cfg.preview_noise, cfg.preview_seed));
+            .then(|| Preview::new(Box::new(road()), cfg.preview_noise, cfg.preview_seed));
         let updates = (scn.sim.duration * rate(scn)).ceil() as usize + 1;
-        let mut mpc = CornerMpc::designed_mpc(
-            lq,
+        let mut mpc = Mpc::designed(
+            &lq,
             &with_solver(cfg, solver),
-            rate(scn),
             scn.travel_limit,
             sensor,
             updates,

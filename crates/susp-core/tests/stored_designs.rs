@@ -4,7 +4,7 @@
 //! of the run, not a panic.
 
 use susp_core::control::LqCar;
-use susp_core::control::lq::mpc::CornerLq;
+use susp_core::control::LqModel;
 use susp_core::engine::{self, Error, Hooks};
 use susp_core::plant::{Actuated, FullCar, HalfCar};
 use susp_core::scenario::{BodyParams, ControllerKind, LqDesign, LqProblem, LqSpec, Scenario};
@@ -52,19 +52,19 @@ fn multi_corner_designs_are_the_actuated_nominal_models() {
         let same = match (scn.controller.nominal.body, lag) {
             (Some(BodyParams::Full(p)), false) => {
                 let m = Actuated::new(FullCar::new(p), act);
-                design.corners::<14, 4>() == Some(&CornerLq::new(&m, weights, period).unwrap())
+                design.corners::<14, 4>() == Some(&LqModel::corners(&m, weights, period).unwrap())
             }
             (Some(BodyParams::Full(p)), true) => {
                 let m = Actuated::new(FullCar::new(p), act);
-                design.corners::<18, 4>() == Some(&CornerLq::new(&m, weights, period).unwrap())
+                design.corners::<18, 4>() == Some(&LqModel::corners(&m, weights, period).unwrap())
             }
             (Some(BodyParams::Half(p)), false) => {
                 let m = Actuated::new(HalfCar::new(p), act);
-                design.corners::<8, 2>() == Some(&CornerLq::new(&m, weights, period).unwrap())
+                design.corners::<8, 2>() == Some(&LqModel::corners(&m, weights, period).unwrap())
             }
             (Some(BodyParams::Half(p)), true) => {
                 let m = Actuated::new(HalfCar::new(p), act);
-                design.corners::<10, 2>() == Some(&CornerLq::new(&m, weights, period).unwrap())
+                design.corners::<10, 2>() == Some(&LqModel::corners(&m, weights, period).unwrap())
             }
             (None, _) => false,
         };

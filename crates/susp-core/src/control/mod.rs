@@ -36,8 +36,11 @@ pub use hydraulic::skyhook_force_tracking::SkyhookForceTracking;
 pub use hydraulic::sliding_two_surface::{SlidingGains, SlidingTwoSurface};
 pub use lq::car::{LqCar, LqWeights};
 pub use lq::lqr::Lqr;
+pub use lq::model::LqModel;
 #[cfg(feature = "std")]
-pub use lq::mpc::{Mpc, MpcConfig, Preview};
+pub use lq::mpc::{Mpc, MpcConfig};
+#[cfg(feature = "std")]
+pub use lq::preview::Preview;
 pub use open_loop::{OpenLoop, Waveform};
 pub use passive::Passive;
 pub use skyhook::Skyhook;

@@ -37,6 +37,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::control::lq::model::{LqModel, QpOrder, RoadEntry};
 use crate::linalg::{RiccatiError, dlqr, expm};
 use crate::plant::{QuarterCarParams, RoadSample};
 
@@ -163,6 +164,32 @@ impl LqCar {
     /// Static tyre load (m_s + m_u) g, N.
     pub fn static_load(&self) -> f64 {
         (self.p.ms + self.p.mu) * crate::GRAVITY
+    }
+
+    /// The quarter car's [`LqModel`]: this analytic problem as it is (the shared LQR and MPC
+    /// then run on exactly these matrices), in ξ — travel ξ₁, dynamic tyre force
+    /// k_t ξ₃ + b_t ξ₄ − b_t w — with the road entering through its velocity only.
+    pub fn model(&self) -> LqModel<4, 1> {
+        LqModel {
+            period: self.period,
+            ad: self.ad,
+            bd: self.bd,
+            ed: self.ed,
+            q: self.q,
+            n: self.n,
+            r: SMatrix::from_element(self.r),
+            k: self.k,
+            s: self.s,
+            travel: SMatrix::<f64, 1, 4>::new(1.0, 0.0, 0.0, 0.0),
+            tyre: SMatrix::<f64, 1, 4>::new(0.0, 0.0, self.p.kt, self.p.bt),
+            tyre_gain: [1.0],
+            static_load: [self.static_load()],
+            road: RoadEntry::Relative {
+                damping: [self.p.bt],
+            },
+            scaled: false,
+            order: QpOrder::Quarter,
+        }
     }
 }
 

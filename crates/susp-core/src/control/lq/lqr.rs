@@ -1,29 +1,81 @@
-//! Discrete LQR state feedback on the linear quarter car, clamped to the force limit: the
-//! unconstrained optimum of the same sampled problem the `mpc` controller solves (see
-//! [`LqCar`]), F = sat_{F_max}(−K ξ).
+//! Discrete LQR state feedback of any sampled LQ model ([`LqModel`]: the quarter car, the
+//! multi-corner models), each force clamped to the force limit: the unconstrained optimum of
+//! the same sampled problem the `mpc` controller solves, f = sat_{F_max}(−K x̃).
 
 use nalgebra::SVector;
 
 use crate::SimError;
 use crate::control::lq::car::{LqCar, LqWeights};
+use crate::control::lq::model::LqModel;
 use crate::control::lq::outer::{LqLaw, TRACKING_SIGNALS, concat};
 use crate::control::two_loop::DEMAND_SIGNALS;
 use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
-use crate::plant::{QuarterCar, QuarterCarParams};
-use crate::signal::SignalInfo;
+use crate::plant::corner::MultiCorner;
+use crate::plant::{QuarterCar, QuarterCarParams, RoadSample};
+use crate::signal::{InputVector, SignalInfo};
 
 /// Clamped discrete LQR.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Lqr {
-    car: LqCar,
+pub struct Lqr<const N: usize, const C: usize> {
+    lq: LqModel<N, C>,
     force_max: f64,
-    force: f64,
+    /// The last unclamped forces −K x̃, N.
+    forces: SVector<f64, C>,
 }
 
-impl Lqr {
-    /// LQR of the nominal car `p` with `weights`, sampled at `rate` Hz, saturated at
-    /// ±`force_max` N.
+impl<const N: usize, const C: usize> Lqr<N, C> {
+    /// LQR of an already designed model `lq` (the scenario parser solves the DARE while
+    /// validating the weights and keeps it), each force saturated at ±`force_max` N.
+    pub fn designed(lq: LqModel<N, C>, force_max: f64) -> Self {
+        Self {
+            lq,
+            force_max,
+            forces: SVector::zeros(),
+        }
+    }
+
+    /// The discrete problem.
+    pub fn model(&self) -> &LqModel<N, C> {
+        &self.lq
+    }
+
+    /// The clamped forces from model state `xt`, N.
+    pub fn command(&mut self, xt: &SVector<f64, N>) -> SVector<f64, C> {
+        self.forces = self.lq.lqr_forces(xt);
+        self.forces
+            .map(|f| f.clamp(-self.force_max, self.force_max))
+    }
+}
+
+#[cfg(feature = "std")]
+impl<const N: usize, const C: usize> Lqr<N, C>
+where
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default,
+{
+    /// LQR of the multi-corner model `plant` (the controller's model, [`LqModel::corners`])
+    /// with `weights`, sampled at `rate` Hz, saturated at ±`force_max` N.
+    ///
+    /// # Errors
+    ///
+    /// The DARE's error when the weights make the problem ill posed.
+    pub fn corners<P: MultiCorner<N, C>>(
+        plant: &P,
+        weights: &LqWeights,
+        rate: f64,
+        force_max: f64,
+    ) -> Result<Self, RiccatiError> {
+        Ok(Self::designed(
+            LqModel::corners(plant, weights, 1.0 / rate)?,
+            force_max,
+        ))
+    }
+}
+
+impl Lqr<4, 1> {
+    /// LQR of the nominal quarter car `p` ([`LqCar`]) with `weights`, sampled at `rate` Hz,
+    /// saturated at ±`force_max` N.
     ///
     /// # Errors
     ///
@@ -35,50 +87,30 @@ impl Lqr {
         force_max: f64,
     ) -> Result<Self, RiccatiError> {
         Ok(Self::designed(
-            LqCar::new(p, weights, 1.0 / rate)?,
+            LqCar::new(p, weights, 1.0 / rate)?.model(),
             force_max,
         ))
-    }
-
-    /// LQR of an already designed problem `car` (the scenario parser solves the DARE while
-    /// validating the weights and keeps it), saturated at ±`force_max` N.
-    pub fn designed(car: LqCar, force_max: f64) -> Self {
-        Self {
-            car,
-            force_max,
-            force: 0.0,
-        }
-    }
-
-    /// The discrete problem.
-    pub fn model(&self) -> &LqCar {
-        &self.car
     }
 }
 
 const SIGNALS: [SignalInfo; 1] = [SignalInfo::new("f_lqr", "N", "unclamped LQR force −K ξ")];
 
-impl LqLaw for Lqr {
+impl LqLaw for Lqr<4, 1> {
     const SIGNALS: &'static [SignalInfo] = &SIGNALS;
     const TWO_LOOP_SIGNALS: &'static [SignalInfo] = &concat::<4>(&DEMAND_SIGNALS, &SIGNALS);
     const TRACKING_SIGNALS: &'static [SignalInfo] = &concat::<5>(&TRACKING_SIGNALS, &SIGNALS);
 
     fn force(&mut self, _t: f64, xi: &SVector<f64, 4>) -> f64 {
-        self.force = self.car.lqr_force(xi);
-        self.force.clamp(-self.force_max, self.force_max)
+        self.command(xi)[0]
     }
     fn signal_values(&self, out: &mut [f64]) {
-        out[0] = self.force;
+        out[0] = self.forces[0];
     }
 }
 
-impl Controller<4, QuarterCar> for Lqr {
+impl Controller<4, QuarterCar> for Lqr<4, 1> {
     fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
-        Ok(LqLaw::force(
-            self,
-            cx.t,
-            &LqCar::state(cx.x.as_slice(), cx.road),
-        ))
+        Ok(self.command(&LqCar::state(cx.x.as_slice(), cx.road))[0])
     }
     fn signals(&self) -> &'static [SignalInfo] {
         &SIGNALS
@@ -87,6 +119,21 @@ impl Controller<4, QuarterCar> for Lqr {
         LqLaw::signal_values(self, out);
     }
     fn desired_force(&self) -> Option<f64> {
-        Some(self.force)
+        Some(self.forces[0])
     }
+}
+
+impl<P, const N: usize, const C: usize> Controller<N, P> for Lqr<N, C>
+where
+    P: MultiCorner<N, C>,
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default,
+{
+    fn update(&mut self, cx: &Context<'_, N, P>) -> Result<[f64; C], SimError> {
+        Ok(self.command(&self.lq.deviation(cx.x, cx.road)).into())
+    }
+    fn signals(&self) -> &'static [SignalInfo] {
+        &[]
+    }
+    fn signal_values(&self, _out: &mut [f64]) {}
 }

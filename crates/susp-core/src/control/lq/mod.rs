@@ -1,15 +1,23 @@
-//! The sampled linear-quadratic problem of the car: its model ([`car`]), the clamped LQR
-//! ([`lqr`]), the constrained MPC with road preview ([`mpc`], std: Clarabel or the Riccati
-//! interior-point solver of [`crate::linalg::lq_ipm`]) and both as outer
-//! loops over the actuators' force loops ([`outer`]); H∞ output feedback ([`hinf`], std) and
-//! the H∞ law of any plant, output or state feedback ([`hinf_sampled`], std).
+//! The sampled linear-quadratic stack, one for every model: the model type ([`model`]), provided
+//! by the quarter car from its analytic form ([`car`]) and by the multi-corner models from the
+//! shared linearisation ([`corners`], std); the clamped LQR ([`lqr`]), the constrained MPC with
+//! road preview ([`mpc`], std: Clarabel, sparse or condensed, or the Riccati interior-point
+//! solver of [`crate::linalg::lq_ipm`]) and its look-ahead sensor ([`preview`], std), and the
+//! quarter car's laws as outer loops over the actuators' force loops ([`outer`]); H∞ output
+//! feedback ([`hinf`], std) and the H∞ law of any plant, output or state feedback
+//! ([`hinf_sampled`], std).
 
 pub mod car;
+#[cfg(feature = "std")]
+pub mod corners;
 #[cfg(feature = "std")]
 pub mod hinf;
 #[cfg(feature = "std")]
 pub mod hinf_sampled;
 pub mod lqr;
+pub mod model;
 #[cfg(feature = "std")]
 pub mod mpc;
 pub mod outer;
+#[cfg(feature = "std")]
+pub mod preview;

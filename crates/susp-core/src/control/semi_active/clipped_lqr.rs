@@ -3,7 +3,7 @@
 //! the active LQR design, requested of the semi-active damper and clipped to what it can give at
 //! the current strut velocity.
 //!
-//! The LQR of `kind = "lqr"` (`control/lq/car.rs`, `control/lq/mpc/corners.rs`) is designed on
+//! The LQR of `kind = "lqr"` (`control/lq/car.rs`, `control/lq/corners.rs`) is designed on
 //! the nominal model with its passive damper b_s and an ideal actuator force f beside it,
 //! f = −K x̃ with x̃ = x − R h the state from rest on the road heights h. The strut force that
 //! the designed system has is then b_s r' − f (extension positive: the damper's b_s r' and the

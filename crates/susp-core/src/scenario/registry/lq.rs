@@ -1,6 +1,6 @@
-//! `kind = "lqr"` and `"mpc"`: the sampled LQ problem of [`LqCar`](crate::control::LqCar) (or
-//! of a multi-corner model's [`CornerLq`]), its DARE solved while the parser validates the
-//! weights, run directly on the linear quarter car and the multi-corner models or, on the
+//! `kind = "lqr"` and `"mpc"`: the sampled LQ model ([`LqModel`]: the quarter car's
+//! [`LqCar`](crate::control::LqCar), a multi-corner model's [`LqModel::corners`]), its DARE solved
+//! while the parser validates the weights, run directly on the linear quarter car and the multi-corner models or, on the
 //! actuator models, over an inner force loop ([`crate::control::lq::outer`]). The MPC gets its
 //! preview sensor: its own instance of the scenario's road.
 
@@ -11,11 +11,11 @@ use core::any::Any;
 use super::alleyne_hedrick::tracking_law;
 use super::{Law, ParseCx};
 use crate::control::hydraulic::force_tracking::{ForceTrackingLaw, ForceTrackingParams};
-use crate::control::lq::mpc::{CornerLq, CornerMpc, CornerPreview, Formulation, QpSolver};
+use crate::control::lq::mpc::{Formulation, QpSolver};
 use crate::control::lq::outer::{ForceTracked, LqLaw, LqOuter};
 use crate::control::two_loop::TwoLoop;
 use crate::control::two_loop::force_linearising::{ForceLinearising, InnerGains};
-use crate::control::{LqCar, LqWeights, Lqr, Mpc, MpcConfig, Preview};
+use crate::control::{LqCar, LqModel, LqWeights, Lqr, Mpc, MpcConfig, Preview};
 use crate::engine::{CornerRun, Error, QuarterRun, RoadValues, build_road};
 use crate::linalg::RiccatiError;
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
@@ -158,13 +158,13 @@ pub enum LqProblem {
     /// The linear quarter car (also under an inner force loop).
     Quarter(Box<LqCar>),
     /// The half car with ideal actuators.
-    Half(Box<CornerLq<8, 2>>),
+    Half(Box<LqModel<8, 2>>),
     /// The half car with lagging actuators.
-    HalfLagged(Box<CornerLq<10, 2>>),
+    HalfLagged(Box<LqModel<10, 2>>),
     /// The full car with ideal actuators.
-    Full(Box<CornerLq<14, 4>>),
+    Full(Box<LqModel<14, 4>>),
     /// The full car with lagging actuators.
-    FullLagged(Box<CornerLq<18, 4>>),
+    FullLagged(Box<LqModel<18, 4>>),
 }
 
 impl LqProblem {
@@ -181,17 +181,17 @@ impl LqProblem {
             Some(BodyParams::Full(p)) => {
                 let m = Actuated::new(FullCar::new(p), act);
                 if act.lagged() {
-                    Self::FullLagged(Box::new(CornerLq::<18, 4>::new(&m, w, period)?))
+                    Self::FullLagged(Box::new(LqModel::<18, 4>::corners(&m, w, period)?))
                 } else {
-                    Self::Full(Box::new(CornerLq::<14, 4>::new(&m, w, period)?))
+                    Self::Full(Box::new(LqModel::<14, 4>::corners(&m, w, period)?))
                 }
             }
             Some(BodyParams::Half(p)) => {
                 let m = Actuated::new(HalfCar::new(p), act);
                 if act.lagged() {
-                    Self::HalfLagged(Box::new(CornerLq::<10, 2>::new(&m, w, period)?))
+                    Self::HalfLagged(Box::new(LqModel::<10, 2>::corners(&m, w, period)?))
                 } else {
-                    Self::Half(Box::new(CornerLq::<8, 2>::new(&m, w, period)?))
+                    Self::Half(Box::new(LqModel::<8, 2>::corners(&m, w, period)?))
                 }
             }
             None => Self::Quarter(Box::new(LqCar::new(&nominal.car, w, period)?)),
@@ -208,7 +208,7 @@ impl LqProblem {
 
     /// The multi-corner problem with `N` states and `C` corners; None when the design has
     /// another size.
-    pub fn corners<const N: usize, const C: usize>(&self) -> Option<&CornerLq<N, C>> {
+    pub fn corners<const N: usize, const C: usize>(&self) -> Option<&LqModel<N, C>> {
         let lq: &dyn Any = match self {
             Self::Quarter(_) => return None,
             Self::Half(lq) => lq.as_ref(),
@@ -423,7 +423,7 @@ impl Law for LqSpec {
             }
         } else {
             LqDesign::Mpc {
-                cfg: mpc_config(t, nominal, weights)?,
+                cfg: mpc_config(t, weights)?,
                 design,
             }
         };
@@ -458,7 +458,7 @@ impl Law for LqSpec {
                 LqDesign::Lqr {
                     force_max, design, ..
                 } => {
-                    let mut c = Lqr::designed(*quarter(design, "lqr")?, *force_max);
+                    let mut c = Lqr::designed(quarter(design, "lqr")?.model(), *force_max);
                     run.simulate(&car, &mut c)
                 }
                 LqDesign::Mpc { cfg, design } => {
@@ -472,7 +472,7 @@ impl Law for LqSpec {
             LqDesign::Lqr {
                 force_max, design, ..
             } => {
-                let lqr = Lqr::designed(*quarter(design, "lqr")?, *force_max);
+                let lqr = Lqr::designed(quarter(design, "lqr")?.model(), *force_max);
                 run_over(run, LqOuter::new(lqr, *every), inner)
             }
             LqDesign::Mpc { cfg, design } => {
@@ -497,26 +497,19 @@ impl Law for LqSpec {
                 force_max, design, ..
             } => {
                 let lq = *design.corners::<N, C>().ok_or(Error::Design("lqr"))?;
-                run.simulate(&mut CornerMpc::<P, N, C>::designed_lqr(lq, *force_max))
+                run.simulate(&mut Lqr::designed(lq, *force_max))
             }
             LqDesign::Mpc { cfg, design } => {
                 let lq = *design.corners::<N, C>().ok_or(Error::Design("mpc"))?;
                 let sensor = (cfg.preview > 0).then(|| {
-                    CornerPreview::new(
+                    Preview::new(
                         Box::new(run.feet.road(&scn.road)),
                         cfg.preview_noise,
                         cfg.preview_seed,
                     )
                 });
                 let updates = (scn.sim.duration * rate(scn)).ceil() as usize + 1;
-                let mut c = CornerMpc::<P, N, C>::designed_mpc(
-                    lq,
-                    cfg,
-                    rate(scn),
-                    scn.travel_limit,
-                    sensor,
-                    updates,
-                );
+                let mut c = Mpc::designed(&lq, cfg, scn.travel_limit, sensor, updates);
                 run.simulate(&mut c)
             }
         }
@@ -527,7 +520,7 @@ impl Law for LqSpec {
     fn linear_quarter(&self, lin: &QuarterLinear) -> Option<Result<LinearModel, LinearError>> {
         let (force_max, design) = self.static_feedback()?;
         Some(match design.quarter() {
-            Some(lq) => lin.closed("lqr", || Lqr::designed(*lq, *force_max)),
+            Some(lq) => lin.closed("lqr", || Lqr::designed(lq.model(), *force_max)),
             None => Err(LinearError::Design("lqr")),
         })
     }
@@ -543,20 +536,14 @@ impl Law for LqSpec {
     {
         let (force_max, design) = self.static_feedback()?;
         Some(match design.corners::<N, C>() {
-            Some(lq) => lin.closed("lqr", || {
-                CornerMpc::<P, N, C>::designed_lqr(*lq, *force_max)
-            }),
+            Some(lq) => lin.closed("lqr", || Lqr::designed(*lq, *force_max)),
             None => Err(LinearError::Design("lqr")),
         })
     }
 }
 
 /// The MPC's keys besides the LQ weights.
-fn mpc_config(
-    t: &mut Table<'_, '_>,
-    nominal: &Vehicle,
-    weights: LqWeights,
-) -> Result<MpcConfig, ScenarioError> {
+fn mpc_config(t: &mut Table<'_, '_>, weights: LqWeights) -> Result<MpcConfig, ScenarioError> {
     let int = |t: &mut Table<'_, '_>, key: &Key| -> Result<i64, ScenarioError> {
         Ok(t.int(key)?.expect("has a default"))
     };
@@ -570,16 +557,6 @@ fn mpc_config(
         preview_noise: t.real_req(key!(CTRL_MPC, "preview_noise"))?,
         preview_seed: int(t, key!(CTRL_MPC, "preview_seed"))? as u64,
         formulation: match t.choice(key!(CTRL_MPC, "formulation"))? {
-            Some("condensed") if nominal.body.is_some() => {
-                return Err(t.error(
-                    "formulation",
-                    format!(
-                        "model \"{}\" has only the sparse formulation (one QP over the corner forces)",
-                        nominal.model.name()
-                    ),
-                    Some("remove `formulation`".into()),
-                ));
-            }
             Some("condensed") => Formulation::Condensed,
             _ => Formulation::Sparse,
         },
@@ -608,11 +585,11 @@ fn quarter<'a>(design: &'a LqProblem, law: &'static str) -> Result<&'a LqCar, Er
 }
 
 /// The MPC of the scenario on the problem `car`, sampled at `rate` Hz.
-fn mpc(scn: &Scenario, cfg: &MpcConfig, car: &LqCar, rate: f64) -> Mpc {
+fn mpc(scn: &Scenario, cfg: &MpcConfig, car: &LqCar, rate: f64) -> Mpc<4, 1> {
     let preview = (cfg.preview > 0)
-        .then(|| Preview::new(build_road(&scn.road), cfg.preview_noise, cfg.preview_seed));
+        .then(|| Preview::of_road(build_road(&scn.road), cfg.preview_noise, cfg.preview_seed));
     let updates = (scn.sim.duration * rate).ceil() as usize + 1;
-    Mpc::designed(car, cfg, scn.travel_limit, preview, updates)
+    Mpc::designed(&car.model(), cfg, scn.travel_limit, preview, updates)
 }
 
 /// Runs `outer` over the inner loop on its plant, both with the controller's nominal model.

@@ -1,23 +1,21 @@
-//! Constrained model-predictive control with road preview (std). The QP is solved by Clarabel
-//! (the reference, [`qp`]) or by the Riccati interior-point method of
-//! [`crate::linalg::lq_ipm`] ([`riccati`]), chosen by [`QpSolver`]: same problem, same minimiser
-//! to the solvers' tolerances (`tests/mpc_solvers.rs`).
+//! Constrained model-predictive control with road preview (std) of any [`LqModel`]: the
+//! quarter car (one force) and the multi-corner models (one force a corner). The QP is solved by
+//! Clarabel (the reference, [`qp`], sparse or condensed) or by the Riccati interior-point method
+//! of [`crate::linalg::lq_ipm`] ([`riccati`]), chosen by [`QpSolver`]: same problem, same
+//! minimiser to the solvers' tolerances (`tests/mpc_solvers.rs`).
 //!
-//! At every sample the controller measures the relative state ξ_0 of the linear quarter car
-//! (see [`LqCar`]), reads `preview` samples of the road ahead, solves the QP of [`qp`] over
-//! `horizon` samples and applies the first force. The prediction model is the exact ZOH
-//! discretisation of the controller's nominal car at its own rate, the terminal cost the DARE
-//! solution of the same discrete problem, so with no active constraint and no preview the command
-//! is the discrete LQR command −K ξ_0.
+//! At every sample the controller measures the model state x̃_0, reads `preview` samples of the
+//! road ahead, solves the QP over `horizon` samples and applies the first forces. The
+//! prediction model is the model's exact ZOH discretisation at the controller's own rate, the
+//! terminal cost the DARE solution of the same discrete problem, so with no active constraint
+//! and no preview the command is the discrete LQR command −K x̃_0.
 //!
 //! # Road preview
 //!
-//! A look-ahead sensor is modelled by a [`Preview`]: its own instance of the scenario's road
-//! (the same seeded profile as the simulated one) sampled at t + jT for j = 0 … `preview`, with
-//! optional seeded Gaussian height noise (ChaCha8) on the samples ahead (j ≥ 1). The road
-//! velocities w_j = (z_r(t + (j+1)T) − z_r(t + jT))/T enter the prediction for j < `preview`;
-//! beyond the preview (or with `preview = 0`) w = 0: the road is an unknown disturbance frozen at
-//! its current height.
+//! A look-ahead sensor ([`Preview`]) reads each wheel's road at t + jT for j = 0 … `preview`
+//! (the samples ahead with optional seeded noise). The predicted heights r_k are those samples,
+//! then frozen at the last one: beyond the preview (or with `preview = 0`, from the measured
+//! height) the road is an unknown disturbance standing at its last known height, w = 0.
 //!
 //! # Failures
 //!
@@ -25,30 +23,28 @@
 //! clamped to the force and force-rate limits; each such sample is counted (`qp_failures`) and
 //! warned in `/log`.
 
-pub mod corners;
 pub mod qp;
 pub mod riccati;
+mod scaling;
 
 use std::time::Instant;
 
 use clarabel::solver::SolverStatus;
 use nalgebra::SVector;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
 
 use crate::SimError;
 use crate::control::lq::car::{LqCar, LqWeights};
+use crate::control::lq::model::LqModel;
 use crate::control::lq::outer::{LqLaw, TRACKING_SIGNALS, concat};
+use crate::control::lq::preview::Preview;
 use crate::control::two_loop::DEMAND_SIGNALS;
 use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
 use crate::metrics::{MetricSet, MetricValue};
-use crate::plant::{QuarterCar, QuarterCarParams};
-use crate::road::Road;
-use crate::signal::SignalInfo;
-pub use corners::{CornerLq, CornerMpc, CornerPreview};
-pub use qp::{Formulation, MpcQp, QpLimits, QpResult};
+use crate::plant::corner::MultiCorner;
+use crate::plant::{QuarterCar, QuarterCarParams, RoadSample};
+use crate::signal::{InputVector, SignalInfo};
+pub use qp::{Formulation, MpcQp, QpLimits};
 pub use riccati::RiccatiQp;
 
 /// Which solver solves the MPC's QP (`solver` key).
@@ -84,44 +80,6 @@ pub struct MpcConfig {
     pub formulation: Formulation,
     /// The QP solver.
     pub solver: QpSolver,
-}
-
-/// A look-ahead road sensor: the road profile sampled ahead of the wheel, with optional noise.
-pub struct Preview {
-    road: Box<dyn Road + Send>,
-    noise: Option<(Normal<f64>, ChaCha8Rng)>,
-}
-
-impl Preview {
-    /// A sensor reading `road` exactly (`noise` = 0) or with Gaussian height noise of standard
-    /// deviation `noise` m drawn from a ChaCha8 stream seeded with `seed`.
-    pub fn new(road: Box<dyn Road + Send>, noise: f64, seed: u64) -> Self {
-        let noise = (noise > 0.0).then(|| {
-            (
-                Normal::new(0.0, noise).expect("noise is finite and positive"),
-                ChaCha8Rng::seed_from_u64(seed),
-            )
-        });
-        Self { road, noise }
-    }
-
-    /// Fills `w[j]` with the previewed mean road velocity over [t + jT, t + (j+1)T] for the first
-    /// `n` entries and zero after; the height at t itself (j = 0) is measured exactly.
-    fn velocities(&mut self, t: f64, period: f64, n: usize, w: &mut [f64]) {
-        let mut z_prev = self.road.sample(t).height;
-        for (j, wj) in w.iter_mut().enumerate() {
-            if j >= n {
-                *wj = 0.0;
-                continue;
-            }
-            let mut z = self.road.sample(t + (j + 1) as f64 * period).height;
-            if let Some((dist, rng)) = self.noise.as_mut() {
-                z += dist.sample(rng);
-            }
-            *wj = (z - z_prev) / period;
-            z_prev = z;
-        }
-    }
 }
 
 /// Most failure warnings written to `/log` (all are counted).
@@ -197,109 +155,122 @@ impl QpRecord {
     }
 }
 
-/// The quarter-car QP on its solver (both boxed: kilobytes each, built once).
-enum Backend {
-    Clarabel(Box<MpcQp>),
-    Riccati(Box<RiccatiQp>),
+/// One solve's outcome, as the MPC reads it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QpResult {
+    /// The solver's status (Clarabel's, or the Riccati solver's mapped to it).
+    pub status: SolverStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Largest travel slack over the corners at the first predicted sample L σ_1, m (0 unless
+    /// solved).
+    pub travel_slack: f64,
+    /// Largest tyre-force slack over the corners at the first predicted sample F_s τ_1, N (0
+    /// unless solved).
+    pub tyre_slack: f64,
 }
 
-impl Backend {
-    fn car(&self) -> &LqCar {
-        match self {
-            Self::Clarabel(qp) => qp.car(),
-            Self::Riccati(qp) => qp.car(),
-        }
-    }
-    fn limits(&self) -> &QpLimits {
-        match self {
-            Self::Clarabel(qp) => qp.limits(),
-            Self::Riccati(qp) => qp.limits(),
-        }
-    }
-    fn set_tolerance(&mut self, tol: f64) {
-        match self {
-            Self::Clarabel(qp) => qp.set_tolerance(tol),
-            Self::Riccati(qp) => qp.set_tolerance(tol),
-        }
-    }
-    fn solve(&mut self, xi: &SVector<f64, 4>, f_prev: f64, w: &[f64]) -> QpResult {
-        match self {
-            Self::Clarabel(qp) => qp.solve(xi, f_prev, w),
-            Self::Riccati(qp) => qp.solve(xi, f_prev, w),
-        }
-    }
+/// What a solver hands back: status, iterations, the first scaled forces ũ_0 and the
+/// normalised travel and tyre slacks at the first predicted sample.
+pub(super) struct Outcome<const C: usize> {
+    status: SolverStatus,
+    iterations: u32,
+    u0: SVector<f64, C>,
+    travel: SVector<f64, C>,
+    tyre: SVector<f64, C>,
 }
 
-/// The MPC controller on the linear quarter car.
-pub struct Mpc {
-    qp: Backend,
-    cfg: MpcConfig,
-    preview: Option<Preview>,
-    w: Vec<f64>,
-    force: f64,
+/// The QP on its solver (both boxed: kilobytes each, built once).
+enum Backend<const N: usize, const C: usize> {
+    Clarabel(Box<MpcQp<N, C>>),
+    Riccati(Box<RiccatiQp<N, C>>),
+}
+
+/// The MPC law of a sampled LQ model (module doc).
+pub struct Mpc<const N: usize, const C: usize> {
+    qp: Backend<N, C>,
+    lq: LqModel<N, C>,
+    force_max: f64,
+    /// Force change per sample Ḟ_max T, N.
+    force_step: f64,
+    travel: Option<f64>,
+    /// Road samples previewed ahead (at most what the constraints use).
+    preview: usize,
+    sensor: Option<Preview<C>>,
+    /// Predicted road heights r_0 … r_{H+1}, m.
+    r: Vec<SVector<f64, C>>,
+    force: SVector<f64, C>,
+    /// The last QP's first forces before the projection onto the hard box, N.
+    first: SVector<f64, C>,
     last: Option<QpResult>,
-    fallback: bool,
     record: QpRecord,
 }
 
-impl Mpc {
-    /// MPC of the nominal car `p` sampled at `rate` Hz, with travel limit `travel` (m) and an
-    /// optional preview sensor; `expected_updates` presizes the solve-time record so that the run
-    /// loop does not allocate.
-    ///
-    /// # Errors
-    ///
-    /// The DARE's error when the weights make the problem ill posed.
-    pub fn new(
-        p: &QuarterCarParams,
-        cfg: &MpcConfig,
-        rate: f64,
-        travel: Option<f64>,
-        preview: Option<Preview>,
-        expected_updates: usize,
-    ) -> Result<Self, RiccatiError> {
-        let car = LqCar::new(p, &cfg.weights, 1.0 / rate)?;
-        Ok(Self::designed(&car, cfg, travel, preview, expected_updates))
-    }
-
-    /// MPC of an already designed problem `car` (sampled at its period; the scenario parser
-    /// solves the DARE while validating the weights and keeps it); the other arguments as in
-    /// [`Mpc::new`].
+impl<const N: usize, const C: usize> Mpc<N, C> {
+    /// The MPC of an already designed model `lq` (sampled at its period; the scenario parser
+    /// solves the DARE while validating the weights and keeps it), with travel limit `travel`
+    /// (m), an optional preview sensor, and room for `expected_updates` solve times (so that
+    /// the run loop does not allocate).
     pub fn designed(
-        car: &LqCar,
+        lq: &LqModel<N, C>,
         cfg: &MpcConfig,
         travel: Option<f64>,
-        preview: Option<Preview>,
+        sensor: Option<Preview<C>>,
         expected_updates: usize,
     ) -> Self {
-        let period = car.period;
         let lim = QpLimits {
             horizon: cfg.horizon,
             force_max: cfg.force_max,
-            force_step: cfg.force_rate_max * period,
+            force_step: cfg.force_rate_max * lq.period,
             travel,
             penalty: cfg.slack_penalty,
             formulation: cfg.formulation,
         };
         let qp = match cfg.solver {
-            QpSolver::Clarabel => Backend::Clarabel(Box::new(MpcQp::new(car, &lim))),
-            QpSolver::Riccati => Backend::Riccati(Box::new(RiccatiQp::new(car, &lim))),
+            QpSolver::Clarabel => Backend::Clarabel(Box::new(MpcQp::new(lq, &lim))),
+            QpSolver::Riccati => Backend::Riccati(Box::new(RiccatiQp::new(lq, &lim))),
         };
         Self {
             qp,
-            cfg: *cfg,
-            preview,
-            w: vec![0.0; cfg.horizon + 1],
-            force: 0.0,
+            lq: *lq,
+            force_max: cfg.force_max,
+            force_step: lim.force_step,
+            travel,
+            preview: cfg.preview.min(lq.heights_needed(cfg.horizon)),
+            sensor,
+            r: vec![SVector::zeros(); cfg.horizon + 2],
+            force: SVector::zeros(),
+            first: SVector::zeros(),
             last: None,
-            fallback: false,
             record: QpRecord::with_capacity(expected_updates),
         }
     }
 
-    /// The discrete problem the QP and the fallback share.
-    pub fn model(&self) -> &LqCar {
-        self.qp.car()
+    /// The MPC of the multi-corner model `plant` (the controller's model) at `rate` Hz; the
+    /// other arguments as in [`Mpc::designed`].
+    ///
+    /// # Errors
+    ///
+    /// The DARE's error when the weights make the problem ill posed.
+    pub fn corners<P: MultiCorner<N, C>>(
+        plant: &P,
+        cfg: &MpcConfig,
+        rate: f64,
+        travel: Option<f64>,
+        sensor: Option<Preview<C>>,
+        expected_updates: usize,
+    ) -> Result<Self, RiccatiError>
+    where
+        [f64; C]: InputVector,
+        [RoadSample; C]: Default,
+    {
+        let lq = LqModel::corners(plant, &cfg.weights, 1.0 / rate)?;
+        Ok(Self::designed(&lq, cfg, travel, sensor, expected_updates))
+    }
+
+    /// The model the QP and the fallback share.
+    pub fn model(&self) -> &LqModel<N, C> {
+        &self.lq
     }
 
     /// Samples whose QP was not solved (LQR fallback).
@@ -312,102 +283,195 @@ impl Mpc {
         self.last.as_ref()
     }
 
+    /// The last QP's status and first forces (N) as the solver returned them, before the
+    /// projection onto the hard box.
+    pub fn qp_forces(&self) -> (SolverStatus, [f64; C]) {
+        let status = self.last.map_or(SolverStatus::Unsolved, |r| r.status);
+        (status, self.first.into())
+    }
+
     /// Sets the QP solver's tolerance (Clarabel's gap and feasibility tolerances, default 1e-8;
     /// the Riccati solver's ε, default 1e-9): the solver comparison solves to 1e-12.
     pub fn set_tolerance(&mut self, tol: f64) {
-        self.qp.set_tolerance(tol);
+        match &mut self.qp {
+            Backend::Clarabel(qp) => qp.set_tolerance(tol),
+            Backend::Riccati(qp) => qp.set_tolerance(tol),
+        }
     }
 
-    /// Takes over from a law that held `force` (N): the next QP's rate limit starts from it
-    /// (bumpless transfer; the solver comparison of `tests/mpc_solvers.rs` keeps two MPCs on
-    /// the same held command this way).
-    pub fn hold(&mut self, force: f64) {
-        self.force = force;
+    /// Takes over from a law that held `forces` (N): the next QP's rate limits start from them
+    /// (bumpless transfer; `tests/mpc_solvers.rs` keeps two MPCs on the same held forces).
+    pub fn hold(&mut self, forces: [f64; C]) {
+        self.force = SVector::from(forces);
     }
 
-    /// One MPC step from relative state `xi` at time `t`, s: the force to hold, N.
-    pub fn step(&mut self, t: f64, xi: &SVector<f64, 4>) -> f64 {
-        let period = self.qp.car().period;
-        let n = self.cfg.preview.min(self.cfg.horizon + 1);
-        match self.preview.as_mut() {
-            Some(pv) if n > 0 => pv.velocities(t, period, n, &mut self.w),
-            _ => self.w.fill(0.0),
+    /// The forces allowed for corner `i` this sample: within the force limit and within one
+    /// sample's rate limit of the held command (never empty: the held command is inside the
+    /// force box).
+    fn hard_box(&self, i: usize) -> (f64, f64) {
+        let held = self.force[i];
+        (
+            (-self.force_max).max(held - self.force_step),
+            self.force_max.min(held + self.force_step),
+        )
+    }
+
+    /// One step from plant state `x` on road `road` at time `t` (s), for a model from the rest
+    /// state ([`LqModel::deviation`]): the forces to hold, N.
+    pub fn step(&mut self, t: f64, x: &SVector<f64, N>, road: &[RoadSample; C]) -> [f64; C] {
+        let xt = self.lq.deviation(x, road);
+        self.command(t, &xt, &LqModel::<N, C>::heights(road)).into()
+    }
+
+    /// One step from model state `xt` at time `t` (s) with the measured road heights `r0` (m;
+    /// the preview sensor, when there is one, measures them itself): the forces to hold, N.
+    pub fn command(
+        &mut self,
+        t: f64,
+        xt: &SVector<f64, N>,
+        r0: &SVector<f64, C>,
+    ) -> SVector<f64, C> {
+        // Predicted road heights: measured now, previewed ahead, then frozen.
+        self.r[0] = *r0;
+        let n = self.preview;
+        match self.sensor.as_mut() {
+            Some(s) if n > 0 => s.heights(t, self.lq.period, n, &mut self.r),
+            _ => {}
+        }
+        for k in n + 1..self.r.len() {
+            self.r[k] = self.r[k - 1];
         }
         let start = Instant::now();
-        let res = self.qp.solve(xi, self.force, &self.w);
+        let held = self.force;
+        let sol = match &mut self.qp {
+            Backend::Clarabel(qp) => qp.solve(xt, &held, &self.r),
+            Backend::Riccati(qp) => qp.solve(xt, &held, &self.r),
+        };
         self.record.timed(start);
-        let (lo, hi) = self.hard_box();
-        self.fallback = res.status != SolverStatus::Solved;
-        self.force = if self.fallback {
-            self.record
-                .failed(t, res.status, res.iterations, "clamped LQR command");
-            self.qp.car().lqr_force(xi).clamp(lo, hi)
-        } else {
+        let solved = sol.status == SolverStatus::Solved;
+        self.first = sol.u0 * self.force_max;
+        let lqr = self.lq.lqr_forces(xt);
+        let mut next = SVector::<f64, C>::zeros();
+        let (mut travel_slack, mut tyre_slack) = (0.0f64, 0.0f64);
+        for i in 0..C {
+            let f = if solved {
+                self.force_max * sol.u0[i]
+            } else {
+                lqr[i]
+            };
             // Interior-point iterates meet the inequalities to the solver's tolerance (~1e-8
             // relative); projecting onto the hard box makes the force and rate limits exact.
-            res.force.clamp(lo, hi)
-        };
-        self.last = Some(res);
-        self.force
+            let (lo, hi) = self.hard_box(i);
+            next[i] = f.clamp(lo, hi);
+            if solved {
+                if let Some(lim) = self.travel {
+                    travel_slack = travel_slack.max(lim * sol.travel[i].max(0.0));
+                }
+                tyre_slack = tyre_slack.max(self.lq.static_load[i] * sol.tyre[i].max(0.0));
+            }
+        }
+        if !solved {
+            let fallback = if C == 1 {
+                "clamped LQR command"
+            } else {
+                "clamped LQR forces"
+            };
+            self.record.failed(t, sol.status, sol.iterations, fallback);
+        }
+        self.last = Some(QpResult {
+            status: sol.status,
+            iterations: sol.iterations,
+            travel_slack,
+            tyre_slack,
+        });
+        self.force = next;
+        next
     }
 
-    /// The forces allowed this sample: within the force limits and within one sample's rate
-    /// limit of the held command (never empty: the held command is inside the force box).
-    fn hard_box(&self) -> (f64, f64) {
-        let lim = self.qp.limits();
-        let lo = (-lim.force_max).max(self.force - lim.force_step);
-        let hi = lim.force_max.min(self.force + lim.force_step);
-        (lo, hi)
+    /// Values of the MPC's own fields (after `f_des` on the quarter car).
+    fn qp_signal_values(&self, out: &mut [f64]) {
+        let r = self.last.unwrap_or(QpResult {
+            status: SolverStatus::Unsolved,
+            iterations: 0,
+            travel_slack: 0.0,
+            tyre_slack: 0.0,
+        });
+        out[0] = r.status as u32 as f64;
+        out[1] = f64::from(r.iterations);
+        out[2] = self.record.solve_time();
+        out[3] = r.travel_slack;
+        out[4] = r.tyre_slack;
     }
 }
 
-const SIGNALS: [SignalInfo; 6] = [
-    SignalInfo::new(
-        "f_des",
-        "N",
-        "MPC force (first move of the QP, or the fallback)",
-    ),
+impl Mpc<4, 1> {
+    /// MPC of the nominal quarter car `p` sampled at `rate` Hz ([`LqCar`]); the other arguments
+    /// as in [`Mpc::designed`].
+    ///
+    /// # Errors
+    ///
+    /// The DARE's error when the weights make the problem ill posed.
+    pub fn new(
+        p: &QuarterCarParams,
+        cfg: &MpcConfig,
+        rate: f64,
+        travel: Option<f64>,
+        preview: Option<Preview<1>>,
+        expected_updates: usize,
+    ) -> Result<Self, RiccatiError> {
+        let car = LqCar::new(p, &cfg.weights, 1.0 / rate)?;
+        Ok(Self::designed(
+            &car.model(),
+            cfg,
+            travel,
+            preview,
+            expected_updates,
+        ))
+    }
+}
+
+/// The MPC's own log fields (the quarter car's follow its `f_des`).
+const QP_SIGNALS: [SignalInfo; 5] = [
     SignalInfo::new(
         "qp_status",
         "",
-        "Clarabel SolverStatus code (1 solved; otherwise the clamped LQR command is used)",
+        "Clarabel SolverStatus code (1 solved; otherwise the clamped LQR forces are used)",
     ),
     SignalInfo::new("qp_iterations", "", "interior-point iterations"),
     SignalInfo::new("qp_solve_time", "s", "wall time of the QP update and solve"),
     SignalInfo::new(
         "travel_slack",
         "m",
-        "predicted travel-limit violation at the next sample",
+        "largest predicted travel-limit violation at the next sample (over the corners)",
     ),
     SignalInfo::new(
         "tyre_slack",
         "N",
-        "predicted dynamic tyre force above the static load at the next sample",
+        "largest predicted dynamic tyre force above the static load at the next sample",
     ),
 ];
 
-impl LqLaw for Mpc {
+/// The quarter car's fields: its force, then [`QP_SIGNALS`].
+const SIGNALS: [SignalInfo; 6] = concat::<6>(
+    &[SignalInfo::new(
+        "f_des",
+        "N",
+        "MPC force (first move of the QP, or the fallback)",
+    )],
+    &QP_SIGNALS,
+);
+
+impl LqLaw for Mpc<4, 1> {
     const SIGNALS: &'static [SignalInfo] = &SIGNALS;
     const TWO_LOOP_SIGNALS: &'static [SignalInfo] = &concat::<9>(&DEMAND_SIGNALS, &SIGNALS);
     const TRACKING_SIGNALS: &'static [SignalInfo] = &concat::<10>(&TRACKING_SIGNALS, &SIGNALS);
 
     fn force(&mut self, t: f64, xi: &SVector<f64, 4>) -> f64 {
-        self.step(t, xi)
+        self.command(t, xi, &SVector::zeros())[0]
     }
     fn signal_values(&self, out: &mut [f64]) {
-        let r = self.last.unwrap_or(QpResult {
-            status: SolverStatus::Unsolved,
-            iterations: 0,
-            force: 0.0,
-            travel_slack: 0.0,
-            tyre_slack: 0.0,
-        });
-        out[0] = self.force;
-        out[1] = r.status as u32 as f64;
-        out[2] = f64::from(r.iterations);
-        out[3] = self.record.solve_time();
-        out[4] = r.travel_slack;
-        out[5] = r.tyre_slack;
+        out[0] = self.force[0];
+        self.qp_signal_values(&mut out[1..]);
     }
     fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
         self.record.drain_warnings(emit);
@@ -417,10 +481,10 @@ impl LqLaw for Mpc {
     }
 }
 
-impl Controller<4, QuarterCar> for Mpc {
+impl Controller<4, QuarterCar> for Mpc<4, 1> {
     fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
         let xi = LqCar::state(cx.x.as_slice(), cx.road);
-        Ok(self.step(cx.t, &xi))
+        Ok(self.command(cx.t, &xi, &SVector::from([cx.road.height]))[0])
     }
     fn signals(&self) -> &'static [SignalInfo] {
         &SIGNALS
@@ -429,13 +493,36 @@ impl Controller<4, QuarterCar> for Mpc {
         LqLaw::signal_values(self, out);
     }
     fn desired_force(&self) -> Option<f64> {
-        Some(self.force)
+        Some(self.force[0])
     }
     fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
         LqLaw::drain_warnings(self, emit);
     }
     fn extra_metrics(&self, out: &mut MetricSet) {
         LqLaw::extra_metrics(self, out);
+    }
+}
+
+impl<P, const N: usize, const C: usize> Controller<N, P> for Mpc<N, C>
+where
+    P: MultiCorner<N, C>,
+    [f64; C]: InputVector,
+    [RoadSample; C]: Default,
+{
+    fn update(&mut self, cx: &Context<'_, N, P>) -> Result<[f64; C], SimError> {
+        Ok(self.step(cx.t, cx.x, cx.road))
+    }
+    fn signals(&self) -> &'static [SignalInfo] {
+        &QP_SIGNALS
+    }
+    fn signal_values(&self, out: &mut [f64]) {
+        self.qp_signal_values(out);
+    }
+    fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
+        self.record.drain_warnings(emit);
+    }
+    fn extra_metrics(&self, out: &mut MetricSet) {
+        self.record.metrics(out);
     }
 }
 

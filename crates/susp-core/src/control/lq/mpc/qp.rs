@@ -1,60 +1,66 @@
-//! The MPC quadratic program and its Clarabel solver, built once and updated in place, in two
-//! formulations of the same problem ([`Formulation`]).
+//! The MPC quadratic program of any [`LqModel`] on Clarabel, built once and updated in place,
+//! in two formulations of the same problem ([`Formulation`]).
 //!
 //! Sparse: decision variables z (Clarabel minimises ½ zᵀPz + qᵀz subject to A z + s = b,
 //! s ∈ K):
 //!
 //! ```text
-//! z = (ũ_0 … ũ_{H−1},  ξ_1 … ξ_H,  σ_1 … σ_H,  τ_1 … τ_H)
+//! z = (ũ_0 … ũ_{H−1},  x̂_1 … x̂_H,  σ_1 … σ_H,  τ_1 … τ_H)
 //! ```
 //!
-//! with the force scaled as F = f_max ũ (so every column is O(1)), the predicted relative states
-//! ξ_k (see [`LqCar`]), travel slacks σ_k (fraction of the travel limit; only when `[limits]
-//! travel` is set) and tyre slacks τ_k (fraction of the static load). The problem is
+//! with the forces scaled as f = f_max ũ and the states x̂ = D⁻¹ x̃ (`scaling.rs`; D = I for
+//! the quarter car) so that every column is O(1), travel slacks σ_k (per corner, fraction of
+//! the travel limit; only when `[limits] travel` is set) and tyre slacks τ_k (fraction of the
+//! static load). The problem is
 //!
 //! ```text
-//! min  Σ_{k<H} (ξ_kᵀQξ_k + 2ξ_kᵀN F_k + R F_k²) + ξ_Hᵀ S ξ_H + ρ Σ_k (σ_k + τ_k)
-//! s.t. ξ_{k+1} = A_d ξ_k + B_d F_k + E_d w_k                       (zero cone)
-//!      |F_k| ≤ F_max,  |F_k − F_{k−1}| ≤ Ḟ_max T  (F_{−1}: the held command)   (hard)
-//!      |ξ_{k,1}| ≤ L (1 + σ_k)                                      (soft travel)
-//!      k_t ξ_{k,3} + b_t (ξ_{k,4} − w_k) ≤ F_s (1 + τ_k)             (soft lift-off)
-//!      σ_k, τ_k ≥ 0
+//! min  Σ_{k<H} (x̃_kᵀQx̃_k + 2x̃_kᵀN f_k + f_kᵀR f_k) + x̃_Hᵀ S x̃_H + ρ Σ_k (σ_k + τ_k)
+//! s.t. x̃_{k+1} = A_d x̃_k + B_d f_k + E_d w_k                      (zero cone)
+//!      |f_k,i| ≤ F_max,  |f_k,i − f_k−1,i| ≤ Ḟ_max T  (f_−1: the held command)   (hard)
+//!      |travel_i·x̃_k + o_t| ≤ L (1 + σ_k,i)                          (soft travel)
+//!      g_i tyre_i·x̃_k + o_f ≤ F_s,i (1 + τ_k,i)                       (soft lift-off)
+//!      σ, τ ≥ 0
 //! ```
 //!
-//! ξ_0 is the measurement, so its cost term 2ξ_0ᵀN F_0 is linear in ũ_0 (in q) and its dynamics
-//! enter b. The L1 slack penalty is exact (the hard solution is recovered whenever it exists) for
-//! ρ above the constraints' Lagrange multipliers, and the problem is always feasible: the force
+//! (the road's velocities w_k and row offsets o of [`LqModel::offsets`]). x̃_0 is the
+//! measurement, so its cost term 2x̃_0ᵀN f_0 is linear in ũ_0 (in q) and its dynamics enter b.
+//! The L1 slack penalty is exact (the hard solution is recovered whenever it exists) for ρ
+//! above the constraints' Lagrange multipliers, and the problem is always feasible: the force
 //! and rate boxes contain the held command, and the slacks absorb any state violation. Only q
-//! (through ξ_0) and b (ξ_0, the road preview w_k, F_{−1}) change between samples, so the
-//! sparsity pattern and the KKT symbolic factorisation are fixed.
+//! (through x̃_0) and b (x̃_0, the road, f_−1) change between samples, so the sparsity pattern
+//! and the KKT symbolic factorisation are fixed.
 //!
 //! Condensed: the states are eliminated with the prediction
 //!
 //! ```text
-//! ξ_k = A_d^k ξ_0 + Σ_{j<k} A_d^(k−1−j) (B_d F_j + E_d w_j) = Φ_k ξ_0 + Γ_k ũ + Ψ_k w
+//! x̂_k = Â^k x̂_0 + Σ_{j<k} Â^(k−1−j) (B̂ f_j + c_j) = Φ_k x̂_0 + Γ_k ũ + Ψ_k c,   c_j = Ê w_j
 //! ```
 //!
-//! leaving z = (ũ, σ, τ) (3H variables instead of 7H) with a dense Hessian
-//! P_u = 2 (Σ_k Γ_kᵀ W_k Γ_k + f_max Σ_{k<H} (Γ_kᵀ N e_kᵀ + e_k Nᵀ Γ_k) + R f_max² I), W_k = Q
-//! (k < H) or S (k = H), no equalities, and travel and tyre rows dense in ũ (lower triangular).
-//! The per-sample data are q_u = G_x ξ_0 + G_w w and the state rows of b, b_0 + B_x ξ_0 + B_w w,
-//! with matrices formed once. Same minimiser as the sparse problem (tested).
+//! leaving z = (ũ, σ, τ) with a dense Hessian
+//! P_u = 2 (Σ_k Γ_kᵀ W_k Γ_k + f_max Σ_{k<H} (Γ_kᵀ N E_kᵀ + E_k Nᵀ Γ_k) + f_max² diag(R)),
+//! W_k = Q (k < H) or S (k = H), E_k the columns of ũ_k, no equalities, and the soft rows dense
+//! in ũ (block lower triangular). The per-sample data are q_u = G_x x̂_0 + G_c c and the soft
+//! rows of b, b_0 + B_x x̂_0 + B_c c − o, with the matrices formed once. Same minimiser as the
+//! sparse problem (tested).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
+    DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SupportedConeT,
     VectorProblemDataUpdate, ZeroConeT,
 };
-use nalgebra::{DMatrix, DVectorView, DVectorViewMut, SMatrix, SVector};
+use nalgebra::{DMatrix, DVector, DVectorViewMut, RowSVector, SVector};
 
-use crate::control::lq::car::LqCar;
+use super::Outcome;
+use super::scaling::Scaled;
+use crate::control::lq::model::{LqModel, QpOrder};
 
 /// How the QP is posed to the solver (same minimiser).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Formulation {
-    /// States as variables, dynamics as equalities: 7H variables, sparse KKT.
+    /// States as variables, dynamics as equalities: (N + 3C) H variables (the quarter car 7H),
+    /// sparse KKT.
     Sparse,
-    /// States eliminated: 3H variables, dense Hessian and dense state rows.
+    /// States eliminated: 3C H variables, dense Hessian and dense soft rows.
     Condensed,
 }
 
@@ -73,21 +79,6 @@ pub struct QpLimits {
     pub penalty: f64,
     /// Formulation.
     pub formulation: Formulation,
-}
-
-/// One solve's outcome.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct QpResult {
-    /// Clarabel's status.
-    pub status: SolverStatus,
-    /// Interior-point iterations.
-    pub iterations: u32,
-    /// First force F_0, N.
-    pub force: f64,
-    /// Travel slack at the first predicted sample L σ_1, m.
-    pub travel_slack: f64,
-    /// Tyre-force slack at the first predicted sample F_s τ_1, N.
-    pub tyre_slack: f64,
 }
 
 /// Triplet lists for a sparse matrix.
@@ -172,146 +163,217 @@ impl Rows {
     }
 }
 
-/// Column layout of the decision vector shared by both formulations: ũ_0 … ũ_{H−1} first,
-/// then (sparse only) the states, then the slacks.
-#[derive(Debug, Clone, Copy)]
-struct Columns {
+/// Column layout of the decision vector (both formulations) and the rows the per-sample data
+/// go to.
+#[derive(Debug, Clone, Default)]
+struct Layout {
+    /// Horizon H and corners C.
     h: usize,
-    /// First travel-slack column (σ_1), when there is a travel limit.
-    sigma: Option<usize>,
-    /// First tyre-slack column (τ_1).
-    tau: usize,
-    /// Number of variables.
-    n: usize,
+    c: usize,
+    /// State columns (N H sparse, 0 condensed).
+    states: usize,
+    travel: bool,
+    /// First rate row (its right-hand side carries f_−1).
+    rate: usize,
+    /// The upper travel row of each (k, i), C (k − 1) + i (the lower one follows it).
+    travel_rows: Vec<usize>,
+    /// The tyre row of each (k, i).
+    tyre_rows: Vec<usize>,
 }
 
-/// The hard input rows of both formulations (force box, then rate box, in units of ũ): returns
-/// the row of the first rate constraint, whose right-hand side carries F_{−1}.
-fn input_rows(r: &mut Rows, h: usize, du: f64) -> usize {
-    for k in 0..h {
-        r.push([(k, 1.0)], 1.0);
-        r.push([(k, -1.0)], 1.0);
+impl Layout {
+    fn u(&self, k: usize, i: usize) -> usize {
+        self.c * k + i
     }
-    let rate = r.b.len();
-    for k in 0..h {
-        let prev = k.checked_sub(1);
-        r.push([(k, 1.0)].into_iter().chain(prev.map(|p| (p, -1.0))), du);
-        r.push([(k, -1.0)].into_iter().chain(prev.map(|p| (p, 1.0))), du);
+    fn x<const N: usize>(&self, k: usize, j: usize) -> usize {
+        self.c * self.h + N * (k - 1) + j
     }
-    rate
+    fn sigma(&self, k: usize, i: usize) -> usize {
+        self.c * self.h + self.states + self.c * (k - 1) + i
+    }
+    fn tau(&self, k: usize, i: usize) -> usize {
+        let travel = if self.travel { self.c * self.h } else { 0 };
+        self.c * self.h + self.states + travel + self.c * (k - 1) + i
+    }
+    fn vars(&self) -> usize {
+        self.tau(self.h, self.c - 1) + 1
+    }
 }
 
-/// Where the per-sample data go, by formulation.
-enum Data {
-    /// b rows 0..4H are the dynamics; the tyre rows start at `tyre`.
-    Sparse { tyre: usize },
-    /// q_u = G_x ξ_0 + G_w w; the state rows `first..first + B_x.nrows()` of b get
-    /// B_x ξ_0 + B_w w.
-    Condensed {
-        gx: DMatrix<f64>,
-        gw: DMatrix<f64>,
-        bx: DMatrix<f64>,
-        bw: DMatrix<f64>,
-        first: usize,
-    },
+/// The entries of `e` that are not zero (structural zeros of the kinematic rows are skipped).
+fn nonzero(mut e: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
+    e.retain(|&(_, v)| v != 0.0);
+    e
 }
 
-/// The MPC problem and its solver.
-pub struct MpcQp {
-    car: LqCar,
+/// The hard input rows of both formulations (force box, then rate box, in units of ũ): sets
+/// the layout's first rate row. An unlimited rate keeps its rows with a bound no step reaches.
+fn input_rows(r: &mut Rows, l: &mut Layout, du: f64) {
+    for k in 0..l.h {
+        for i in 0..l.c {
+            r.push([(l.u(k, i), 1.0)], 1.0);
+            r.push([(l.u(k, i), -1.0)], 1.0);
+        }
+    }
+    l.rate = r.b.len();
+    for k in 0..l.h {
+        for i in 0..l.c {
+            for sign in [1.0, -1.0] {
+                let prev = k.checked_sub(1).map(|p| (l.u(p, i), -sign));
+                r.push([(l.u(k, i), sign)].into_iter().chain(prev), du.min(1e9));
+            }
+        }
+    }
+}
+
+/// The soft rows of both formulations, in the model's slack order: `state(row, g, k)` gives
+/// the entries of g x̂_k in the row about to be pushed (and records its data).
+fn soft_rows<const N: usize, const C: usize>(
+    r: &mut Rows,
+    l: &mut Layout,
+    lq: &LqModel<N, C>,
+    sc: &Scaled<N, C>,
+    travel: Option<f64>,
+    state: &mut dyn FnMut(usize, &RowSVector<f64, N>, usize) -> Vec<(usize, f64)>,
+) {
+    let (h, after_row) = (l.h, lq.order == QpOrder::Corners);
+    if let Some(lim) = travel {
+        for k in 1..=h {
+            for i in 0..C {
+                l.travel_rows.push(r.b.len());
+                for sign in [1.0, -1.0] {
+                    let g = sc.travel.row(i) * sign;
+                    let mut e = state(r.b.len(), &g, k);
+                    e.push((l.sigma(k, i), -lim));
+                    r.push(e, lim);
+                }
+                if after_row {
+                    r.push([(l.sigma(k, i), -1.0)], 0.0);
+                }
+            }
+        }
+        if !after_row {
+            bounds(r, h, C, |k, i| l.sigma(k, i));
+        }
+    }
+    for k in 1..=h {
+        for i in 0..C {
+            l.tyre_rows.push(r.b.len());
+            let g = sc.tyre.row(i) * lq.tyre_gain[i];
+            let mut e = state(r.b.len(), &g, k);
+            e.push((l.tau(k, i), -lq.static_load[i]));
+            r.push(e, lq.static_load[i]);
+            if after_row {
+                r.push([(l.tau(k, i), -1.0)], 0.0);
+            }
+        }
+    }
+    if !after_row {
+        bounds(r, h, C, |k, i| l.tau(k, i));
+    }
+}
+
+/// The slack bounds −s ≤ 0 of the slacks in columns `col(k, i)`, k = 1 … H, i < C.
+fn bounds(r: &mut Rows, h: usize, c: usize, col: impl Fn(usize, usize) -> usize) {
+    for k in 1..=h {
+        for i in 0..c {
+            r.push([(col(k, i), -1.0)], 0.0);
+        }
+    }
+}
+
+/// The condensed formulation's per-sample maps (module doc).
+struct Condensed {
+    gx: DMatrix<f64>,
+    gc: DMatrix<f64>,
+    bx: DMatrix<f64>,
+    bc: DMatrix<f64>,
+    /// The first soft row (row r of B_x, B_c is row `first + r` of b).
+    first: usize,
+    /// The stacked stage inputs c, scaled states.
+    c: DVector<f64>,
+}
+
+/// The MPC problem of a model and its Clarabel solver.
+pub struct MpcQp<const N: usize, const C: usize> {
+    lq: LqModel<N, C>,
     lim: QpLimits,
+    sc: Scaled<N, C>,
     solver: DefaultSolver<f64>,
     q: Vec<f64>,
-    /// q with ξ_0 = 0, w = 0 (the slack penalties).
+    /// q with x̃_0 = 0 (the slack penalties).
     q0: Vec<f64>,
     b: Vec<f64>,
-    /// b of the problem with ξ_0 = 0, w = 0, F_{−1} = 0 (the constant part).
+    /// b with x̃_0 = 0, a standing road, f_−1 = 0 (the constant part).
     b0: Vec<f64>,
-    /// Row of the first rate constraint.
-    rate: usize,
-    cols: Columns,
-    data: Data,
+    l: Layout,
+    condensed: Option<Condensed>,
 }
 
-impl MpcQp {
-    /// Builds the QP for `car` (its period is the MPC sample time) and sets up the solver.
-    pub fn new(car: &LqCar, lim: &QpLimits) -> Self {
+impl<const N: usize, const C: usize> MpcQp<N, C> {
+    /// Builds the QP of `lq` (its period is the MPC sample time) and sets up the solver.
+    pub fn new(lq: &LqModel<N, C>, lim: &QpLimits) -> Self {
         let h = lim.horizon;
-        let states = match lim.formulation {
-            Formulation::Sparse => 4 * h,
-            Formulation::Condensed => 0,
-        };
-        let sigma = lim.travel.map(|_| h + states);
-        let tau = h + states + if sigma.is_some() { h } else { 0 };
-        let cols = Columns {
+        let fs = lim.force_max;
+        let sc = Scaled::new(lq, fs, h);
+        let mut l = Layout {
             h,
-            sigma,
-            tau,
-            n: tau + h,
-        };
-        let mut q = vec![0.0; cols.n];
-        for k in 0..h {
-            if let Some(s) = sigma {
-                q[s + k] = lim.penalty;
-            }
-            q[tau + k] = lim.penalty;
-        }
-        let (p, eq, ineq, rate, data) = match lim.formulation {
-            Formulation::Sparse => sparse(car, lim, &cols),
-            Formulation::Condensed => condensed(car, lim, &cols),
-        };
-        // Equalities (zero cone) first, then the inequalities (nonnegative cone).
-        let n_eq = eq.b.len();
-        let mut a = eq.a;
-        for ((i, j), v) in ineq.a.i.iter().zip(&ineq.a.j).zip(&ineq.a.v) {
-            a.add(n_eq + i, *j, *v);
-        }
-        let b: Vec<f64> = eq.b.iter().chain(&ineq.b).copied().collect();
-        let m = b.len();
-        let cones: [SupportedConeT<f64>; 2] = [ZeroConeT(n_eq), NonnegativeConeT(m - n_eq)];
-        let settings = settings();
-        let pm = p.into_csc(cols.n, cols.n);
-        let am = a.into_csc(m, cols.n);
-        let solver = DefaultSolver::new(&pm, &q, &am, &b, &cones, settings)
-            .expect("the MPC QP is well formed by construction");
-        let shift = |d: Data| match d {
-            Data::Sparse { tyre } => Data::Sparse { tyre: n_eq + tyre },
-            Data::Condensed {
-                gx,
-                gw,
-                bx,
-                bw,
-                first,
-            } => Data::Condensed {
-                gx,
-                gw,
-                bx,
-                bw,
-                first: n_eq + first,
+            c: C,
+            states: match lim.formulation {
+                Formulation::Sparse => N * h,
+                Formulation::Condensed => 0,
             },
+            travel: lim.travel.is_some(),
+            ..Layout::default()
         };
+        let nz = l.vars();
+        let mut q = vec![0.0; nz];
+        for k in 1..=h {
+            for i in 0..C {
+                if l.travel {
+                    q[l.sigma(k, i)] = lim.penalty;
+                }
+                q[l.tau(k, i)] = lim.penalty;
+            }
+        }
+        let (p, rows, n_eq, condensed) = match lim.formulation {
+            Formulation::Sparse => {
+                let (p, rows, n_eq) = sparse(lq, &sc, lim, &mut l);
+                (p, rows, n_eq, None)
+            }
+            Formulation::Condensed => {
+                let (p, rows, c) = condensed(lq, &sc, lim, &mut l);
+                (p, rows, 0, Some(c))
+            }
+        };
+        let m = rows.b.len();
+        let cones: [SupportedConeT<f64>; 2] = [ZeroConeT(n_eq), NonnegativeConeT(m - n_eq)];
+        let solver = DefaultSolver::new(
+            &p.into_csc(nz, nz),
+            &q,
+            &rows.a.into_csc(m, nz),
+            &rows.b,
+            &cones,
+            settings(),
+        )
+        .expect("the MPC QP is well formed by construction");
         Self {
-            car: *car,
+            lq: *lq,
             lim: *lim,
+            sc,
             solver,
             q0: q.clone(),
             q,
-            b0: b.clone(),
-            b,
-            rate: n_eq + rate,
-            cols,
-            data: shift(data),
+            b0: rows.b.clone(),
+            b: rows.b,
+            l,
+            condensed,
         }
     }
 
-    /// The discrete problem behind the QP.
-    pub fn car(&self) -> &LqCar {
-        &self.car
-    }
-
-    /// The QP's limits.
-    pub fn limits(&self) -> &QpLimits {
-        &self.lim
+    /// The model behind the QP.
+    pub fn model(&self) -> &LqModel<N, C> {
+        &self.lq
     }
 
     /// Sets Clarabel's gap and feasibility tolerances to `tol` (default 1e-8).
@@ -321,242 +383,229 @@ impl MpcQp {
             .expect("only tolerances change");
     }
 
-    /// Solves for measured state `xi`, held command `f_prev` (N) and road velocities `w`
-    /// (w_0 … w_H, m/s; zeros for no preview). No allocation besides Clarabel's own.
-    pub fn solve(&mut self, xi: &SVector<f64, 4>, f_prev: f64, w: &[f64]) -> QpResult {
-        let car = &self.car;
-        let h = self.lim.horizon;
-        let fs = self.lim.force_max;
-        debug_assert_eq!(w.len(), h + 1);
+    /// Writes this sample's data into q and b and solves: the measured x̃_0 (dynamics and
+    /// cross term), the held forces `held` (N, the rate rows) and the predicted road heights
+    /// `r` (r_0 … r_{H+1}, m: their velocities drive the dynamics, their offsets shift the soft
+    /// rows). No allocation besides Clarabel's own.
+    pub(super) fn solve(
+        &mut self,
+        xt: &SVector<f64, N>,
+        held: &SVector<f64, C>,
+        r: &[SVector<f64, C>],
+    ) -> Outcome<C> {
+        let (lq, sc, l) = (&self.lq, &self.sc, &self.l);
+        let (h, fs) = (l.h, self.lim.force_max);
+        let x0 = sc.state(xt);
         self.q.copy_from_slice(&self.q0);
         self.b.copy_from_slice(&self.b0);
-        self.b[self.rate] += f_prev / fs;
-        self.b[self.rate + 1] -= f_prev / fs;
-        match &self.data {
-            Data::Sparse { tyre } => {
-                // q: the ξ_0 cross term on ũ_0; b: dynamics and the tyre force's road velocity.
-                self.q[0] = 2.0 * fs * car.n.dot(xi);
-                let x1 = car.ad * xi;
-                self.b[..4].copy_from_slice(x1.as_slice());
-                for (k, wk) in w.iter().take(h).enumerate() {
-                    for i in 0..4 {
-                        self.b[4 * k + i] += car.ed[i] * wk;
+        match self.condensed.as_mut() {
+            None => {
+                for i in 0..C {
+                    let cross = match lq.order {
+                        QpOrder::Quarter => sc.n.column(i).dot(&x0),
+                        QpOrder::Corners => (sc.n.column(i).transpose() * x0)[0],
+                    };
+                    self.q[l.u(0, i)] = 2.0 * fs * cross;
+                }
+                let x1 = sc.ad * x0;
+                for k in 0..h {
+                    let d = sc.ed * lq.velocity(r, k);
+                    for j in 0..N {
+                        self.b[N * k + j] += d[j] + if k == 0 { x1[j] } else { 0.0 };
                     }
                 }
-                for (k, wk) in w.iter().skip(1).take(h).enumerate() {
-                    self.b[tyre + k] += car.p.bt * wk;
-                }
             }
-            Data::Condensed {
-                gx,
-                gw,
-                bx,
-                bw,
-                first,
-            } => {
-                let w = DVectorView::from_slice(w, h + 1);
-                let mut qu = DVectorViewMut::from_slice(&mut self.q[..h], h);
-                qu.gemv(1.0, gx, xi, 0.0);
-                qu.gemv(1.0, gw, &w, 1.0);
-                let rows = bx.nrows();
-                let mut bs = DVectorViewMut::from_slice(&mut self.b[*first..], rows);
-                bs.gemv(1.0, bx, xi, 1.0);
-                bs.gemv(1.0, bw, &w, 1.0);
+            Some(cd) => {
+                for k in 0..h {
+                    let d = sc.ed * lq.velocity(r, k);
+                    cd.c.rows_mut(N * k, N).copy_from(&d);
+                }
+                let mut qu = DVectorViewMut::from_slice(&mut self.q[..C * h], C * h);
+                qu.gemv(1.0, &cd.gx, &x0, 0.0);
+                qu.gemv(1.0, &cd.gc, &cd.c, 1.0);
+                let rows = cd.bx.nrows();
+                let mut bs = DVectorViewMut::from_slice(&mut self.b[cd.first..], rows);
+                bs.gemv(1.0, &cd.bx, &x0, 1.0);
+                bs.gemv(1.0, &cd.bc, &cd.c, 1.0);
+            }
+        }
+        for i in 0..C {
+            self.b[l.rate + 2 * i] += held[i] / fs;
+            self.b[l.rate + 2 * i + 1] -= held[i] / fs;
+        }
+        for k in 1..=h {
+            let (travel, tyre) = lq.offsets(r, k);
+            for i in 0..C {
+                let at = C * (k - 1) + i;
+                if let (Some(o), true) = (travel, l.travel) {
+                    self.b[l.travel_rows[at]] -= o[i];
+                    self.b[l.travel_rows[at] + 1] += o[i];
+                }
+                self.b[l.tyre_rows[at]] -= tyre[i];
             }
         }
         solve(&mut self.solver, &self.q, &self.b);
         let sol = &self.solver.solution;
-        QpResult {
+        Outcome {
             status: sol.status,
             iterations: sol.iterations,
-            force: fs * sol.x[0],
-            travel_slack: match (self.lim.travel, self.cols.sigma) {
-                (Some(l), Some(s)) => l * sol.x[s].max(0.0),
-                _ => 0.0,
-            },
-            tyre_slack: car.static_load() * sol.x[self.cols.tau].max(0.0),
+            u0: SVector::from_fn(|i, _| sol.x[l.u(0, i)]),
+            travel: SVector::from_fn(|i, _| if l.travel { sol.x[l.sigma(1, i)] } else { 0.0 }),
+            tyre: SVector::from_fn(|i, _| sol.x[l.tau(1, i)]),
         }
     }
 }
 
-/// Hessian, equality rows, inequality rows, first rate row and data map of one formulation.
-type Built = (Triplets, Rows, Rows, usize, Data);
-
-/// The slack rows σ_k, τ_k ≥ 0 (after the state rows that use them).
-fn slack_rows(r: &mut Rows, cols: &Columns, sigma: bool) {
-    let first = if sigma { cols.sigma } else { Some(cols.tau) };
-    if let Some(c) = first {
-        for k in 0..cols.h {
-            r.push([(c + k, -1.0)], 0.0);
-        }
-    }
-}
-
-/// The sparse formulation (module docs).
-fn sparse(car: &LqCar, lim: &QpLimits, cols: &Columns) -> Built {
-    let h = lim.horizon;
-    let fs = lim.force_max;
-    let ix = |k: usize, i: usize| h + 4 * (k - 1) + i;
-
-    // Cost (upper triangle of P; Clarabel's ½ zᵀPz, hence the factors 2).
+/// The sparse formulation (module doc): Hessian, rows (dynamics first) and their number.
+fn sparse<const N: usize, const C: usize>(
+    lq: &LqModel<N, C>,
+    sc: &Scaled<N, C>,
+    lim: &QpLimits,
+    l: &mut Layout,
+) -> (Triplets, Rows, usize) {
+    let (h, fs) = (l.h, lim.force_max);
+    // Cost: upper triangle of P (Clarabel's ½ zᵀPz, hence the factors 2).
     let mut p = Triplets::default();
     for k in 0..h {
-        p.add(k, k, 2.0 * car.r * fs * fs);
-        if k >= 1 {
-            for i in 0..4 {
-                p.add(k, ix(k, i), 2.0 * car.n[i] * fs);
+        for i in 0..C {
+            for j in i..C {
+                p.add(l.u(k, i), l.u(k, j), 2.0 * lq.r[(i, j)] * fs * fs);
+            }
+            if k >= 1 {
+                for a in 0..N {
+                    p.add(l.u(k, i), l.x::<N>(k, a), 2.0 * sc.n[(a, i)] * fs);
+                }
             }
         }
     }
     for k in 1..=h {
-        let w = if k == h { &car.s } else { &car.q };
-        for j in 0..4 {
-            for i in 0..=j {
-                p.add(ix(k, i), ix(k, j), 2.0 * w[(i, j)]);
+        let w = if k == h { &sc.s } else { &sc.q };
+        for col in 0..N {
+            for a in 0..=col {
+                p.add(l.x::<N>(k, a), l.x::<N>(k, col), 2.0 * w[(a, col)]);
             }
         }
     }
-
-    let mut eq = Rows::default();
+    // Dynamics (zero cone; x̂_0 is not a variable: its term Â x̂_0 is in b), then the
+    // inequalities (nonnegative cone), one row list in that order.
+    let mut rows = Rows::default();
     for k in 0..h {
-        for i in 0..4 {
-            // ξ_0 is not a variable: its term A_d ξ_0 is in b.
-            let prev = (0..if k >= 1 { 4 } else { 0 }).map(|j| (ix(k, j), -car.ad[(i, j)]));
-            eq.push(
-                [(ix(k + 1, i), 1.0), (k, -car.bd[i] * fs)]
-                    .into_iter()
-                    .chain(prev),
-                0.0,
-            );
+        for row in 0..N {
+            let mut e = vec![(l.x::<N>(k + 1, row), 1.0)];
+            if k >= 1 {
+                e.extend((0..N).map(|j| (l.x::<N>(k, j), -sc.ad[(row, j)])));
+            }
+            e.extend((0..C).map(|i| (l.u(k, i), -sc.bd[(row, i)] * fs)));
+            rows.push(nonzero(e), 0.0);
         }
     }
-    let mut ineq = Rows::default();
-    let rate = input_rows(&mut ineq, h, lim.force_step / fs);
-    if let (Some(l), Some(s)) = (lim.travel, cols.sigma) {
-        for k in 1..=h {
-            ineq.push([(ix(k, 0), 1.0), (s + k - 1, -l)], l);
-            ineq.push([(ix(k, 0), -1.0), (s + k - 1, -l)], l);
-        }
-        slack_rows(&mut ineq, cols, true);
-    }
-    let fst = car.static_load();
-    let tyre = ineq.b.len();
-    for k in 1..=h {
-        ineq.push(
-            [
-                (ix(k, 2), car.p.kt),
-                (ix(k, 3), car.p.bt),
-                (cols.tau + k - 1, -fst),
-            ],
-            fst,
-        );
-    }
-    slack_rows(&mut ineq, cols, false);
-    (p, eq, ineq, rate, Data::Sparse { tyre })
+    let n_eq = rows.b.len();
+    input_rows(&mut rows, l, lim.force_step / fs);
+    let cols = l.clone();
+    soft_rows(&mut rows, l, lq, sc, lim.travel, &mut |_, g, k| {
+        nonzero((0..N).map(|j| (cols.x::<N>(k, j), g[j])).collect())
+    });
+    (p, rows, n_eq)
 }
 
-/// The condensed formulation (module docs).
-fn condensed(car: &LqCar, lim: &QpLimits, cols: &Columns) -> Built {
-    let h = lim.horizon;
-    let fs = lim.force_max;
-    // Prediction ξ_k = Φ_k ξ_0 + Γ_k ũ + Ψ_k w for k = 0..H, by the recursion
-    // Φ_{k+1} = A Φ_k, Γ_{k+1} = A Γ_k + B f_max e_kᵀ, Ψ_{k+1} = A Ψ_k + E e_kᵀ.
-    let mut phi = vec![SMatrix::<f64, 4, 4>::identity()];
-    let mut gam = vec![DMatrix::<f64>::zeros(4, h)];
-    let mut psi = vec![DMatrix::<f64>::zeros(4, h + 1)];
+/// The condensed formulation (module doc): Hessian, rows and the per-sample maps.
+fn condensed<const N: usize, const C: usize>(
+    lq: &LqModel<N, C>,
+    sc: &Scaled<N, C>,
+    lim: &QpLimits,
+    l: &mut Layout,
+) -> (Triplets, Rows, Condensed) {
+    let (h, fs) = (l.h, lim.force_max);
+    let (nu, nc) = (C * h, N * h);
+    let a = DMatrix::from_column_slice(N, N, sc.ad.as_slice());
+    // Prediction x̂_k = Φ_k x̂_0 + Γ_k ũ + Ψ_k c, k = 0 … H:
+    // Φ_{k+1} = Â Φ_k, Γ_{k+1} = Â Γ_k + B̂ f_max E_kᵀ, Ψ_{k+1} = Â Ψ_k + I at stage k.
+    let mut phi = vec![DMatrix::<f64>::identity(N, N)];
+    let mut gam = vec![DMatrix::<f64>::zeros(N, nu)];
+    let mut psi = vec![DMatrix::<f64>::zeros(N, nc)];
     for k in 0..h {
-        phi.push(car.ad * phi[k]);
-        let mut g = DMatrix::from_iterator(4, 4, car.ad.iter().copied()) * &gam[k];
-        let mut s = DMatrix::from_iterator(4, 4, car.ad.iter().copied()) * &psi[k];
-        for i in 0..4 {
-            g[(i, k)] += car.bd[i] * fs;
-            s[(i, k)] += car.ed[i];
+        phi.push(&a * &phi[k]);
+        let mut g = &a * &gam[k];
+        let mut s = &a * &psi[k];
+        for r in 0..N {
+            for i in 0..C {
+                g[(r, C * k + i)] += sc.bd[(r, i)] * fs;
+            }
+            s[(r, N * k + r)] += 1.0;
         }
         gam.push(g);
         psi.push(s);
     }
-    let dyn4 = |m: &SMatrix<f64, 4, 4>| DMatrix::from_iterator(4, 4, m.iter().copied());
-    let n_row = DMatrix::from_iterator(1, 4, car.n.iter().copied());
-    // Hessian and linear-term maps (Clarabel's ½ zᵀPz: P = 2 × the quadratic form).
-    let mut hu = DMatrix::<f64>::identity(h, h) * (car.r * fs * fs);
-    let mut gx = DMatrix::<f64>::zeros(h, 4);
-    let mut gw = DMatrix::<f64>::zeros(h, h + 1);
+    let dense = |m: &[f64], rows: usize, cols: usize| DMatrix::from_column_slice(rows, cols, m);
+    let nt = dense(sc.n.transpose().as_slice(), C, N);
+    // ½ ũᵀ H_u ũ + ũᵀ(G_x x̂_0 + G_c c) up to a constant, H_u = 2 × the quadratic form.
+    let mut hu = DMatrix::<f64>::zeros(nu, nu);
+    let mut gx = DMatrix::<f64>::zeros(nu, N);
+    let mut gc = DMatrix::<f64>::zeros(nu, nc);
     for k in 0..=h {
-        let wk = dyn4(if k == h { &car.s } else { &car.q });
+        let wk = dense(
+            if k == h {
+                sc.s.as_slice()
+            } else {
+                sc.q.as_slice()
+            },
+            N,
+            N,
+        );
         let gt_w = gam[k].transpose() * &wk;
         hu += &gt_w * &gam[k];
-        gx += &gt_w * dyn4(&phi[k]);
-        gw += &gt_w * &psi[k];
+        gx += &gt_w * &phi[k];
+        gc += &gt_w * &psi[k];
         if k < h {
-            // The cross term 2 ξ_kᵀ N F_k, F_k = f_max ũ_k.
-            let cross = (&n_row * &gam[k]) * fs; // 1 × H: Nᵀ Γ_k f_max
-            for j in 0..h {
-                hu[(k, j)] += cross[j];
-                hu[(j, k)] += cross[j];
-            }
-            let nx = &n_row * dyn4(&phi[k]) * fs;
-            let nw = &n_row * &psi[k] * fs;
-            for j in 0..4 {
-                gx[(k, j)] += nx[j];
-            }
-            for j in 0..=h {
-                gw[(k, j)] += nw[j];
+            // The cross term 2 x̂_kᵀ N f_k, f_k = f_max ũ_k, and f_kᵀ R f_k.
+            let cross = &nt * &gam[k] * fs; // C × CH: Nᵀ Γ_k f_max
+            let (nx, ncv) = (&nt * &phi[k] * fs, &nt * &psi[k] * fs);
+            for i in 0..C {
+                let row = C * k + i;
+                for j in 0..nu {
+                    hu[(row, j)] += cross[(i, j)];
+                    hu[(j, row)] += cross[(i, j)];
+                }
+                for j in 0..C {
+                    hu[(row, C * k + j)] += lq.r[(i, j)] * fs * fs;
+                }
+                for j in 0..N {
+                    gx[(row, j)] += nx[(i, j)];
+                }
+                for j in 0..nc {
+                    gc[(row, j)] += ncv[(i, j)];
+                }
             }
         }
     }
     let mut p = Triplets::default();
-    for j in 0..h {
+    for j in 0..nu {
         for i in 0..=j {
             p.add(i, j, hu[(i, j)] + hu[(j, i)]);
         }
     }
-    let (gx, gw) = (gx * 2.0, gw * 2.0);
-
-    // Inequalities: inputs, then the state rows (whose b moves with ξ_0 and w), then slacks.
-    let mut ineq = Rows::default();
-    let rate = input_rows(&mut ineq, h, lim.force_step / fs);
-    let first = ineq.b.len();
-    let travel_rows = if lim.travel.is_some() { 2 * h } else { 0 };
-    let mut bx = DMatrix::<f64>::zeros(travel_rows + h, 4);
-    let mut bw = DMatrix::<f64>::zeros(travel_rows + h, h + 1);
-    // Row r: c ξ_k + (slack) ≤ rhs  ⇒  c Γ_k ũ + (slack) ≤ rhs − c Φ_k ξ_0 − c Ψ_k w.
-    let mut state_row = |ineq: &mut Rows, c: [f64; 4], k: usize, slack: (usize, f64), rhs: f64| {
-        let cv = DMatrix::from_row_slice(1, 4, &c);
-        let cg = &cv * &gam[k];
-        let r = ineq.push(
-            (0..k).map(|j| (j, cg[j])).chain(std::iter::once(slack)),
-            rhs,
-        ) - first;
-        bx.set_row(r, &(-(&cv * dyn4(&phi[k]))).row(0));
-        bw.set_row(r, &(-(&cv * &psi[k])).row(0));
-        r
-    };
-    if let (Some(l), Some(s)) = (lim.travel, cols.sigma) {
-        for k in 1..=h {
-            state_row(&mut ineq, [1.0, 0.0, 0.0, 0.0], k, (s + k - 1, -l), l);
-            state_row(&mut ineq, [-1.0, 0.0, 0.0, 0.0], k, (s + k - 1, -l), l);
-        }
-    }
-    let fst = car.static_load();
-    let mut tyre_rows = Vec::with_capacity(h);
-    for k in 1..=h {
-        let c = [0.0, 0.0, car.p.kt, car.p.bt];
-        tyre_rows.push(state_row(&mut ineq, c, k, (cols.tau + k - 1, -fst), fst));
-    }
-    // The tyre force's own road-velocity term −b_t w_k moves to the right-hand side.
-    for (k, r) in tyre_rows.into_iter().enumerate() {
-        bw[(r, k + 1)] += car.p.bt;
-    }
-    if lim.travel.is_some() {
-        slack_rows(&mut ineq, cols, true);
-    }
-    slack_rows(&mut ineq, cols, false);
-    let data = Data::Condensed {
-        gx,
-        gw,
+    // Inequalities: inputs, then the soft rows (whose b moves with x̂_0 and c).
+    let mut rows = Rows::default();
+    input_rows(&mut rows, l, lim.force_step / fs);
+    let first = rows.b.len();
+    let soft = (if lim.travel.is_some() { 3 } else { 0 }) * C * h + 2 * C * h;
+    let mut bx = DMatrix::<f64>::zeros(soft, N);
+    let mut bc = DMatrix::<f64>::zeros(soft, nc);
+    // Row: g x̂_k + (slack) ≤ rhs  ⇒  g Γ_k ũ + (slack) ≤ rhs − g Φ_k x̂_0 − g Ψ_k c.
+    soft_rows(&mut rows, l, lq, sc, lim.travel, &mut |row, g, k| {
+        let gv = dense(g.as_slice(), 1, N);
+        bx.set_row(row - first, &(-(&gv * &phi[k])).row(0));
+        bc.set_row(row - first, &(-(&gv * &psi[k])).row(0));
+        let cg = &gv * &gam[k];
+        nonzero((0..nu).map(|j| (j, cg[j])).collect())
+    });
+    let cd = Condensed {
+        gx: gx * 2.0,
+        gc: gc * 2.0,
         bx,
-        bw,
+        bc,
         first,
+        c: DVector::zeros(nc),
     };
-    (p, Rows::default(), ineq, rate, data)
+    (p, rows, cd)
 }

@@ -1,18 +1,21 @@
-//! The quarter-car MPC QP of [`super::qp`] (sparse form) posed to the structure-exploiting
-//! interior-point solver [`crate::linalg::lq_ipm`] (`solver = "riccati"`): the same cost,
-//! dynamics, hard force and rate boxes and exact-penalty soft rows, so the same minimiser.
+//! The MPC QP of any [`LqModel`] (the sparse problem of [`super::qp`]) posed to the
+//! structure-exploiting interior-point solver [`crate::linalg::lq_ipm`] (`solver = "riccati"`):
+//! the same cost, dynamics, hard force and rate boxes and exact-penalty soft rows in the same
+//! scaled states, so the same minimiser.
 //!
-//! With ũ = F/F_max and the cost ½ zᵀPz of the Clarabel form (P = 2 × the quadratic form), the
-//! solver's data are A = A_d, B = B_d F_max, Q = 2Q, N = 2N F_max, R = 2R F_max², Q_f = 2S,
-//! ū = 1, δ = Ḟ_max T / F_max, c_k = E_d w_k, and the two soft blocks, normalised so that a unit
-//! slack is the same normalised violation as Clarabel's σ and τ:
-//! travel −1 − σ ≤ ξ_1/L ≤ 1 + σ, and lift-off (k_t ξ_3 + b_t ξ_4)/F_s ≤ 1 + b_t w_k/F_s + τ.
+//! With ũ = f/F_max and the cost ½ zᵀPz of the Clarabel form (P = 2 × the quadratic form), the
+//! solver's data are A = Â, B = B̂ F_max, Q = 2Q̂, N = 2N̂ F_max, R = 2R F_max², Q_f = 2Ŝ,
+//! ū = 1, δ = Ḟ_max T / F_max, c_k = Ê w_k, and the two soft blocks, each row normalised by its
+//! limit so that a unit slack is the same normalised violation as Clarabel's σ and τ:
+//! travel −1 − σ ≤ (travel·x̃ + o_t)/L ≤ 1 + σ, and lift-off (g tyre·x̃ + o_f)/F_s ≤ 1 + τ.
 
 use clarabel::solver::SolverStatus;
 use nalgebra::{SMatrix, SVector};
 
-use super::qp::{QpLimits, QpResult};
-use crate::control::lq::car::LqCar;
+use super::Outcome;
+use super::qp::QpLimits;
+use super::scaling::Scaled;
+use crate::control::lq::model::LqModel;
 use crate::linalg::lq_ipm::{IpmSettings, IpmStatus, LqProblem, SoftRows, Stage};
 
 /// The status Clarabel would report for the same outcome (the MPC's fallback and `qp_status`).
@@ -36,40 +39,46 @@ pub fn tolerance(tol: f64) -> IpmSettings {
     }
 }
 
-/// The quarter-car MPC problem on the Riccati interior-point solver, its workspace allocated
+/// The MPC problem of a model on the Riccati interior-point solver, its workspace allocated
 /// once.
-pub struct RiccatiQp {
-    car: LqCar,
-    lim: QpLimits,
-    problem: LqProblem<4, 1, 1>,
-    stages: Vec<Stage<4, 1, 1>>,
+pub struct RiccatiQp<const N: usize, const C: usize> {
+    lq: LqModel<N, C>,
+    sc: Scaled<N, C>,
+    /// The travel limit L the travel rows are normalised by, m (1 without a limit).
+    travel: f64,
+    problem: LqProblem<N, C, C>,
+    stages: Vec<Stage<N, C, C>>,
     settings: IpmSettings,
+    force_max: f64,
 }
 
-impl RiccatiQp {
-    /// The problem of `car` (its period is the sample time) with limits `lim` (`formulation`
+impl<const N: usize, const C: usize> RiccatiQp<N, C> {
+    /// The problem of `lq` (its period is the sample time) with limits `lim` (`formulation`
     /// is not used: the solver works on the stage-wise form).
-    pub fn new(car: &LqCar, lim: &QpLimits) -> Self {
+    pub fn new(lq: &LqModel<N, C>, lim: &QpLimits) -> Self {
         let fs = lim.force_max;
-        let fst = car.static_load();
+        let sc = Scaled::new(lq, fs, lim.horizon);
         let travel = lim.travel.unwrap_or(1.0);
+        let tyre = SMatrix::<f64, C, N>::from_fn(|i, j| {
+            lq.tyre_gain[i] * sc.tyre[(i, j)] / lq.static_load[i]
+        });
         let problem = LqProblem {
-            a: car.ad,
-            b: car.bd * fs,
-            q: car.q * 2.0,
-            n: car.n * (2.0 * fs),
-            r: SMatrix::from_element(2.0 * car.r * fs * fs),
-            qf: car.s * 2.0,
-            u_max: SVector::from_element(1.0),
-            du_max: SVector::from_element(lim.force_step / fs),
+            a: sc.ad,
+            b: sc.bd * fs,
+            q: sc.q * 2.0,
+            n: sc.n * (2.0 * fs),
+            r: lq.r * (2.0 * fs * fs),
+            qf: sc.s * 2.0,
+            u_max: SVector::repeat(1.0),
+            du_max: SVector::repeat((lim.force_step / fs).min(1e9)),
             soft: [
                 SoftRows {
-                    g: SMatrix::<f64, 1, 4>::new(1.0 / travel, 0.0, 0.0, 0.0),
+                    g: sc.travel / travel,
                     lower: lim.travel.is_some(),
                     upper: lim.travel.is_some(),
                 },
                 SoftRows {
-                    g: SMatrix::<f64, 1, 4>::new(0.0, 0.0, car.p.kt / fst, car.p.bt / fst),
+                    g: tyre,
                     lower: false,
                     upper: true,
                 },
@@ -78,26 +87,23 @@ impl RiccatiQp {
         };
         let mut stages = vec![Stage::default(); lim.horizon];
         for st in stages.iter_mut() {
-            st.lo = [SVector::from_element(-1.0); 2];
-            st.hi = [SVector::from_element(1.0); 2];
+            st.lo = [SVector::repeat(-1.0); 2];
+            st.hi = [SVector::repeat(1.0); 2];
         }
         Self {
-            car: *car,
-            lim: *lim,
+            lq: *lq,
+            sc,
+            travel,
             problem,
             stages,
             settings: IpmSettings::default(),
+            force_max: fs,
         }
     }
 
-    /// The discrete problem behind the QP.
-    pub fn car(&self) -> &LqCar {
-        &self.car
-    }
-
-    /// The QP's limits.
-    pub fn limits(&self) -> &QpLimits {
-        &self.lim
+    /// The model behind the QP.
+    pub fn model(&self) -> &LqModel<N, C> {
+        &self.lq
     }
 
     /// Sets the solver's tolerance ε to `tol` (default 1e-9) and ε_gap to `tol`/1000.
@@ -105,29 +111,41 @@ impl RiccatiQp {
         self.settings = tolerance(tol);
     }
 
-    /// Solves for measured state `xi`, held command `f_prev` (N) and road velocities `w`
-    /// (w_0 … w_H, m/s), as [`super::MpcQp::solve`]. Allocation-free.
-    pub fn solve(&mut self, xi: &SVector<f64, 4>, f_prev: f64, w: &[f64]) -> QpResult {
-        let fs = self.lim.force_max;
-        let (ed, bt, fst) = (self.car.ed, self.car.p.bt, self.car.static_load());
+    /// Solves for measured state `xt`, held forces `held` (N) and road heights `r`, as
+    /// [`super::MpcQp`]'s solve. Allocation-free.
+    pub(super) fn solve(
+        &mut self,
+        xt: &SVector<f64, N>,
+        held: &SVector<f64, C>,
+        r: &[SVector<f64, C>],
+    ) -> Outcome<C> {
+        let (lq, lim) = (&self.lq, self.travel);
         for (k, st) in self.stages.iter_mut().enumerate() {
-            st.c = ed * w[k];
-            st.hi[1][0] = 1.0 + bt * w[k + 1] / fst;
+            st.c = self.sc.ed * lq.velocity(r, k);
+            let (travel, tyre) = lq.offsets(r, k + 1);
+            for i in 0..C {
+                if let Some(o) = travel {
+                    st.hi[0][i] = 1.0 - o[i] / lim;
+                    st.lo[0][i] = -1.0 - o[i] / lim;
+                }
+                st.hi[1][i] = 1.0 - tyre[i] / lq.static_load[i];
+            }
         }
+        let x0 = self.sc.state(xt);
         let res = self.problem.solve(
             &mut self.stages,
-            xi,
-            &SVector::from_element(f_prev / fs),
+            &x0,
+            &(held / self.force_max),
             &self.settings,
         );
         let first = &self.stages[0];
         let soft = &self.problem.soft;
-        QpResult {
+        Outcome {
             status: status(res.status),
             iterations: res.iterations,
-            force: fs * first.u()[0],
-            travel_slack: self.lim.travel.map_or(0.0, |l| l * first.slack(0, 0, soft)),
-            tyre_slack: fst * first.slack(1, 0, soft),
+            u0: *first.u(),
+            travel: SVector::from_fn(|i, _| first.slack(0, i, soft)),
+            tyre: SVector::from_fn(|i, _| first.slack(1, i, soft)),
         }
     }
 }
