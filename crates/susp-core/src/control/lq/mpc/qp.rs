@@ -226,6 +226,10 @@ fn input_rows(r: &mut Rows, l: &mut Layout, du: f64) {
     }
 }
 
+/// `state(row, g, k)`: the entries of g x̂_k in soft row `row` (see [`soft_rows`]).
+type StateEntries<'a, const N: usize> =
+    dyn FnMut(usize, &RowSVector<f64, N>, usize) -> Vec<(usize, f64)> + 'a;
+
 /// The soft rows of both formulations, in the model's slack order: `state(row, g, k)` gives
 /// the entries of g x̂_k in the row about to be pushed (and records its data).
 fn soft_rows<const N: usize, const C: usize>(
@@ -234,7 +238,7 @@ fn soft_rows<const N: usize, const C: usize>(
     lq: &LqModel<N, C>,
     sc: &Scaled<N, C>,
     travel: Option<f64>,
-    state: &mut dyn FnMut(usize, &RowSVector<f64, N>, usize) -> Vec<(usize, f64)>,
+    state: &mut StateEntries<'_, N>,
 ) {
     let (h, after_row) = (l.h, lq.order == QpOrder::Corners);
     if let Some(lim) = travel {
