@@ -40,15 +40,22 @@ def study(rel: str, samples: int, duration: float) -> str:
     )
 
 
-def wall(susp: str, file: Path) -> tuple[float, dict]:
+def wall(susp: str, file: Path) -> tuple[float, object]:
     """The wall time of the study and its report without the MPC's measured QP solve times."""
     cmd = [susp, "run", str(file), "--no-log", "--json", "--jobs", "1"]
     t0 = time.perf_counter()
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     t = time.perf_counter() - t0
-    doc = json.loads(out)
-    doc["statistics"] = {k: v for k, v in doc["statistics"].items() if not k.startswith("qp_solve_time_")}
-    return t, doc
+    return t, measured_out(json.loads(out))
+
+
+def measured_out(doc: object) -> object:
+    """`doc` without the MPC's QP solve times (wall clock: never equal between two runs)."""
+    if isinstance(doc, dict):
+        return {k: measured_out(v) for k, v in doc.items() if not k.startswith("qp_solve_time_")}
+    if isinstance(doc, list):
+        return [measured_out(v) for v in doc]
+    return doc
 
 
 def main() -> None:
