@@ -88,34 +88,15 @@ pub(crate) fn car_outputs_of<const LINEAR: bool>(
     road: &RoadSample,
 ) -> Outputs {
     let (a_s, a_u) = car_accels_of::<LINEAR>(p, x, f, road);
-    let loads = [
-        tyre_force(p, x, road),
-        static_load(p),
-        p.suspension.stop_force_of::<LINEAR>(x[0] - x[2]),
-    ];
-    quarter_outputs([x[0], x[1], x[2], x[3]], road, f, loads, (a_s, a_u))
-}
-
-/// The outputs of a quarter car at states `x` = (z_s, z_s', z_u, z_u') on `road` from what its
-/// derivative computes: the actuator force `f`, the tyre force, static load and stop force
-/// `loads`, and the body's and wheel's accelerations (also the f64×4 kernels', `kernel_x4.rs`).
-#[inline(always)]
-pub(crate) fn quarter_outputs(
-    x: [f64; 4],
-    road: &RoadSample,
-    f: f64,
-    [tyre_force, static_load, stop_force]: [f64; 3],
-    (a_s, a_u): (f64, f64),
-) -> Outputs {
     let mut corners = [CornerOutputs::default(); MAX_CORNERS];
     corners[0] = CornerOutputs {
         susp_travel: x[0] - x[2],
         susp_velocity: x[1] - x[3],
         tyre_deflection: x[2] - road.height,
-        tyre_force,
-        static_load,
+        tyre_force: tyre_force(p, x, road),
+        static_load: static_load(p),
         actuator_force: f,
-        stop_force,
+        stop_force: p.suspension.stop_force_of::<LINEAR>(x[0] - x[2]),
         wheel_accel: a_u,
     };
     Outputs {
