@@ -588,6 +588,15 @@ impl<const N: usize, P: Plant<N>> KernelX4<N, P> for NoX4 {
     fn derivative(&self, _: &[f64x4; N], _: &[P::Input; 4], _: &P::Road) -> [f64x4; N] {
         match *self {}
     }
+    fn derivative_outputs(
+        &self,
+        _: &[f64x4; N],
+        _: &[P::Input; 4],
+        _: &P::Road,
+        _: impl FnMut(usize, &Outputs),
+    ) -> [f64x4; N] {
+        match *self {}
+    }
 }
 
 impl<const N: usize, P, C, R, const L: usize> Rk4<'_, '_, '_, '_, '_, N, P, C, R, L>
@@ -651,47 +660,67 @@ where
         for k in 0..=n {
             let event = k == next_event;
             let mut live = 0;
-            for ((lane, k1), kernel) in lanes.iter_mut().zip(&mut k1).zip(kernels) {
-                if lane.stopped.is_some() {
-                    continue;
-                }
+            // Between events, four running lanes measure and take their first stage in f64x4.
+            let x4_grid = x4
+                .as_ref()
+                .filter(|_| !event && lanes.iter().all(|l| l.stopped.is_none()));
+            if let Some(x4) = x4_grid {
                 if continuous {
-                    lane.run.u = c;
-                }
-                let run = &mut lane.run;
-                if !event {
-                    // The first stage and the outputs at the grid point in one evaluation.
-                    let (dx, y) = kernel.derivative_outputs(&lane.x, &run.u, &r);
-                    *k1 = dx;
-                    run.accumulate(&*lane.ctrl, t, &y);
-                    live += 1;
-                    continue;
-                }
-                // The first stage and the outputs at the grid point in one evaluation, unless
-                // the controller is about to change the command the stage integrates.
-                let due = run.update_due(k);
-                let x = &lane.x;
-                let measured = (!due).then(|| {
-                    let (dx, y) = kernel.derivative_outputs(x, &run.u, &r);
-                    *k1 = dx;
-                    y
-                });
-                // A plant with feedthrough is measured again under the new command: k1 with it.
-                let mut k1_new = None;
-                let remeasure = |u: &P::Input| {
-                    let (dx, y) = kernel.derivative_outputs(x, u, &r);
-                    k1_new = Some(dx);
-                    y
-                };
-                let sampled = run.sample(&mut *lane.ctrl, (k, t), (x, &r), measured, remeasure);
-                match sampled {
-                    Ok(_) => {
-                        live += 1;
-                        if due {
-                            *k1 = k1_new.unwrap_or_else(|| kernel.derivative(x, &run.u, &r));
-                        }
+                    for lane in lanes.iter_mut() {
+                        lane.run.u = c;
                     }
-                    Err(e) => lane.stopped = Some(e),
+                }
+                let x = to_lanes(core::array::from_fn(|j| &lanes[j].x));
+                let u = core::array::from_fn(|j| lanes[j].run.u);
+                let dx = x4.derivative_outputs(&x, &u, &r, |j, y| {
+                    let lane = &mut lanes[j];
+                    lane.run.accumulate(&*lane.ctrl, t, y);
+                });
+                k1[..4].copy_from_slice(&from_lanes(&dx));
+                live = 4;
+            } else {
+                for ((lane, k1), kernel) in lanes.iter_mut().zip(&mut k1).zip(kernels) {
+                    if lane.stopped.is_some() {
+                        continue;
+                    }
+                    if continuous {
+                        lane.run.u = c;
+                    }
+                    let run = &mut lane.run;
+                    if !event {
+                        // The first stage and the outputs at the grid point in one evaluation.
+                        let (dx, y) = kernel.derivative_outputs(&lane.x, &run.u, &r);
+                        *k1 = dx;
+                        run.accumulate(&*lane.ctrl, t, &y);
+                        live += 1;
+                        continue;
+                    }
+                    // The first stage and the outputs at the grid point in one evaluation, unless
+                    // the controller is about to change the command the stage integrates.
+                    let due = run.update_due(k);
+                    let x = &lane.x;
+                    let measured = (!due).then(|| {
+                        let (dx, y) = kernel.derivative_outputs(x, &run.u, &r);
+                        *k1 = dx;
+                        y
+                    });
+                    // A plant with feedthrough is measured again under the new command: k1 with it.
+                    let mut k1_new = None;
+                    let remeasure = |u: &P::Input| {
+                        let (dx, y) = kernel.derivative_outputs(x, u, &r);
+                        k1_new = Some(dx);
+                        y
+                    };
+                    let sampled = run.sample(&mut *lane.ctrl, (k, t), (x, &r), measured, remeasure);
+                    match sampled {
+                        Ok(_) => {
+                            live += 1;
+                            if due {
+                                *k1 = k1_new.unwrap_or_else(|| kernel.derivative(x, &run.u, &r));
+                            }
+                        }
+                        Err(e) => lane.stopped = Some(e),
+                    }
                 }
             }
             if live == 0 {

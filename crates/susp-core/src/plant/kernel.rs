@@ -65,6 +65,15 @@ pub trait KernelX4<const N: usize, P: Plant<N>>: Sized {
     /// x' = f(x, u, road) of the four lanes (state i of lane j in `x[i]` lane j; lane j's
     /// command `u[j]`) on their common road.
     fn derivative(&self, x: &[f64x4; N], u: &[P::Input; 4], road: &P::Road) -> [f64x4; N];
+    /// The derivative at one point, and lane j's outputs handed to `each(j, outputs)` in turn:
+    /// as [`Kernel::derivative_outputs`] of each plant (the grid point's first stage).
+    fn derivative_outputs(
+        &self,
+        x: &[f64x4; N],
+        u: &[P::Input; 4],
+        road: &P::Road,
+        each: impl FnMut(usize, &Outputs),
+    ) -> [f64x4; N];
 }
 
 /// What runs with one kernel per plant (the engine's RK4 loop over `L` lanes).

@@ -21,8 +21,9 @@
 use wide::f64x4;
 
 use super::kernel::KernelX4;
-use super::quarter_car::static_load;
-use super::{HydraulicQuarterCar, QuarterCar, QuarterCarParams, RoadSample, TyreContact};
+use super::quarter_car::{quarter_outputs, static_load};
+use super::valve::{Valve, ValveOutputs};
+use super::{HydraulicQuarterCar, Outputs, QuarterCar, QuarterCarParams, RoadSample, TyreContact};
 
 /// Lane j of each: plant j's value.
 fn lanes<T>(plants: &[T; 4], f: impl Fn(&T) -> f64) -> f64x4 {
@@ -74,9 +75,9 @@ impl CarX4 {
     }
 
     /// (z_s'', z_u'') under the force `f` on the body (and its reaction on the wheel), as
-    /// `quarter_car::car_accels_of::<true>`.
+    /// `quarter_car::car_accels_of::<true>`, and the tyre force F_t.
     #[inline(always)]
-    fn accels(&self, x: &[f64x4], f: f64x4, road: &RoadSample) -> (f64x4, f64x4) {
+    fn accels(&self, x: &[f64x4], f: f64x4, road: &RoadSample) -> [f64x4; 3] {
         let (zs, vs, zu, vu) = (x[0], x[1], x[2], x[3]);
         let susp = self.ks * (zs - zu) + self.bs * (vs - vu);
         let linear = self.kt * (zu - f64x4::splat(road.height))
@@ -84,7 +85,31 @@ impl CarX4 {
         // TyreContact::force: `if linear < W { linear } else { W }` where unilateral.
         let capped = linear.simd_lt(self.w).bitselect(linear, self.w);
         let tyre = self.unilateral.bitselect(capped, linear);
-        ((f - susp) / self.ms, (susp - tyre - f) / self.mu)
+        [(f - susp) / self.ms, (susp - tyre - f) / self.mu, tyre]
+    }
+
+    /// Lane j's outputs, as `quarter_car::car_outputs_of::<true>` gives them, from the
+    /// derivative's values: the force `f`, and `accels`' accelerations and tyre force.
+    #[inline(always)]
+    fn outputs(
+        &self,
+        j: usize,
+        x: &[f64x4],
+        road: &RoadSample,
+        f: f64x4,
+        at: [f64x4; 3],
+    ) -> Outputs {
+        let lane = |v: f64x4| v.to_array()[j];
+        let [a_s, a_u, tyre] = at.map(lane);
+        // A linear strut has no stops.
+        let loads = [tyre, lane(self.w), 0.0];
+        quarter_outputs(
+            [x[0], x[1], x[2], x[3]].map(lane),
+            road,
+            lane(f),
+            loads,
+            (a_s, a_u),
+        )
     }
 }
 
@@ -99,8 +124,23 @@ impl KernelX4<4, QuarterCar> for QuarterCarX4 {
 
     #[inline(always)]
     fn derivative(&self, x: &[f64x4; 4], u: &[f64; 4], road: &RoadSample) -> [f64x4; 4] {
-        let (a_s, a_u) = self.0.accels(x, f64x4::new(*u), road);
-        [x[1], a_s, x[3], a_u]
+        self.derivative_outputs(x, u, road, |_, _| {})
+    }
+
+    #[inline(always)]
+    fn derivative_outputs(
+        &self,
+        x: &[f64x4; 4],
+        u: &[f64; 4],
+        road: &RoadSample,
+        mut each: impl FnMut(usize, &Outputs),
+    ) -> [f64x4; 4] {
+        let f = f64x4::new(*u);
+        let at = self.0.accels(x, f, road);
+        for j in 0..4 {
+            each(j, &self.0.outputs(j, x, road, f, at));
+        }
+        [x[1], at[0], x[3], at[1]]
     }
 }
 
@@ -120,6 +160,8 @@ pub struct HydraulicX4 {
     /// The laminar band's half-width Δp_t, Pa, and 4 √Δp_t.
     transition: f64x4,
     band_root: f64x4,
+    /// Each lane's valve (for its outputs).
+    valves: [Valve; 4],
 }
 
 impl KernelX4<6, HydraulicQuarterCar> for HydraulicX4 {
@@ -138,14 +180,28 @@ impl KernelX4<6, HydraulicQuarterCar> for HydraulicX4 {
             tau: lanes(&hyd, |h| h.tau),
             transition: lanes(&hyd, |h| h.valve.transition),
             band_root: lanes(&hyd, |h| 4.0 * crate::num::sqrt(h.valve.transition)),
+            valves: hyd.map(|h| h.valve),
         })
     }
 
     #[inline(always)]
     fn derivative(&self, x: &[f64x4; 6], u: &[f64; 4], road: &RoadSample) -> [f64x4; 6] {
+        self.derivative_outputs(x, u, road, |_, _| {})
+    }
+
+    /// The outputs as `HydraulicQuarterCar::outputs_of::<true>`: the car's, and the valve's.
+    #[inline(always)]
+    fn derivative_outputs(
+        &self,
+        x: &[f64x4; 6],
+        u: &[f64; 4],
+        road: &RoadSample,
+        mut each: impl FnMut(usize, &Outputs),
+    ) -> [f64x4; 6] {
         let (p_l, x_v) = (x[4], x[5]);
         let f = self.area * p_l;
-        let (a_s, a_u) = self.car.accels(x, f, road);
+        let at = self.car.accels(x, f, road);
+        let [a_s, a_u, _] = at;
         // Valve::root of Δp = P_s − sgn(x_v) P_L: the signed square root outside the band.
         let dp = self.ps - sgn(x_v) * p_l;
         let abs = dp.abs();
@@ -158,6 +214,15 @@ impl KernelX4<6, HydraulicQuarterCar> for HydraulicX4 {
         }
         let p_dot = self.neg_beta * p_l - self.alpha_area * (x[1] - x[3]) + self.gamma * x_v * root;
         let x_v_dot = (f64x4::new(*u) - x_v) / self.tau;
+        for j in 0..4 {
+            let mut y = self.car.outputs(j, x, road, f, at);
+            let (p_l, x_v) = (p_l.to_array()[j], x_v.to_array()[j]);
+            y.valve = Some(ValveOutputs {
+                supply_exceeded: p_l.abs() >= self.ps.to_array()[j],
+                spool_saturated: self.valves[j].saturated(x_v),
+            });
+            each(j, &y);
+        }
         [x[1], a_s, x[3], a_u, p_dot, x_v_dot]
     }
 }

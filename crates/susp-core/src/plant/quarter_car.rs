@@ -144,6 +144,41 @@ pub(crate) fn car_outputs_of<const LINEAR: bool>(
     }
 }
 
+/// The outputs of a quarter car at states `x` = (z_s, z_s', z_u, z_u') on `road` from what the
+/// f64×4 kernels' derivative computes (`kernel_x4.rs`, lane by lane): the actuator force `f`,
+/// the tyre force, static load and stop force `loads`, and the body's and wheel's accelerations
+/// — the fields [`car_outputs_of`] gives.
+#[inline(always)]
+pub(crate) fn quarter_outputs(
+    x: [f64; 4],
+    road: &RoadSample,
+    f: f64,
+    [tyre_force, static_load, stop_force]: [f64; 3],
+    (a_s, a_u): (f64, f64),
+) -> Outputs {
+    let mut corners = [CornerOutputs::default(); MAX_CORNERS];
+    corners[0] = CornerOutputs {
+        susp_travel: x[0] - x[2],
+        susp_velocity: x[1] - x[3],
+        tyre_deflection: x[2] - road.height,
+        tyre_force,
+        static_load,
+        actuator_force: f,
+        stop_force,
+        wheel_accel: a_u,
+    };
+    Outputs {
+        sprung_accel: a_s,
+        sprung_velocity: x[1],
+        pitch_accel: 0.0,
+        roll_accel: 0.0,
+        n_corners: 1,
+        corners,
+        valve: None,
+        semi_active: None,
+    }
+}
+
 /// The linear quarter car's kernel (`plant/kernel.rs`): with `LINEAR` (a strut of spring and
 /// damper alone, [`super::Suspension::linear_strut`]) without the stop and damper-table tests;
 /// either way the grid point's first stage and outputs in one evaluation. A copy of the plant,
