@@ -7,17 +7,11 @@ Carlo of `--samples` samples over m_s (±30 %) and k_t (±40 %), no logs.
 
     python3 bench/sweep_throughput.py                 # 1 000 samples of 10 s, --jobs 1 and 2
     python3 bench/sweep_throughput.py --memory        # peak RSS, 1 000 vs 10 000 samples
-    python3 bench/sweep_throughput.py --samples 10000 --jobs 2 --baseline OLD_SUSP
-                                                      # this CLI vs another, alternately
 
 After the flat-road figures, the same study (a fifth of the samples, --jobs 1) on a sine road
 (1.27 cm, 2 Hz) and on a harmonic ISO 8608 road (class A at 20 m/s: rougher classes drive this
 open-loop valve past the supply pressure), side by side: the ISO road's target is ≤ 1.2× the
 sine road's ns per sample-step.
-
-With `--baseline`, each figure is measured for the baseline binary and this one alternately
-(baseline, this, baseline, this, …: the mean of `--rounds` runs each), so both see the same
-machine load, and the ratio is printed.
 
 Throughput is simulated RK4 steps per wall-clock second (samples × duration / dt / wall time);
 parallel efficiency is T(1 job) / (2 T(2 jobs)). Peak memory is the maximum resident set size
@@ -81,12 +75,7 @@ def main() -> int:
     ap.add_argument("--samples", type=int, default=1000)
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--memory", action="store_true", help="peak RSS for 1 000 vs 10 000 samples")
-    ap.add_argument("--jobs", type=int, choices=(1, 2), help="only this --jobs (default: 1 and 2)")
-    ap.add_argument("--baseline", type=Path, help="another susp binary, timed alternately with --susp")
-    ap.add_argument("--rounds", type=int, default=2, help="with --baseline: runs of each binary")
     a = ap.parse_args()
-    if a.baseline is not None:
-        return compare(a)
     with tempfile.TemporaryDirectory() as d:
         f = Path(d) / "study.toml"
         if a.memory:
@@ -101,18 +90,16 @@ def main() -> int:
         f.write_text(study(a.samples, a.duration))
         steps = a.samples * round(a.duration / DT)
         walls = {}
-        for jobs in (a.jobs,) if a.jobs else (1, 2):
+        for jobs in (1, 2):
             wall, _ = run(a.susp, f, jobs, timed=False)
             walls[jobs] = wall
             print(
                 f"--jobs {jobs}: {a.samples} samples × {a.duration} s in {wall:.2f} s wall, "
                 f"{steps / wall:.3e} steps/s ({wall / steps * 1e9 * jobs:.1f} ns per step per core)"
             )
-        if len(walls) == 2:
-            print(f"parallel efficiency (2 jobs): {walls[1] / (2 * walls[2]) * 100:.1f} %")
-        if 2 in walls:
-            per_sample_2 = walls[2] / a.samples
-            print(f"projected 10 000 samples on 2 cores: {per_sample_2 * 10000:.1f} s (target 15 s)")
+        print(f"parallel efficiency (2 jobs): {walls[1] / (2 * walls[2]) * 100:.1f} %")
+        per_sample_2 = walls[2] / a.samples
+        print(f"projected 10 000 samples on 2 cores: {per_sample_2 * 10000:.1f} s (target 30 s)")
         n_roads = max(a.samples // 5, 4)
         per_step = {}
         for road in ROADS:
@@ -122,28 +109,6 @@ def main() -> int:
             print(f"{road} road, --jobs 1: {n_roads} samples in {wall:.2f} s, {per_step[road]:.1f} ns per sample-step")
         ratio = per_step["iso8608"] / per_step["sine"]
         print(f"ISO 8608 / sine road: {ratio:.2f}x (target <= 1.2x)")
-    return 0
-
-
-def compare(a: argparse.Namespace) -> int:
-    """The flat-road study under `a.baseline` and `a.susp` alternately (two runs each)."""
-    steps = a.samples * round(a.duration / DT)
-    with tempfile.TemporaryDirectory() as d:
-        f = Path(d) / "study.toml"
-        f.write_text(study(a.samples, a.duration))
-        for jobs in (a.jobs,) if a.jobs else (1, 2):
-            walls: dict[str, list[float]] = {"baseline": [], "this": []}
-            for _ in range(a.rounds):
-                for name, exe in (("baseline", a.baseline), ("this", a.susp)):
-                    walls[name].append(run(exe, f, jobs, timed=False)[0])
-            mean = {k: sum(v) / len(v) for k, v in walls.items()}
-            for name in ("baseline", "this"):
-                print(
-                    f"--jobs {jobs} {name:8s}: {a.samples} samples x {a.duration} s in "
-                    f"{mean[name]:.2f} s wall (runs {', '.join(f'{w:.2f}' for w in walls[name])}), "
-                    f"{mean[name] / steps * 1e9 * jobs:.1f} ns per sample-step per core"
-                )
-            print(f"--jobs {jobs}: this / baseline = {mean['this'] / mean['baseline']:.3f}")
     return 0
 
 

@@ -4,16 +4,14 @@
 //! plant's own derivative and outputs bit for bit — at ordinary states, at the supply pressure
 //! and the laminar band, at signed zeros and at non-finite values — and any of those elements
 //! switched on sends the run to the full model's kernel, which is the plant's own methods bit
-//! for bit too. The f64×4 forms of the plain kernels (`plant/kernel_x4.rs`) are the plant's
-//! derivative in every lane, bit for bit.
+//! for bit too.
 
 use nalgebra::SVector;
 use susp_core::plant::params::{ALLEYNE_HEDRICK, HASHEMIPOUR_2014, PASSENGER_CAR, Preset};
 use susp_core::plant::{
-    DamperTable, HydraulicQuarterCar, HydraulicX4, Kernel, KernelUser, KernelX4, Outputs, Plant,
-    QuarterCar, QuarterCarX4, RoadSample, Stops, TyreContact,
+    DamperTable, HydraulicQuarterCar, Kernel, KernelUser, Outputs, Plant, QuarterCar, RoadSample,
+    Stops, TyreContact,
 };
-use wide::f64x4;
 
 type State = SVector<f64, 6>;
 
@@ -274,60 +272,4 @@ fn the_linear_quarter_cars_kernel_is_the_plant_bit_for_bit_with_or_without_stops
             }
         }
     }
-}
-
-/// Lane j of an f64×4 kernel against plant j's own derivative, for four lanes at four
-/// consecutive points (wrapping) on the road of the first, at every point: every branch of the
-/// model in every lane, with the other lanes elsewhere.
-fn x4_matches_lane_by_lane<const N: usize, P, X>(
-    plants: [&P; 4],
-    pts: &[(SVector<f64, N>, f64, RoadSample)],
-) where
-    P: Plant<N, Input = f64, Road = RoadSample>,
-    X: KernelX4<N, P>,
-{
-    let x4 = X::new(plants).expect("plain plants have an f64x4 form");
-    for i in 0..pts.len() {
-        let lane = |j: usize| &pts[(i + j) % pts.len()];
-        let road = pts[i].2;
-        let x: [f64x4; N] =
-            core::array::from_fn(|s| f64x4::new(core::array::from_fn(|j| lane(j).0[s])));
-        let u = core::array::from_fn(|j| lane(j).1);
-        let got = x4.derivative(&x, &u, &road);
-        for (j, p) in plants.iter().enumerate() {
-            let want = p.derivative(&lane(j).0, &lane(j).1, &road);
-            let got: Vec<f64> = got.iter().map(|v| v.to_array()[j]).collect();
-            assert_eq!(bits(&got), bits(want.as_slice()), "lane {j} at point {i}");
-        }
-    }
-}
-
-#[test]
-fn the_x4_kernels_are_the_plain_kernels_lane_by_lane() {
-    // Different presets, tyre contacts and a perturbed body in the four lanes.
-    let mut heavy = plant(&ALLEYNE_HEDRICK, TyreContact::Bilateral);
-    heavy.car.ms *= 1.3;
-    heavy.car.kt *= 0.7;
-    let hyd = [
-        plant(&ALLEYNE_HEDRICK, TyreContact::Unilateral),
-        plant(&HASHEMIPOUR_2014, TyreContact::Bilateral),
-        plant(&PASSENGER_CAR, TyreContact::Unilateral),
-        heavy,
-    ];
-    x4_matches_lane_by_lane::<6, _, HydraulicX4>(hyd.each_ref(), &points(hyd[0].hyd.ps));
-    let cars = hyd.map(|p| QuarterCar { p: p.car });
-    x4_matches_lane_by_lane::<4, _, QuarterCarX4>(
-        cars.each_ref(),
-        &car_points(ALLEYNE_HEDRICK.hydraulic.ps),
-    );
-    // A plant outside the plain model in any lane: no f64x4 form (the lanes run scalar).
-    let mut rough = hyd;
-    rough[2].hyd.friction.coulomb = 30.0;
-    assert!(HydraulicX4::new(rough.each_ref()).is_none());
-    let mut stops = cars;
-    stops[1].p.suspension.stops = Stops {
-        bump_clearance: 0.05,
-        ..Stops::NONE
-    };
-    assert!(QuarterCarX4::new(stops.each_ref()).is_none());
 }

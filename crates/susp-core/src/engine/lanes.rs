@@ -8,8 +8,6 @@
 //! use). Anything else — and any group whose scenarios differ in more than the vehicle's
 //! parameters — is left to the caller to run sample by sample.
 
-use core::sync::atomic::{AtomicBool, Ordering};
-
 use super::simulate::{RoadValues, simulate_lanes};
 use super::{Error, Hooks, build_road};
 use crate::control::Controller;
@@ -19,34 +17,8 @@ use crate::scenario::Scenario;
 
 /// Samples per group: four independent chains of square roots and divisions keep the core's
 /// floating-point units busy where one leaves them waiting (`bench/sweep_throughput.py`: about
-/// half the time per step of one sample per loop; other widths were not measured), and fill
-/// one `f64x4`.
+/// half the time per step of one sample per loop; other widths were not measured).
 pub const LANES: usize = 4;
-
-/// Whether `wide`'s f64x4 is real SIMD on this target (SSE2, in every x86-64 CPU; NEON on
-/// AArch64; WASM SIMD), chosen when compiling: elsewhere it is an array, slower than the lanes'
-/// interleaved scalar code.
-const SIMD_TARGET: bool = cfg!(any(
-    target_feature = "sse2",
-    target_feature = "simd128",
-    all(target_arch = "aarch64", target_feature = "neon")
-));
-
-/// The switch of [`set_simd`].
-static SIMD: AtomicBool = AtomicBool::new(true);
-
-/// Turns the f64×4 evaluation of the lanes' RK4 stages on (the default) or off, for the whole
-/// process. Both give every sample's result bit for bit, so this only changes the speed: the
-/// tests run the scalar path with it.
-pub fn set_simd(on: bool) {
-    SIMD.store(on, Ordering::Relaxed);
-}
-
-/// Whether groups of [`LANES`] samples whose kernels have an f64×4 form
-/// ([`crate::plant::KernelX4`]) evaluate their stages 2–4 with it.
-pub fn simd() -> bool {
-    SIMD_TARGET && SIMD.load(Ordering::Relaxed)
-}
 
 /// The outcome of each sample of a group.
 pub type LaneResults = [Result<MetricSet, Error>; LANES];

@@ -3,7 +3,6 @@
 //! grid points.
 
 use nalgebra::SVector;
-use wide::f64x4;
 
 use super::config::SimConfig;
 use super::record::{Layout, ROAD_FIELDS, Recorder};
@@ -12,7 +11,7 @@ use crate::SimError;
 use crate::control::{Context, Controller};
 use crate::integrate::{Dopri5, Method, rk4_combine, rk4_stage};
 use crate::metrics::{Accumulator, ControlSample, MetricSet};
-use crate::plant::{Kernel, KernelUser, KernelX4, Outputs, Plant, RoadSample, tyre};
+use crate::plant::{Kernel, KernelUser, Outputs, Plant, RoadSample, tyre};
 use crate::signal::{InputVector, SignalInfo};
 
 /// A plant's road input as log fields.
@@ -89,9 +88,6 @@ fn checked_command<U: InputVector>(t: f64, u: U) -> Result<U, SimError> {
 /// How often the hooks are called, in grid samples.
 const HOOK_EVERY: u64 = 4096;
 
-/// The grid index of an event that does not happen (past every run's last grid point).
-const NEVER: u64 = u64::MAX;
-
 struct Run<'r, 'a, const N: usize, P: Plant<N>> {
     plant: &'r P,
     acc: Accumulator,
@@ -100,11 +96,9 @@ struct Run<'r, 'a, const N: usize, P: Plant<N>> {
     continuous: bool,
     ctrl_every: u64,
     log_every: u64,
-    // The grid indices of the next control update and log sample (`NEVER` for none): a grid
-    // point that is neither needs no test of either (`Run::accumulate`), which lets the RK4
-    // loop run the steps between events without the controller's and the log's bookkeeping.
-    next_ctrl: u64,
-    next_log: u64,
+    // Countdowns to the next control update and log sample: cheaper than a division per step.
+    to_ctrl: u64,
+    to_log: u64,
     dt: f64,
     last_update: Option<f64>,
     plant_buf: Vec<f64>,
@@ -128,17 +122,16 @@ where
         lay: &Layout,
     ) -> Self {
         let ctrl_every = cfg.controller_every();
-        let continuous = cfg.controller_rate().is_none() && ctrl.command_at(0.0).is_some();
         Run {
             plant,
             acc: Accumulator::new(cfg.metrics()),
+            recorders,
             u: P::Input::default(),
-            continuous,
+            continuous: cfg.controller_rate().is_none() && ctrl.command_at(0.0).is_some(),
             ctrl_every,
             log_every: cfg.log_every(),
-            // A continuous (open-loop) command is read at every stage time, not sampled.
-            next_ctrl: if continuous { NEVER } else { 0 },
-            next_log: if recorders.is_empty() { NEVER } else { 0 },
+            to_ctrl: ctrl_every,
+            to_log: cfg.log_every(),
             dt: cfg.dt(),
             last_update: None,
             plant_buf: vec![0.0; lay.plant.len()],
@@ -147,7 +140,6 @@ where
             internals: vec![0.0; ctrl.signals().len()],
             plant_names: lay.plant.iter().map(|s| s.name).collect(),
             ctrl_names: lay.control.iter().map(|s| s.name).collect(),
-            recorders,
         }
     }
 
@@ -155,23 +147,7 @@ where
     /// command), known before [`Run::sample`] counts it down.
     #[inline(always)]
     fn update_due(&self, k: u64) -> bool {
-        k == self.next_ctrl
-    }
-
-    /// The next grid index at which [`Run::sample`] has more to do than [`Run::accumulate`].
-    fn next_event(&self) -> u64 {
-        self.next_ctrl.min(self.next_log)
-    }
-
-    /// The metrics of grid point t with outputs `y`: all that a grid point does between a
-    /// controller's updates and the log's samples.
-    #[inline(always)]
-    fn accumulate<C: Controller<N, P> + ?Sized>(&mut self, ctrl: &C, t: f64, y: &Outputs) {
-        let cs = ControlSample {
-            reference_accel: ctrl.reference_accel(),
-            desired_force: ctrl.desired_force(),
-        };
-        self.acc.push(t, y, &cs);
+        !self.continuous && (k == 0 || self.to_ctrl == 1)
     }
 
     /// Everything that happens at grid point k: measure (or take the outputs `measured` at
@@ -190,8 +166,8 @@ where
     ) -> Result<bool, Error> {
         let mut y = measured.unwrap_or_else(|| self.plant.outputs(x, &self.u, road));
         let mut changed = false;
-        if k == self.next_ctrl {
-            self.next_ctrl = k + self.ctrl_every;
+        let tick = k == 0 || countdown(&mut self.to_ctrl, self.ctrl_every);
+        if !self.continuous && tick {
             let dt = self.last_update.map_or(0.0, |t0| t - t0);
             self.last_update = Some(t);
             self.u = ctrl.update(&Context {
@@ -218,9 +194,12 @@ where
             }
             changed = true;
         }
-        self.accumulate(ctrl, t, &y);
-        if k == self.next_log {
-            self.next_log = k + self.log_every;
+        let cs = ControlSample {
+            reference_accel: ctrl.reference_accel(),
+            desired_force: ctrl.desired_force(),
+        };
+        self.acc.push(t, &y, &cs);
+        if (k == 0 || countdown(&mut self.to_log, self.log_every)) && !self.recorders.is_empty() {
             self.log(ctrl, t, x, &y, road)?;
         }
         Ok(changed)
@@ -310,17 +289,15 @@ where
 /// The caller's progress hook, polled every [`HOOK_EVERY`] grid points.
 struct Progress<'h, 'b> {
     hooks: &'h mut Hooks<'b>,
-    /// The grid index of the next call (`NEVER` without a hook).
-    next_hook: u64,
+    to_hook: u64,
     steps: u64,
 }
 
 impl<'h, 'b> Progress<'h, 'b> {
     fn new(hooks: &'h mut Hooks<'b>, steps: u64) -> Self {
-        let next_hook = if hooks.progress.is_some() { 0 } else { NEVER };
         Self {
             hooks,
-            next_hook,
+            to_hook: HOOK_EVERY,
             steps,
         }
     }
@@ -328,15 +305,25 @@ impl<'h, 'b> Progress<'h, 'b> {
     /// After grid point k at time t: an interruption if the hook asks for one.
     #[inline(always)]
     fn poll(&mut self, k: u64, t: f64) -> Result<(), SimError> {
-        if k == self.next_hook {
-            self.next_hook = k + HOOK_EVERY;
-            if let Some(progress) = self.hooks.progress.as_mut()
-                && !progress(k as f64 / self.steps.max(1) as f64)
-            {
-                return Err(SimError::Interrupted { time: t });
-            }
+        if (k == 0 || countdown(&mut self.to_hook, HOOK_EVERY))
+            && let Some(progress) = self.hooks.progress.as_mut()
+            && !progress(k as f64 / self.steps.max(1) as f64)
+        {
+            return Err(SimError::Interrupted { time: t });
         }
         Ok(())
+    }
+}
+
+/// Counts down from `period`; true (and restarts) when it reaches zero.
+#[inline(always)]
+fn countdown(c: &mut u64, period: u64) -> bool {
+    *c -= 1;
+    if *c == 0 {
+        *c = period;
+        true
+    } else {
+        false
     }
 }
 
@@ -571,44 +558,6 @@ where
 {
     type Output = ();
     fn run<K: Kernel<N, P>>(self, kernels: [K; L]) {
-        self.run_with::<K, NoX4>(kernels);
-    }
-    fn run_x4<K: Kernel<N, P>, X: KernelX4<N, P>>(self, kernels: [K; L]) {
-        self.run_with::<K, X>(kernels);
-    }
-}
-
-/// The kernels without an f64×4 form: none is ever made.
-enum NoX4 {}
-
-impl<const N: usize, P: Plant<N>> KernelX4<N, P> for NoX4 {
-    fn new(_: [&P; 4]) -> Option<Self> {
-        None
-    }
-    fn derivative(&self, _: &[f64x4; N], _: &[P::Input; 4], _: &P::Road) -> [f64x4; N] {
-        match *self {}
-    }
-    fn derivative_outputs(
-        &self,
-        _: &[f64x4; N],
-        _: &[P::Input; 4],
-        _: &P::Road,
-        _: impl FnMut(usize, &Outputs),
-    ) -> [f64x4; N] {
-        match *self {}
-    }
-}
-
-impl<const N: usize, P, C, R, const L: usize> Rk4<'_, '_, '_, '_, '_, N, P, C, R, L>
-where
-    P: Plant<N>,
-    P::Road: RoadValues,
-    C: Controller<N, P> + ?Sized,
-    R: FnMut(f64) -> P::Road,
-{
-    /// The loop, with stages 2–4 of four lanes evaluated by `X` in f64×4 while all four run
-    /// ([`super::lanes::simd`]; one lane, or one that has stopped, runs on the scalar kernels).
-    fn run_with<K: Kernel<N, P>, X: KernelX4<N, P>>(self, kernels: [K; L]) {
         let Rk4 {
             lanes,
             road,
@@ -616,11 +565,6 @@ where
             n,
         } = self;
         let kernels = &kernels;
-        let x4 = if L == 4 && super::lanes::simd() {
-            X::new(core::array::from_fn(|i| lanes[i].run.plant))
-        } else {
-            None
-        };
         let Some(first) = lanes.first() else {
             return;
         };
@@ -654,87 +598,48 @@ where
         // t_k, carried from the previous step's t_next (the same expression, computed once).
         let mut t = grid_time(0, dt);
         let mut k1 = [zero; L];
-        // The next grid point with a controller update, a log sample or a progress call (the
-        // lanes share their schedule); the grid points before it only integrate and measure.
-        let mut next_event = 0;
         for k in 0..=n {
-            let event = k == next_event;
             let mut live = 0;
-            // Between events, four running lanes measure and take their first stage in f64x4.
-            let x4_grid = x4
-                .as_ref()
-                .filter(|_| !event && lanes.iter().all(|l| l.stopped.is_none()));
-            if let Some(x4) = x4_grid {
-                if continuous {
-                    for lane in lanes.iter_mut() {
-                        lane.run.u = c;
-                    }
+            for ((lane, k1), kernel) in lanes.iter_mut().zip(&mut k1).zip(kernels) {
+                if lane.stopped.is_some() {
+                    continue;
                 }
-                let x = to_lanes(core::array::from_fn(|j| &lanes[j].x));
-                let u = core::array::from_fn(|j| lanes[j].run.u);
-                let dx = x4.derivative_outputs(&x, &u, &r, |j, y| {
-                    let lane = &mut lanes[j];
-                    lane.run.accumulate(&*lane.ctrl, t, y);
+                if continuous {
+                    lane.run.u = c;
+                }
+                let run = &mut lane.run;
+                // The first stage and the outputs at the grid point in one evaluation, unless
+                // the controller is about to change the command the stage integrates.
+                let due = run.update_due(k);
+                let x = &lane.x;
+                let measured = (!due).then(|| {
+                    let (dx, y) = kernel.derivative_outputs(x, &run.u, &r);
+                    *k1 = dx;
+                    y
                 });
-                k1[..4].copy_from_slice(&from_lanes(&dx));
-                live = 4;
-            } else {
-                for ((lane, k1), kernel) in lanes.iter_mut().zip(&mut k1).zip(kernels) {
-                    if lane.stopped.is_some() {
-                        continue;
-                    }
-                    if continuous {
-                        lane.run.u = c;
-                    }
-                    let run = &mut lane.run;
-                    if !event {
-                        // The first stage and the outputs at the grid point in one evaluation.
-                        let (dx, y) = kernel.derivative_outputs(&lane.x, &run.u, &r);
-                        *k1 = dx;
-                        run.accumulate(&*lane.ctrl, t, &y);
+                // A plant with feedthrough is measured again under the new command: k1 with it.
+                let mut k1_new = None;
+                let remeasure = |u: &P::Input| {
+                    let (dx, y) = kernel.derivative_outputs(x, u, &r);
+                    k1_new = Some(dx);
+                    y
+                };
+                let sampled = run.sample(&mut *lane.ctrl, (k, t), (x, &r), measured, remeasure);
+                match sampled {
+                    Ok(_) => {
                         live += 1;
-                        continue;
-                    }
-                    // The first stage and the outputs at the grid point in one evaluation, unless
-                    // the controller is about to change the command the stage integrates.
-                    let due = run.update_due(k);
-                    let x = &lane.x;
-                    let measured = (!due).then(|| {
-                        let (dx, y) = kernel.derivative_outputs(x, &run.u, &r);
-                        *k1 = dx;
-                        y
-                    });
-                    // A plant with feedthrough is measured again under the new command: k1 with it.
-                    let mut k1_new = None;
-                    let remeasure = |u: &P::Input| {
-                        let (dx, y) = kernel.derivative_outputs(x, u, &r);
-                        k1_new = Some(dx);
-                        y
-                    };
-                    let sampled = run.sample(&mut *lane.ctrl, (k, t), (x, &r), measured, remeasure);
-                    match sampled {
-                        Ok(_) => {
-                            live += 1;
-                            if due {
-                                *k1 = k1_new.unwrap_or_else(|| kernel.derivative(x, &run.u, &r));
-                            }
+                        if due {
+                            *k1 = k1_new.unwrap_or_else(|| kernel.derivative(x, &run.u, &r));
                         }
-                        Err(e) => lane.stopped = Some(e),
                     }
+                    Err(e) => lane.stopped = Some(e),
                 }
             }
             if live == 0 {
                 return;
             }
-            if event {
-                if let Err(e) = progress.poll(k, t) {
-                    return stop_all(lanes, e);
-                }
-                next_event = lanes
-                    .iter()
-                    .filter(|l| l.stopped.is_none())
-                    .map(|l| l.run.next_event())
-                    .fold(progress.next_hook, u64::min);
+            if let Err(e) = progress.poll(k, t) {
+                return stop_all(lanes, e);
             }
             if k == n {
                 break;
@@ -764,44 +669,30 @@ where
             let held = |lane: &Lane<'_, '_, N, P, C>, cont: P::Input| {
                 if continuous { cont } else { lane.run.u }
             };
-            let x4_lanes = x4
-                .as_ref()
-                .filter(|_| lanes.iter().all(|l| l.stopped.is_none()));
-            let next: [SVector<f64, N>; L] = if let Some(x4) = x4_lanes {
-                let u_mid = core::array::from_fn(|j| held(&lanes[j], c_mid));
-                let u_end = core::array::from_fn(|j| held(&lanes[j], c_end));
-                let x = core::array::from_fn(|j| &lanes[j].x);
-                let k1 = core::array::from_fn(|j| &k1[j]);
-                let next = rk4_x4(x4, x, k1, (&u_mid, &u_end), (&r_mid, &r_end), h);
-                core::array::from_fn(|i| next.get(i).copied().unwrap_or(zero))
-            } else {
-                let mut k2 = [zero; L];
-                let mut k3 = [zero; L];
-                let mut k4 = [zero; L];
-                for (((l, k), k_prev), f) in lanes.iter().zip(&mut k2).zip(&k1).zip(kernels) {
-                    if l.stopped.is_none() {
-                        let xs = rk4_stage(&l.x, k_prev, half);
-                        *k = f.derivative(&xs, &held(l, c_mid), &r_mid);
-                    }
+            let mut k2 = [zero; L];
+            let mut k3 = [zero; L];
+            let mut k4 = [zero; L];
+            for (((l, k), k_prev), f) in lanes.iter().zip(&mut k2).zip(&k1).zip(kernels) {
+                if l.stopped.is_none() {
+                    let xs = rk4_stage(&l.x, k_prev, half);
+                    *k = f.derivative(&xs, &held(l, c_mid), &r_mid);
                 }
-                for (((l, k), k_prev), f) in lanes.iter().zip(&mut k3).zip(&k2).zip(kernels) {
-                    if l.stopped.is_none() {
-                        let xs = rk4_stage(&l.x, k_prev, half);
-                        *k = f.derivative(&xs, &held(l, c_mid), &r_mid);
-                    }
+            }
+            for (((l, k), k_prev), f) in lanes.iter().zip(&mut k3).zip(&k2).zip(kernels) {
+                if l.stopped.is_none() {
+                    let xs = rk4_stage(&l.x, k_prev, half);
+                    *k = f.derivative(&xs, &held(l, c_mid), &r_mid);
                 }
-                for (((l, k), k_prev), f) in lanes.iter().zip(&mut k4).zip(&k3).zip(kernels) {
-                    if l.stopped.is_none() {
-                        let xs = rk4_stage(&l.x, k_prev, h);
-                        *k = f.derivative(&xs, &held(l, c_end), &r_end);
-                    }
+            }
+            for (((l, k), k_prev), f) in lanes.iter().zip(&mut k4).zip(&k3).zip(kernels) {
+                if l.stopped.is_none() {
+                    let xs = rk4_stage(&l.x, k_prev, h);
+                    *k = f.derivative(&xs, &held(l, c_end), &r_end);
                 }
-                core::array::from_fn(|i| {
-                    rk4_combine(&lanes[i].x, [&k1[i], &k2[i], &k3[i], &k4[i]], h)
-                })
-            };
-            for (lane, next) in lanes.iter_mut().zip(next) {
+            }
+            for (i, lane) in lanes.iter_mut().enumerate() {
                 if lane.stopped.is_none() {
+                    let next = rk4_combine(&lane.x, [&k1[i], &k2[i], &k3[i], &k4[i]], h);
                     match lane.run.plant.check(t_next, &next) {
                         Ok(()) => lane.x = next,
                         Err(e) => lane.stopped = Some(e.into()),
@@ -813,47 +704,6 @@ where
             t = t_next;
         }
     }
-}
-
-/// One RK4 step of size h of four lanes from their states `x` and first stages `k1`, stages
-/// 2–4 evaluated by `x4` in f64×4 under the lanes' commands and the road at the step's middle
-/// and end: the operations of `rk4_stage` and `rk4_combine` lane by lane, so each lane's new
-/// state is that of the scalar step bit for bit.
-#[inline(always)]
-fn rk4_x4<const N: usize, P: Plant<N>, X: KernelX4<N, P>>(
-    x4: &X,
-    x: [&SVector<f64, N>; 4],
-    k1: [&SVector<f64, N>; 4],
-    (u_mid, u_end): (&[P::Input; 4], &[P::Input; 4]),
-    (r_mid, r_end): (&P::Road, &P::Road),
-    h: f64,
-) -> [SVector<f64, N>; 4] {
-    let (x, k1) = (to_lanes(x), to_lanes(k1));
-    let stage = |k: &[f64x4; N], c: f64| -> [f64x4; N] {
-        let c = f64x4::splat(c);
-        core::array::from_fn(|i| x[i] + k[i] * c)
-    };
-    let half = 0.5 * h;
-    let k2 = x4.derivative(&stage(&k1, half), u_mid, r_mid);
-    let k3 = x4.derivative(&stage(&k2, half), u_mid, r_mid);
-    let k4 = x4.derivative(&stage(&k3, h), u_end, r_end);
-    let (two, sixth) = (f64x4::splat(2.0), f64x4::splat(h / 6.0));
-    let next: [f64x4; N] =
-        core::array::from_fn(|i| x[i] + (k1[i] + (k2[i] + k3[i]) * two + k4[i]) * sixth);
-    from_lanes(&next)
-}
-
-/// Four states as lanes: state i of `v[j]` in lane j of element i.
-#[inline(always)]
-fn to_lanes<const N: usize>(v: [&SVector<f64, N>; 4]) -> [f64x4; N] {
-    core::array::from_fn(|i| f64x4::new([v[0][i], v[1][i], v[2][i], v[3][i]]))
-}
-
-/// The four states of [`to_lanes`]'s layout.
-#[inline(always)]
-fn from_lanes<const N: usize>(v: &[f64x4; N]) -> [SVector<f64, N>; 4] {
-    let a = v.map(|x| x.to_array());
-    core::array::from_fn(|j| SVector::from_fn(|i, _| a[i][j]))
 }
 
 /// The grid time t_k = k dt (s). A grid index fits an i64, whose conversion to f64 is one

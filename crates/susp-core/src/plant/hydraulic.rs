@@ -27,7 +27,6 @@
 use nalgebra::SVector;
 
 use super::kernel::{Kernel, KernelUser};
-use super::kernel_x4::HydraulicX4;
 use super::params::SealFriction;
 use super::quarter_car::{CAR_STATES, car_accels_of, car_outputs_of};
 use super::valve::ValveOutputs;
@@ -242,13 +241,11 @@ impl HydraulicQuarterCar {
 
 /// The hydraulic car's kernel (`plant/kernel.rs`): with `PLAIN` (a
 /// [`HydraulicQuarterCar::plain`] model) without the tests of the elements it does not have;
-/// either way the grid point's first stage and outputs in one evaluation. It holds a copy of the
-/// plant: the run loop's stores cannot alias a local copy, so the compiler keeps the parameters
-/// (and what is computed from them alone, such as the static tyre load) out of the loop.
+/// either way the grid point's first stage and outputs in one evaluation.
 #[derive(Debug, Clone, Copy)]
-pub struct HydraulicKernel<const PLAIN: bool>(HydraulicQuarterCar);
+pub struct HydraulicKernel<'a, const PLAIN: bool>(&'a HydraulicQuarterCar);
 
-impl<const PLAIN: bool> Kernel<6, HydraulicQuarterCar> for HydraulicKernel<PLAIN> {
+impl<const PLAIN: bool> Kernel<6, HydraulicQuarterCar> for HydraulicKernel<'_, PLAIN> {
     #[inline(always)]
     fn derivative(&self, x: &SVector<f64, 6>, u: &f64, road: &RoadSample) -> SVector<f64, 6> {
         self.0.derivative_of::<PLAIN>(x, *u, road)
@@ -295,10 +292,9 @@ impl Plant<6> for HydraulicQuarterCar {
         user: U,
     ) -> U::Output {
         if plants.iter().all(|p| p.plain()) {
-            // With an f64×4 form for the lanes of a sweep.
-            user.run_x4::<_, HydraulicX4>(plants.map(|p| HydraulicKernel::<true>(*p)))
+            user.run(plants.map(HydraulicKernel::<true>))
         } else {
-            user.run(plants.map(|p| HydraulicKernel::<false>(*p)))
+            user.run(plants.map(HydraulicKernel::<false>))
         }
     }
 

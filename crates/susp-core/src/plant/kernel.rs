@@ -11,7 +11,6 @@
 //! exact identity (a zero force added, a clamp to ±∞, equal coefficients selected).
 
 use nalgebra::SVector;
-use wide::f64x4;
 
 use super::{Outputs, Plant};
 
@@ -49,45 +48,10 @@ impl<const N: usize, P: Plant<N>> Kernel<N, P> for AsIs<'_, P> {
     }
 }
 
-/// Four plants' derivative at once, lane j of each `f64x4` plant j's (the lanes of a parameter
-/// study, `engine/lanes.rs`): lane j of [`KernelX4::derivative`] is the [`Kernel::derivative`]
-/// of plant j's kernel, bit for bit.
-///
-/// What makes that exact: the scalar kernel's operations in its order, each an IEEE-754
-/// operation lane by lane (add, subtract, multiply, divide and square root are correctly
-/// rounded in SIMD as in scalar code; no fused multiply-add, which the scalar build, for the
-/// baseline x86-64 target, does not use either), the scalar kernel's branches as exact selects of
-/// the value it takes, and parameters computed from parameters alone (a static load) computed
-/// once by the same expression.
-pub trait KernelX4<const N: usize, P: Plant<N>>: Sized {
-    /// The four plants as lanes, or `None` when this form does not cover one of them.
-    fn new(plants: [&P; 4]) -> Option<Self>;
-    /// x' = f(x, u, road) of the four lanes (state i of lane j in `x[i]` lane j; lane j's
-    /// command `u[j]`) on their common road.
-    fn derivative(&self, x: &[f64x4; N], u: &[P::Input; 4], road: &P::Road) -> [f64x4; N];
-    /// The derivative at one point, and lane j's outputs handed to `each(j, outputs)` in turn:
-    /// as [`Kernel::derivative_outputs`] of each plant (the grid point's first stage).
-    fn derivative_outputs(
-        &self,
-        x: &[f64x4; N],
-        u: &[P::Input; 4],
-        road: &P::Road,
-        each: impl FnMut(usize, &Outputs),
-    ) -> [f64x4; N];
-}
-
 /// What runs with one kernel per plant (the engine's RK4 loop over `L` lanes).
 pub trait KernelUser<const N: usize, P: Plant<N>, const L: usize> {
     /// What the run returns.
     type Output;
     /// Runs with `kernels[i]` standing for plant i.
     fn run<K: Kernel<N, P>>(self, kernels: [K; L]) -> Self::Output;
-    /// Runs as [`KernelUser::run`], with `X` to evaluate four plants at once where it can
-    /// ([`KernelX4::new`]): what a plant calls whose kernels have an f64×4 form.
-    fn run_x4<K: Kernel<N, P>, X: KernelX4<N, P>>(self, kernels: [K; L]) -> Self::Output
-    where
-        Self: Sized,
-    {
-        self.run(kernels)
-    }
 }

@@ -19,7 +19,6 @@ use super::corner::{
     corner_output,
 };
 use super::kernel::{Kernel, KernelUser};
-use super::kernel_x4::QuarterCarX4;
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
 use crate::GRAVITY;
 use crate::signal::SignalInfo;
@@ -73,7 +72,7 @@ fn point(x: &[f64]) -> CornerPoint {
 
 /// Static tyre load of the quarter car, (m_s + m_u) g, N.
 #[inline(always)]
-pub(crate) fn static_load(p: &QuarterCarParams) -> f64 {
+fn static_load(p: &QuarterCarParams) -> f64 {
     (p.ms + p.mu) * GRAVITY
 }
 
@@ -144,49 +143,13 @@ pub(crate) fn car_outputs_of<const LINEAR: bool>(
     }
 }
 
-/// The outputs of a quarter car at states `x` = (z_s, z_s', z_u, z_u') on `road` from what the
-/// f64×4 kernels' derivative computes (`kernel_x4.rs`, lane by lane): the actuator force `f`,
-/// the tyre force, static load and stop force `loads`, and the body's and wheel's accelerations
-/// — the fields [`car_outputs_of`] gives.
-#[inline(always)]
-pub(crate) fn quarter_outputs(
-    x: [f64; 4],
-    road: &RoadSample,
-    f: f64,
-    [tyre_force, static_load, stop_force]: [f64; 3],
-    (a_s, a_u): (f64, f64),
-) -> Outputs {
-    let mut corners = [CornerOutputs::default(); MAX_CORNERS];
-    corners[0] = CornerOutputs {
-        susp_travel: x[0] - x[2],
-        susp_velocity: x[1] - x[3],
-        tyre_deflection: x[2] - road.height,
-        tyre_force,
-        static_load,
-        actuator_force: f,
-        stop_force,
-        wheel_accel: a_u,
-    };
-    Outputs {
-        sprung_accel: a_s,
-        sprung_velocity: x[1],
-        pitch_accel: 0.0,
-        roll_accel: 0.0,
-        n_corners: 1,
-        corners,
-        valve: None,
-        semi_active: None,
-    }
-}
-
 /// The linear quarter car's kernel (`plant/kernel.rs`): with `LINEAR` (a strut of spring and
 /// damper alone, [`super::Suspension::linear_strut`]) without the stop and damper-table tests;
-/// either way the grid point's first stage and outputs in one evaluation. A copy of the plant,
-/// as [`super::hydraulic::HydraulicKernel`] holds, for the same reason.
+/// either way the grid point's first stage and outputs in one evaluation.
 #[derive(Debug, Clone, Copy)]
-pub struct QuarterCarKernel<const LINEAR: bool>(QuarterCar);
+pub struct QuarterCarKernel<'a, const LINEAR: bool>(&'a QuarterCar);
 
-impl<const LINEAR: bool> Kernel<4, QuarterCar> for QuarterCarKernel<LINEAR> {
+impl<const LINEAR: bool> Kernel<4, QuarterCar> for QuarterCarKernel<'_, LINEAR> {
     #[inline(always)]
     fn derivative(&self, x: &SVector<f64, 4>, u: &f64, road: &RoadSample) -> SVector<f64, 4> {
         let (a_s, a_u) = car_accels_of::<LINEAR>(&self.0.p, x.as_slice(), *u, road);
@@ -243,9 +206,9 @@ impl Plant<4> for QuarterCar {
         user: U,
     ) -> U::Output {
         if plants.iter().all(|p| p.p.suspension.linear_strut()) {
-            user.run_x4::<_, QuarterCarX4>(plants.map(|p| QuarterCarKernel::<true>(*p)))
+            user.run(plants.map(QuarterCarKernel::<true>))
         } else {
-            user.run(plants.map(|p| QuarterCarKernel::<false>(*p)))
+            user.run(plants.map(QuarterCarKernel::<false>))
         }
     }
 }
