@@ -9,6 +9,7 @@ installed `susp` package, or the bit-for-bit comparisons fail.
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 from collections.abc import Callable
 from pathlib import Path
@@ -16,6 +17,13 @@ from pathlib import Path
 import pytest
 
 from support import ROOT
+
+# A test command started in the background of a non-interactive shell (`cmd &` without job
+# control) inherits SIGINT ignored, and Python then leaves it ignored: Ctrl-C, interrupt_main()
+# and a SIGINT sent to a child would do nothing, and the interrupt tests would fail for the way
+# the suite was launched. Python's own handler here also gives every child the default again.
+if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 Cli = Callable[..., "subprocess.CompletedProcess[str]"]
 
