@@ -84,10 +84,13 @@ export SUSP_FIRMWARE_OUT="$FIRMWARE_TARGET/firmware-qemu.txt"
 
 step "Python venv (.venv) with the susp wheel and the test tools (dependencies installed in the background)"
 wait_for python "$PYTHON_PID"
-# The abi3 wheel as it would be published, installed from its file with the test extras.
+# The abi3 wheel, installed from its file with the test extras. Built in the dev profile, whose
+# numerics are optimised as in release (Cargo.toml): it reuses the dependencies `cargo test` just
+# compiled (a release wheel would compile them all again, about a minute) and runs the same
+# susp-core code as the release wheel; only the thin binding layer is unoptimised.
 WHEELS="${CARGO_TARGET_DIR:-$PWD/target}/test-wheels"
 rm -rf "$WHEELS"
-"$VENV/bin/maturin" build --release -m crates/susp-py/Cargo.toml --out "$WHEELS"
+"$VENV/bin/maturin" build --profile dev -m crates/susp-py/Cargo.toml --out "$WHEELS"
 "$VENV/bin/python" -m pip uninstall --quiet --yes susp 2>/dev/null || true
 "$VENV/bin/python" -m pip install --quiet "$(echo "$WHEELS"/susp-*.whl)[test]"
 
