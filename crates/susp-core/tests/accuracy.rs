@@ -8,16 +8,15 @@
 
 use std::path::{Path, PathBuf};
 
+mod common;
+
+use common::{parse, root};
 use susp_core::SimError;
 use susp_core::engine::{self, Hooks, Layout, Recorder};
 use susp_core::metrics::MetricSet;
 use susp_core::scenario::{Runs, Scenario};
 
 const ISO: &str = "scenarios/examples/iso8608-class-c-20ms.toml";
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// The shipped scenario `file` with `[sim]` lines replaced (`key = value` per line).
 fn edited(file: &str, sim: &[(&str, &str)]) -> String {
@@ -44,10 +43,6 @@ fn edited(file: &str, sim: &[(&str, &str)]) -> String {
         out.push('\n');
     }
     out
-}
-
-fn parse(text: &str) -> Scenario {
-    Scenario::parse(text, Some("t.toml")).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn wk_rms(scn: &Scenario) -> f64 {

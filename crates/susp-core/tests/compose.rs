@@ -2,9 +2,11 @@
 //! equivalent separate files bit for bit, and every error is located in the file and line that
 //! holds the key (a base file's errors in the base file).
 
+mod common;
+
+use common::metrics;
 use std::path::{Path, PathBuf};
 
-use susp_core::engine::{self, Hooks};
 use susp_core::metrics::MetricSet;
 use susp_core::scenario::{LoadError, Runs, Scenario, ScenarioError};
 
@@ -20,10 +22,6 @@ fn write(d: &Path, name: &str, text: &str) -> PathBuf {
     let p = d.join(name);
     std::fs::write(&p, text).unwrap();
     p
-}
-
-fn metrics(s: &Scenario) -> MetricSet {
-    engine::run(s, &mut [], &mut Hooks::default()).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Every metric of `a` and `b` equal bit for bit.

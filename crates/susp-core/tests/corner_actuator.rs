@@ -2,6 +2,9 @@
 //! first-order step response, the rate-limited ramp-then-exponential response, exact
 //! saturation, the block-triangular spectrum, and the scenario keys and their errors.
 
+mod common;
+
+use common::column;
 use nalgebra::{SMatrix, SVector};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::integrate::rk4_step;
@@ -211,11 +214,6 @@ fn case2(actuator: &str, dt: f64) -> Result<Scenario, String> {
         "#
     );
     Scenario::parse(&text, Some("case2.toml")).map_err(|e| e.to_string())
-}
-
-fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    c.column(name)
-        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names))
 }
 
 fn run(actuator: &str) -> (f64, Columns) {

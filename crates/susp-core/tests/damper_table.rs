@@ -1,8 +1,11 @@
 //! The damper table against the linear damper it must reproduce, an asymmetric table against the
 //! energy it dissipates, and the located errors of bad tables.
 
+mod common;
+
+use common::parse;
 use nalgebra::SVector;
-use susp_core::engine::{Hooks, run};
+
 use susp_core::metrics::MetricSet;
 use susp_core::plant::params::ALLEYNE_HEDRICK;
 use susp_core::plant::{DamperTable, Plant, QuarterCar, RoadSample};
@@ -33,8 +36,7 @@ kind = "passive"
 }
 
 fn metrics(text: &str) -> MetricSet {
-    let s = Scenario::parse(text, Some("t.toml")).unwrap_or_else(|e| panic!("{e}\n{text}"));
-    run(&s, &mut [], &mut Hooks::default()).expect("runs")
+    common::metrics(&parse(text))
 }
 
 #[test]

@@ -2,6 +2,9 @@
 //! independent mass/stiffness eigenproblem, roll symmetry, energy balance, per-wheel roads, the
 //! backstepping error system, and the IFAC 2008 claims we reproduce.
 
+mod common;
+
+use common::{column, metrics, shipped};
 use nalgebra::{DMatrix, SMatrix, SVector};
 use susp_core::control::{Backstepping, BacksteppingGains, Context, Controller};
 use susp_core::engine::multi_corner::{FULL_CAR_WHEELS, corner_road};
@@ -147,11 +150,6 @@ fn scenario(vehicle: &str, road: &str, controller: &str) -> Scenario {
         "#
     );
     Scenario::parse(&text, None).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    c.column(name)
-        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names))
 }
 
 const BUMPS: &str = r#"kind = "axle-bumps"
@@ -364,13 +362,7 @@ fn backstepping_errors_obey_the_lyapunov_decrease() {
 }
 
 fn metric(name: &str, scn: &str) -> f64 {
-    let path = format!(
-        "{}/../../scenarios/ifac-2008/{scn}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let s = Scenario::from_file(std::path::Path::new(&path)).unwrap();
-    let m = engine::run(&s, &mut [], &mut Hooks::default()).unwrap();
-    m.get(name).unwrap().as_f64()
+    common::metric(&metrics(&shipped(&format!("ifac-2008/{scn}.toml"))), name)
 }
 
 /// The IFAC 2008 claims we reproduce (docs/reproductions/ifac-2008.md), on the shipped scenarios:

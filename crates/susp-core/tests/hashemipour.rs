@@ -4,13 +4,16 @@
 //! integrator is bounded, bad keys are rejected, and the paper's qualitative claims that we
 //! reproduce hold on the shipped scenarios.
 
+mod common;
+
+use common::{metrics, shipped};
 use nalgebra::{SMatrix, SVector};
 use susp_core::control::hydraulic::inverse::AccelSource;
 use susp_core::control::hydraulic::pid_reference::Pid;
 use susp_core::control::hydraulic::reference_model::{ReferenceDesign, SkyhookReference};
 use susp_core::control::hydraulic::sliding_two_surface::Switching;
 use susp_core::control::{Lyapunov, LyapunovGains, SlidingGains, SlidingTwoSurface};
-use susp_core::engine::{Hooks, run};
+
 use susp_core::integrate::rk4_step;
 use susp_core::linalg::eigenvalues;
 use susp_core::plant::params::HASHEMIPOUR_2014;
@@ -282,13 +285,10 @@ fn bad_keys_are_rejected_with_their_ranges() {
 }
 
 fn metric(file: &str, name: &str) -> f64 {
-    let path = format!(
-        "{}/../../scenarios/hashemipour-2014/{file}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let scn = Scenario::from_file(std::path::Path::new(&path)).unwrap();
-    let m = run(&scn, &mut [], &mut Hooks::default()).unwrap();
-    m.get(name).unwrap().as_f64()
+    common::metric(
+        &metrics(&shipped(&format!("hashemipour-2014/{file}.toml"))),
+        name,
+    )
 }
 
 #[test]

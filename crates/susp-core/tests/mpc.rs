@@ -3,6 +3,9 @@
 //! closed loop, the soft ones up to the reported slack, a problem infeasible as hard constraints
 //! still yields a command, and the sparse and condensed QPs have the same minimiser.
 
+mod common;
+
+use common::column;
 use nalgebra::SVector;
 use susp_core::control::lq::mpc::{Formulation, QpSolver};
 use susp_core::control::lq::outer::LqLaw;
@@ -111,13 +114,6 @@ fn infeasible_still_commands(formulation: Formulation) {
         reach_min - travel
     );
     assert_eq!(mpc.failures(), 0);
-}
-
-fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    let i = c.names.iter().position(|n| n == name).unwrap_or_else(|| {
-        panic!("no column {name} in {:?}", c.names);
-    });
-    &c.data[i]
 }
 
 /// Closed loop on a bump that drives the passive car past its travel limit, with tight force and

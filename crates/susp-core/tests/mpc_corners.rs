@@ -6,6 +6,9 @@
 //! A 520-variable Clarabel QP per 5 ms sample: these runs take minutes unoptimised, seconds with
 //! the numerics optimised, which the dev profile does (the workspace's Cargo.toml).
 
+mod common;
+
+use common::column;
 use nalgebra::SVector;
 use susp_core::control::lq::mpc::{Formulation, QpSolver};
 use susp_core::control::{LqModel, LqWeights, Mpc, MpcConfig};
@@ -155,11 +158,6 @@ fn bump_scenario(controller: &str, travel: f64) -> Scenario {
         "#
     );
     Scenario::parse(&text, Some("mpc-full-car.toml")).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    c.column(name)
-        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names))
 }
 
 #[test]

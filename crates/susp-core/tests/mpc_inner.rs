@@ -4,7 +4,10 @@
 //! the run of the same law on the linear car (the independent truth: a plant with an ideal force
 //! actuator, which is what the law's prediction model assumes).
 
-use susp_core::engine::{self, Columns, Hooks};
+mod common;
+
+use common::{column, run};
+use susp_core::engine::Columns;
 use susp_core::metrics::{MetricSet, MetricValue};
 use susp_core::scenario::Scenario;
 
@@ -43,20 +46,6 @@ fn bump(model: &str, controller: &str) -> Scenario {
         "#
     );
     Scenario::parse(&toml, None).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn run(scn: &Scenario) -> (Columns, MetricSet) {
-    let mut cols = Columns::default();
-    let m = engine::run(scn, &mut [&mut cols], &mut Hooks::default())
-        .unwrap_or_else(|e| panic!("{}: {e}", scn.name));
-    (cols, m)
-}
-
-fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    let i = c.names.iter().position(|n| n == name).unwrap_or_else(|| {
-        panic!("no column {name} in {:?}", c.names);
-    });
-    &c.data[i]
 }
 
 fn real(m: &MetricSet, name: &str) -> f64 {
@@ -114,7 +103,7 @@ fn check_demand(cols: &Columns, force_max: f64, rate_max: f64) {
 #[test]
 fn fast_valve_force_tracks_the_mpc_demand_within_the_rate_bound() {
     let scn = bump("quarter-car-force-actuator", MPC);
-    let (cols, m) = run(&scn);
+    let (m, cols) = run(&scn);
     check_demand(&cols, 1000.0, 40000.0);
     let (f, f_d) = (column(&cols, "force"), column(&cols, "f_d"));
     let (vs, vu) = (column(&cols, "z_s_dot"), column(&cols, "z_u_dot"));
@@ -171,7 +160,7 @@ fn hydraulic_force_tracks_the_mpc_demand() {
         valve_gain = 2000.0
         valve_filter = 2e-4"
     );
-    let (cols, m) = run(&bump("quarter-car-hydraulic", &ctl));
+    let (m, cols) = run(&bump("quarter-car-hydraulic", &ctl));
     check_demand(&cols, 1000.0, 40000.0);
     let (f, f_d) = (column(&cols, "actuator_force"), column(&cols, "f_d"));
     let step = 40000.0 * PERIOD;
@@ -209,12 +198,12 @@ fn ideal_inner_loop_limit_is_the_linear_car_run() {
         .replace("force_rate_max = 40000.0", "force_rate_max = 1e8");
     for law in [mpc.as_str(), "kind = \"lqr\"\n        outer_rate = 200.0"] {
         let linear = law.replace("outer_rate", "rate");
-        let (lin, _) = run(&bump("quarter-car", &linear));
+        let (_, lin) = run(&bump("quarter-car", &linear));
         let dist: Vec<(f64, f64)> = [500.0, 5000.0]
             .iter()
             .map(|lambda_t| {
                 let ctl = format!("{law}\n        lambda_t = {lambda_t}");
-                distance(&run(&bump("quarter-car-force-actuator", &ctl)).0, &lin)
+                distance(&run(&bump("quarter-car-force-actuator", &ctl)).1, &lin)
             })
             .collect();
         let (slow, fast) = (dist[0], dist[1]);

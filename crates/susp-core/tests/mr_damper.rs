@@ -4,6 +4,9 @@
 //! scenario check refuses the default step naming dt, and at the step it allows, halving the step
 //! moves the metrics by less than 0.1 % (the run is converged); the parser's located errors.
 
+mod common;
+
+use common::{column, run};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::scenario::Scenario;
 use susp_core::scenario::registry::SEMI_ACTIVE_KINDS;
@@ -70,17 +73,6 @@ fn scenario(
 /// Strut speeds below 0.5 m/s (those of these short runs; a faster strut would stop the run at
 /// the bound of z): the check allows dt ≤ 3.1e-5 s.
 const SLOWER: &str = "mr_speed_max = 0.5";
-
-fn run(scn: &Scenario) -> (susp_core::metrics::MetricSet, Columns) {
-    let mut cols = Columns::default();
-    let m = engine::run(scn, &mut [&mut cols], &mut Hooks::default()).expect("runs");
-    (m, cols)
-}
-
-fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    c.column(name)
-        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names))
-}
 
 /// The energy the strut damper of the quarter car absorbs over the log, J: ∫ D r' dt by the
 /// trapezoid rule, D = −(force on the body), r' = z_s' − z_u'.

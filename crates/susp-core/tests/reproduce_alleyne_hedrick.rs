@@ -7,16 +7,14 @@
 //! (`alleyne-hedrick-estimates.csv`) is written and checked here too; the PNG is drawn from it by
 //! `scripts/reports/plot_alleyne_hedrick.py`.
 
-use std::fmt::Write;
-use std::path::{Path, PathBuf};
+mod common;
 
-use susp_core::engine::{self, Columns, Hooks};
+use common::{root, shipped};
+use std::fmt::Write;
+
+use susp_core::engine::Columns;
 use susp_core::metrics::MetricSet;
 use susp_core::scenario::Scenario;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 struct Run {
     scn: Scenario,
@@ -25,11 +23,8 @@ struct Run {
 }
 
 fn run(file: &str) -> Run {
-    let path = root().join("scenarios/alleyne-hedrick").join(file);
-    let scn = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
-    let mut cols = Columns::default();
-    let metrics = engine::run(&scn, &mut [&mut cols], &mut Hooks::default())
-        .unwrap_or_else(|e| panic!("{file}: {e}"));
+    let scn = shipped(&format!("alleyne-hedrick/{file}"));
+    let (metrics, cols) = common::run(&scn);
     Run { scn, metrics, cols }
 }
 

@@ -4,6 +4,9 @@
 //! metrics with the second-order convergence of linear interpolation; a speed-based bump is the
 //! hand-written axle bumps it stands for; malformed files are reported at their line and column.
 
+mod common;
+
+use common::metric;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -45,10 +48,6 @@ fn load(d: &Path, text: &str) -> Result<Scenario, ScenarioError> {
 fn run(d: &Path, text: &str) -> MetricSet {
     let scn = load(d, text).unwrap_or_else(|e| panic!("{e}"));
     engine::run(&scn, &mut [], &mut Hooks::default()).expect("run")
-}
-
-fn metric(m: &MetricSet, name: &str) -> f64 {
-    m.get(name).expect(name).as_f64()
 }
 
 /// A smooth test road, m: two waves, 3 m and 0.7 m long.

@@ -3,8 +3,11 @@
 //! first-order lag's 1 − e⁻¹ at one time constant, a CDC damper pinned to one coefficient against
 //! the passive car with that b_s, and the parser's located errors.
 
+mod common;
+
+use common::{column, run};
 use susp_core::control::{Context, Controller};
-use susp_core::engine::{self, Columns, Hooks, SimConfig, simulate};
+use susp_core::engine::{Columns, Hooks, SimConfig, simulate};
 use susp_core::plant::params::ALLEYNE_HEDRICK;
 use susp_core::plant::semi_active::Undamped;
 use susp_core::plant::{Cdc, QuarterCar, RoadSample, SemiActive};
@@ -44,17 +47,6 @@ seed = 16
 "#
     );
     Scenario::parse(&text, Some("semi.toml")).map_err(|e| e.to_string())
-}
-
-fn column<'a>(c: &'a Columns, name: &str) -> &'a [f64] {
-    c.column(name)
-        .unwrap_or_else(|| panic!("no column {name} in {:?}", c.names))
-}
-
-fn run(scn: &Scenario) -> (susp_core::metrics::MetricSet, Columns) {
-    let mut cols = Columns::default();
-    let m = engine::run(scn, &mut [&mut cols], &mut Hooks::default()).expect("runs");
-    (m, cols)
 }
 
 /// F v ≤ 0 at every step of every law on the quarter car: F the damper's force on the body (the
