@@ -20,8 +20,8 @@ use susp_core::metrics::MetricValue;
 use susp_core::plant::params;
 use susp_core::scenario::Scenario;
 
-const QUARTER: &str = include_str!("../../../scenarios/mpc/iso-mpc-preview.toml");
-const FULL_CAR: &str = include_str!("../../../scenarios/mpc/full-car-bump-mpc-preview.toml");
+const QUARTER: &str = include_str!("../scenarios/mpc/iso-mpc-preview.toml");
+const FULL_CAR: &str = include_str!("../scenarios/mpc/full-car-bump-mpc-preview.toml");
 /// (formulation, solver) as the scenario keys spell them.
 const SOLVERS: [(&str, &str); 3] = [
     ("sparse", "clarabel"),
