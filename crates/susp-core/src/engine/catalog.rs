@@ -7,7 +7,7 @@ use crate::metrics::METRICS;
 use crate::plant::params::PRESETS;
 use crate::scenario::keys::{self, Default, Key, Kind};
 use crate::scenario::multi_corner::BODY_PRESETS;
-use crate::scenario::{Model, registry};
+use crate::scenario::{MODELS, ROADS, registry};
 
 fn key_json(k: &Key) -> Value {
     let (kind, range) = match k.kind {
@@ -53,17 +53,16 @@ fn keys_json(groups: &[&[Key]]) -> Value {
 
 /// The catalogue as JSON data.
 pub fn catalog() -> Value {
-    let models: Vec<Value> = keys::MODELS
+    let models: Vec<Value> = MODELS
         .iter()
-        .map(|(name, doc)| {
-            let m = Model::from_name(name).expect("MODELS names the models");
+        .map(|m| {
             json!({
-                "name": name,
-                "doc": doc,
-                "keys": keys_json(keys::model_params(name)),
-                "states": signals_json(m.states()),
-                "lag_states": signals_json(m.lag_states()),
-                "inputs": signals_json(m.inputs()),
+                "name": m.name,
+                "doc": m.doc,
+                "keys": keys_json(m.params),
+                "states": signals_json(m.states),
+                "lag_states": signals_json(m.lag_states),
+                "inputs": signals_json(m.inputs),
             })
         })
         .collect();
@@ -114,14 +113,10 @@ pub fn catalog() -> Value {
             json!({"name": c.name, "doc": c.doc, "models": c.models, "nominal_model": c.nominal, "keys": ks})
         })
         .collect();
-    let roads = json!([
-        {"name": "flat", "doc": "no road input", "keys": keys_json(&[])},
-        {"name": "sine", "doc": "z_r = a sin 2πf(t − start)", "keys": keys_json(&[keys::ROAD_SINE])},
-        {"name": "bump", "doc": "1 − cos bump", "keys": keys_json(&[keys::ROAD_BUMP])},
-        {"name": "iso8608", "doc": "random road with the ISO 8608 PSD G_d(n) = G_d(n0) (n/n0)^−w", "keys": keys_json(&[keys::ROAD_ISO])},
-        {"name": "axle-bumps", "doc": "1 − cos bumps under the front and then the rear axle (multi-corner models)", "keys": keys_json(&[keys::ROAD_AXLE_BUMPS])},
-        {"name": "profile", "doc": "measured road from a CSV or OpenCRG text file, linearly interpolated, driven at speed", "keys": keys_json(&[keys::ROAD_PROFILE])},
-    ]);
+    let roads: Vec<Value> = ROADS
+        .iter()
+        .map(|r| json!({"name": r.name, "doc": r.doc, "keys": keys_json(&[r.keys])}))
+        .collect();
     let metrics: Vec<Value> = METRICS
         .iter()
         .map(|m| json!({"name": m.name, "unit": m.unit, "doc": m.doc}))

@@ -492,71 +492,6 @@ pub const SIM: &[Key] = &[
 /// `[sim] accuracy` options.
 pub const ACCURACY: &[&str] = &["warn", "strict"];
 
-/// Plant models.
-pub const MODELS: &[(&str, &str)] = &[
-    (
-        "quarter-car",
-        "linear 2-DOF quarter car, ideal actuator force between body and wheel (input: force, N)",
-    ),
-    (
-        "quarter-car-hydraulic",
-        "quarter car with the 6-state electro-hydraulic actuator (input: valve command, m)",
-    ),
-    (
-        "full-car",
-        "7-DOF full vehicle (heave, pitch, roll, four wheels) with sin θ / sin φ corner kinematics, one force actuator per corner, ideal unless the actuator_* keys add saturation, lag and rate limit (inputs: force_1..4, N)",
-    ),
-    (
-        "half-car",
-        "4-DOF pitch-plane half car (heave, pitch, front and rear wheels), one force actuator per corner, ideal unless the actuator_* keys add saturation, lag and rate limit (inputs: force_1, force_2, N)",
-    ),
-    (
-        "quarter-car-force-actuator",
-        "quarter car with the fast-valve hydraulic force actuator, 5 states (input: valve opening, m; Zhang et al. 2007)",
-    ),
-];
-
-/// The `[vehicle]` parameter key groups of model `name` (after `model` and `preset`): what a
-/// scenario may override and `[perturbation]` may vary.
-pub fn model_params(name: &str) -> &'static [&'static [Key]] {
-    match name {
-        "quarter-car" => &[
-            CAR_PARAMS,
-            physics::SUSPENSION,
-            semi_active::DAMPER,
-            mr_damper::MR,
-        ],
-        "quarter-car-force-actuator" => &[
-            CAR_PARAMS,
-            FORCE_ACTUATOR_PARAMS,
-            physics::VALVE,
-            physics::SUSPENSION,
-        ],
-        "quarter-car-hydraulic" => &[
-            CAR_PARAMS,
-            HYD_PARAMS,
-            HYD_PLANT,
-            physics::VALVE,
-            physics::SUSPENSION,
-        ],
-        "full-car" => &[
-            FULL_CAR_PARAMS,
-            CORNER_ACTUATOR,
-            physics::SUSPENSION,
-            semi_active::DAMPER,
-            mr_damper::MR,
-        ],
-        "half-car" => &[
-            HALF_CAR_PARAMS,
-            CORNER_ACTUATOR,
-            physics::SUSPENSION,
-            semi_active::DAMPER,
-            mr_damper::MR,
-        ],
-        _ => &[],
-    }
-}
-
 /// Parameter groups of the simulated plant only: a controller's nominal model is ideal (no seal
 /// friction, a symmetric valve, ideal corner actuators), so these are not among its keys.
 pub const PLANT_ONLY: &[&[Key]] = &[
@@ -568,26 +503,66 @@ pub const PLANT_ONLY: &[&[Key]] = &[
     mr_damper::MR,
 ];
 
-/// Model names.
-pub const MODEL_NAMES: &[&str] = &[
-    "quarter-car",
-    "quarter-car-hydraulic",
-    "quarter-car-force-actuator",
-    "full-car",
-    "half-car",
-];
-/// Multi-corner models (one actuator and one road input per corner).
-pub const MULTI_CORNER_MODELS: &[&str] = &["full-car", "half-car"];
-/// Preset names.
-pub const PRESET_NAMES: &[&str] = &[
-    "alleyne-hedrick",
-    "hashemipour-2014",
-    "ifac-2008",
-    "ifac-2008-half",
-    "passenger-car",
-    "passenger-car-full",
-    "passenger-car-half",
-];
+pub use super::model::{MODEL_NAMES, MULTI_CORNER_MODELS, model_params};
+
+/// Preset names: those of the quarter cars' [`PRESETS`](crate::plant::params::PRESETS) and
+/// of the multi-corner models' [`BODY_PRESETS`](super::BODY_PRESETS), in byte order (the
+/// order of the `preset` key's choices); two presets of one name are a build error.
+pub const PRESET_NAMES: &[&str] = &{
+    use super::multi_corner::BODY_PRESETS;
+    use crate::plant::params::PRESETS;
+    let mut out = [""; PRESETS.len() + BODY_PRESETS.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = if i < PRESETS.len() {
+            PRESETS[i].name
+        } else {
+            BODY_PRESETS[i - PRESETS.len()].name
+        };
+        // Insertion sort: `out[..=i]` in byte order.
+        let mut j = i;
+        while j > 0 && before(out[j].as_bytes(), out[j - 1].as_bytes()) {
+            let t = out[j];
+            out[j] = out[j - 1];
+            out[j - 1] = t;
+            j -= 1;
+        }
+        i += 1;
+    }
+    let mut i = 1;
+    while i < out.len() {
+        assert!(
+            !same(out[i].as_bytes(), out[i - 1].as_bytes()),
+            "two presets share a name"
+        );
+        i += 1;
+    }
+    out
+};
+
+/// Whether `name` is a preset ([`PRESET_NAMES`]; `const`, for the checks of the model table).
+pub(crate) const fn is_preset(name: &str) -> bool {
+    let mut i = 0;
+    while i < PRESET_NAMES.len() {
+        if same(PRESET_NAMES[i].as_bytes(), name.as_bytes()) {
+            return true;
+        }
+        i += 1;
+    }
+    false
+}
+
+/// Byte-wise `a < b` (`Ord` on `str` is not `const`).
+const fn before(a: &[u8], b: &[u8]) -> bool {
+    let mut i = 0;
+    while i < a.len() && i < b.len() {
+        if a[i] != b[i] {
+            return a[i] < b[i];
+        }
+        i += 1;
+    }
+    a.len() < b.len()
+}
 
 /// `[vehicle]` keys common to all models.
 pub const VEHICLE: &[Key] = &[
@@ -721,8 +696,7 @@ pub const HYD_PLANT: &[Key] = &[
     ),
 ];
 
-/// Road kinds.
-pub const ROAD_KINDS: &[&str] = &["flat", "sine", "bump", "iso8608", "axle-bumps", "profile"];
+pub use super::road::ROAD_KINDS;
 
 /// `[road]` kind key.
 pub const ROAD: &[Key] = &[choice(
@@ -731,176 +705,6 @@ pub const ROAD: &[Key] = &[choice(
     Default::Required,
     "road profile",
 )];
-/// `[road] kind = "sine"`.
-pub const ROAD_SINE: &[Key] = &[
-    real(
-        "amplitude",
-        "m",
-        0.0,
-        1.0,
-        Default::Required,
-        "sine amplitude (z_r = a sin 2πf(t − start))",
-    ),
-    pos("frequency", "Hz", 1e3, Default::Required, "frequency"),
-    real(
-        "start",
-        "s",
-        0.0,
-        1e6,
-        Default::Real(0.0),
-        "start time (flat before)",
-    ),
-];
-/// `[road] kind = "bump"`.
-pub const ROAD_BUMP: &[Key] = &[
-    real(
-        "height",
-        "m",
-        -1.0,
-        1.0,
-        Default::Required,
-        "peak height of the 1 − cos bump",
-    ),
-    pos(
-        "duration",
-        "s",
-        1e3,
-        Default::Optional,
-        "time over the bump (or give length and speed)",
-    ),
-    pos(
-        "length",
-        "m",
-        1e3,
-        Default::Optional,
-        "bump length along the road (with speed)",
-    ),
-    pos(
-        "speed",
-        "m/s",
-        200.0,
-        Default::Optional,
-        "vehicle speed (with length); on a full or half car it also delays the rear axle by wheelbase / speed",
-    ),
-    real(
-        "start",
-        "s",
-        0.0,
-        1e6,
-        Default::Real(0.0),
-        "time the wheel reaches the bump",
-    ),
-];
-/// ISO 8608 classes.
-pub const CLASSES: &[&str] = &["A", "B", "C", "D", "E", "F", "G", "H"];
-/// `[road] kind = "iso8608"`.
-pub const ROAD_ISO: &[Key] = &[
-    choice(
-        "class",
-        CLASSES,
-        Default::Optional,
-        "ISO 8608 class (or give gd_n0)",
-    ),
-    choice(
-        "class_level",
-        &["lower", "mean", "upper"],
-        Default::Str("mean"),
-        "G_d(n0) at the class's lower limit, geometric mean or upper limit",
-    ),
-    pos(
-        "gd_n0",
-        "m^3",
-        1.0,
-        Default::Optional,
-        "explicit G_d(n0) at n0 = 0.1 cycles/m",
-    ),
-    pos("speed", "m/s", 200.0, Default::Required, "vehicle speed"),
-    real(
-        "waviness",
-        "",
-        0.5,
-        4.0,
-        Default::Real(2.0),
-        "PSD exponent w",
-    ),
-    pos(
-        "n_min",
-        "cycles/m",
-        10.0,
-        Default::Real(0.011),
-        "lower spatial-frequency band limit n1",
-    ),
-    pos(
-        "n_max",
-        "cycles/m",
-        100.0,
-        Default::Real(2.83),
-        "upper spatial-frequency band limit n2",
-    ),
-    choice(
-        "method",
-        &["harmonic", "filtered-noise"],
-        Default::Str("harmonic"),
-        "sum of seeded cosines, or white noise through a first-order filter (w = 2)",
-    ),
-    int(
-        "seed",
-        "",
-        0,
-        i64::MAX,
-        Default::Int(0),
-        "random seed (phases or noise)",
-    ),
-    pos(
-        "dx",
-        "m",
-        10.0,
-        Default::Real(0.02),
-        "filtered-noise spatial grid (at most 1e9 grid values over the run, 1000 per step)",
-    ),
-    choice(
-        "tracks",
-        TRACKS,
-        Default::Str("identical"),
-        "left and right tracks of a full car: the same profile, independent profiles, or the isotropic coherence γ(n) for the track width c + d (harmonic method)",
-    ),
-];
-/// `[road] kind = "profile"`: a measured road (`scenario/road_profile/`).
-pub const ROAD_PROFILE: &[Key] = &[
-    Key {
-        name: "file",
-        unit: "",
-        kind: Kind::Text,
-        default: Default::Required,
-        doc: "measured profile: a CSV file (header distance,height or distance,left,right; m) or an OpenCRG text file (.crg), relative to the scenario file",
-    },
-    pos(
-        "speed",
-        "m/s",
-        200.0,
-        Default::Required,
-        "vehicle speed along the profile (rear axle one wheelbase behind)",
-    ),
-    real(
-        "start",
-        "m",
-        -1e9,
-        1e9,
-        Default::Optional,
-        "distance under the front wheels at t = 0 (default: the profile's first distance)",
-    ),
-    real(
-        "offset",
-        "m",
-        -100.0,
-        100.0,
-        Default::Real(0.0),
-        "OpenCRG only: lateral position v of the wheel track (one-track models) or of the full car's CG (left wheels at offset + d, right at offset − c), positive left of the reference line",
-    ),
-];
-/// `[road] tracks` of an ISO 8608 road.
-pub const TRACKS: &[&str] = &["identical", "independent", "isotropic"];
-
 /// A controller kind: its name, meaning, the models it drives, its own keys, and whether it
 /// carries a nominal model (the `preset` and parameter keys of `[controller]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -1097,54 +901,6 @@ pub const CORNER_ACTUATOR: &[Key] = &[
     ),
 ];
 
-/// `[road] kind = "axle-bumps"` (multi-corner models): z_r = μ (1 − cos 2π(t − t₀)/D) under
-/// both front wheels from `front_start` and both rear wheels from `rear_start` (IFAC 2008).
-pub const ROAD_AXLE_BUMPS: &[Key] = &[
-    real(
-        "amplitude",
-        "m",
-        -1.0,
-        1.0,
-        Default::Required,
-        "μ: half the bump height (peak 2μ)",
-    ),
-    pos(
-        "duration",
-        "s",
-        1e3,
-        Default::Real(0.25),
-        "time over each bump D",
-    ),
-    real(
-        "front_start",
-        "s",
-        0.0,
-        1e6,
-        Default::Real(0.5),
-        "time the front wheels reach their bump",
-    ),
-    real(
-        "rear_start",
-        "s",
-        0.0,
-        1e6,
-        Default::Real(3.0),
-        "time the rear wheels reach their bump",
-    ),
-];
-
-/// The key groups of no controller kind and no model (those come from the controller
-/// registry and [`model_params`]).
-pub(crate) const FIXED_GROUPS: &[&[Key]] = &[
-    TOP,
-    SIM,
-    VEHICLE,
-    ROAD,
-    ROAD_SINE,
-    ROAD_BUMP,
-    ROAD_ISO,
-    ROAD_AXLE_BUMPS,
-    ROAD_PROFILE,
-    LIMITS,
-    METRICS,
-];
+/// The key groups of no controller kind, model or road kind (those come from the controller
+/// registry, [`model_params`] and the road list [`ROADS`](super::road::ROADS)).
+pub(crate) const FIXED_GROUPS: &[&[Key]] = &[TOP, SIM, VEHICLE, ROAD, LIMITS, METRICS];

@@ -9,6 +9,7 @@
 mod compose;
 mod error;
 pub mod keys;
+mod model;
 mod mr_damper;
 pub(crate) mod multi_corner;
 pub mod numerics;
@@ -16,6 +17,7 @@ mod perturbation;
 mod physics;
 mod reader;
 pub mod registry;
+mod road;
 mod road_profile;
 mod semi_active;
 
@@ -26,7 +28,8 @@ use toml::de::DeTable;
 pub use compose::{MAX_EXTENDS, Runs};
 pub use error::ScenarioError;
 use keys::key;
-pub use multi_corner::{AxleBumps, BODY_PRESETS, BodyParams, BodyPreset};
+pub use model::{MODELS, Model, ModelInfo};
+pub use multi_corner::{BODY_PRESETS, BodyParams, BodyPreset};
 pub use perturbation::{
     Choice, Dist, ParamRange, Perturbation, STUDY_TABLES, Sample, Sampling, Study, StudyValue,
 };
@@ -36,6 +39,7 @@ pub use registry::{
     BacksteppingSpec, ControllerKind, ForceLoop, ForceTrackingSpec, HashemipourSpec, HinfSpec,
     LqDesign, LqProblem, LqSpec, OpenLoopSpec, OuterDesign, PassiveSpec, SkyhookSpec, TwoLoopSpec,
 };
+pub use road::{AxleBumps, IsoMethod, ROADS, RoadKind, RoadSpec, Tracks};
 pub use road_profile::ProfileSpec;
 
 use crate::engine::config::{ConfigError, MAX_STEPS, SimConfig};
@@ -45,8 +49,6 @@ use crate::plant::{
     CornerActuator, FullCar, HalfCar, HydraulicParams, HydraulicQuarterCar, Plant, QuarterCar,
     QuarterCarParams,
 };
-use crate::road::iso8608::{ClassLevel, Iso8608, RoadClass};
-use crate::road::{Bump, Sine};
 use crate::signal::SignalInfo;
 
 /// `[sim]`: time span, step and integrator.
@@ -63,85 +65,6 @@ pub struct Sim {
     /// `accuracy = "strict"`: a step too coarse for the plant or the road is an error, not a
     /// warning ([`numerics`]).
     pub strict: bool,
-}
-
-/// Plant model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Model {
-    /// Linear quarter car with an ideal force actuator.
-    QuarterCar,
-    /// Quarter car with the electro-hydraulic actuator.
-    Hydraulic,
-    /// Quarter car with the fast-valve force actuator (Zhang et al. 2007).
-    ForceActuator,
-    /// 7-DOF full vehicle (IFAC 2008).
-    FullCar,
-    /// 4-DOF pitch-plane half car.
-    HalfCar,
-}
-
-impl Model {
-    /// Every model, in the order of [`keys::MODEL_NAMES`].
-    pub const ALL: [Model; 5] = [
-        Model::QuarterCar,
-        Model::Hydraulic,
-        Model::ForceActuator,
-        Model::FullCar,
-        Model::HalfCar,
-    ];
-
-    /// The model of scenario name `name` (`[vehicle] model`).
-    pub fn from_name(name: &str) -> Option<Model> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
-    }
-
-    /// Scenario name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Model::QuarterCar => "quarter-car",
-            Model::Hydraulic => "quarter-car-hydraulic",
-            Model::ForceActuator => "quarter-car-force-actuator",
-            Model::FullCar => "full-car",
-            Model::HalfCar => "half-car",
-        }
-    }
-
-    /// The model's states in its state order (that of the logs' `/plant`, `susp linearize` and
-    /// `kind = "state-feedback"`'s gain columns), without the corner actuators' lag states,
-    /// which a multi-corner model with `actuator_tau > 0` appends ([`Model::lag_states`]).
-    pub fn states(self) -> &'static [SignalInfo] {
-        use crate::plant::{force_actuator, full_car, half_car, hydraulic, quarter_car};
-        match self {
-            Model::QuarterCar => &quarter_car::CAR_STATES,
-            Model::Hydraulic => &hydraulic::STATES,
-            Model::ForceActuator => &force_actuator::STATES,
-            Model::FullCar => &full_car::STATES,
-            Model::HalfCar => &half_car::STATES,
-        }
-    }
-
-    /// The lag states (one actuator force per corner, N) a multi-corner model appends to
-    /// [`Model::states`] when its actuators lag; none for the quarter cars.
-    pub fn lag_states(self) -> &'static [SignalInfo] {
-        use crate::plant::corner_actuator::FORCE_STATES;
-        match self {
-            Model::FullCar => &FORCE_STATES,
-            Model::HalfCar => &FORCE_STATES[..2],
-            _ => &[],
-        }
-    }
-
-    /// The model's inputs: what a controller commands, one per actuator.
-    pub fn inputs(self) -> &'static [SignalInfo] {
-        use crate::plant::{force_actuator, full_car, half_car, hydraulic, quarter_car};
-        match self {
-            Model::QuarterCar => &quarter_car::FORCE_INPUT,
-            Model::Hydraulic => &hydraulic::VALVE_INPUT,
-            Model::ForceActuator => &force_actuator::VALVE_INPUT,
-            Model::FullCar => &full_car::FORCE_INPUTS_4,
-            Model::HalfCar => &half_car::INPUTS,
-        }
-    }
 }
 
 impl Vehicle {
@@ -177,69 +100,6 @@ pub struct Vehicle {
     pub actuator: CornerActuator,
     /// The semi-active damper in every strut (None: the passive damper b_s).
     pub damper: Option<crate::plant::SemiActiveDamper>,
-}
-
-/// How an ISO 8608 profile is generated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum IsoMethod {
-    /// Sum of seeded cosines.
-    Harmonic,
-    /// Shaped white noise (w = 2).
-    FilteredNoise,
-}
-
-/// `[road]`.
-#[derive(Debug, Clone, PartialEq)]
-pub enum RoadSpec {
-    /// Flat road.
-    Flat,
-    /// Sine.
-    Sine(Sine),
-    /// 1 − cos bump.
-    Bump(Bump),
-    /// Front and rear axle bumps (multi-corner models).
-    AxleBumps(AxleBumps),
-    /// ISO 8608 random road.
-    Iso8608 {
-        /// PSD and speed.
-        spec: Iso8608,
-        /// Generator.
-        method: IsoMethod,
-        /// Seed.
-        seed: u64,
-        /// Filtered-noise grid, m.
-        dx: f64,
-        /// How the right track of a full car relates to the left one.
-        tracks: Tracks,
-    },
-    /// A measured road profile (CSV or OpenCRG file).
-    Profile(ProfileSpec),
-}
-
-impl RoadSpec {
-    /// Sets the seed of a random road (`[road] seed`); false, and nothing changes, for a road
-    /// that draws nothing.
-    pub fn set_seed(&mut self, new: u64) -> bool {
-        match self {
-            RoadSpec::Iso8608 { seed, .. } => {
-                *seed = new;
-                true
-            }
-            _ => false,
-        }
-    }
-}
-
-/// The right wheel track of a full car on an ISO 8608 road, relative to the left one.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Tracks {
-    /// The same profile (full coherence).
-    Identical,
-    /// An independent profile of the same PSD (ChaCha8 stream 1 of the seed).
-    Independent,
-    /// Correlated by the isotropic coherence γ(n) for the track width
-    /// ([`crate::road::parallel_track`]).
-    Isotropic,
 }
 
 /// `[controller]`.
@@ -489,8 +349,7 @@ pub(crate) fn parse_doc(
     let mut veh_t = sub(src, root, "vehicle", span.clone())?.with_set(set("vehicle"));
     let vehicle = parse_vehicle(&mut veh_t)?;
     let mut road_t = sub(src, root, "road", span.clone())?.with_set(set("road"));
-    let road = parse_road(&mut road_t, &vehicle)?;
-    multi_corner::check_road(&road_t, &road, vehicle.model)?;
+    let (road, road_kind) = road::parse(&mut road_t, &vehicle)?;
     numerics::check_road(&road_t, &road, &sim)?;
     let mut ctl_t = sub(src, root, "controller", span.clone())?.with_set(set("controller"));
     let kept = edit.and_then(|e| e.kept_controller(&vehicle));
@@ -533,18 +392,7 @@ pub(crate) fn parse_doc(
     let vehicle_keys: Vec<&[keys::Key]> = core::iter::once(keys::VEHICLE)
         .chain(keys::model_params(vehicle.model.name()).iter().copied())
         .collect();
-    let road_keys: &[&[keys::Key]] = match road {
-        RoadSpec::Flat => &[keys::ROAD],
-        RoadSpec::Sine(_) => &[keys::ROAD, keys::ROAD_SINE],
-        RoadSpec::Bump(_) => &[keys::ROAD, keys::ROAD_BUMP],
-        RoadSpec::Iso8608 { .. } => &[keys::ROAD, keys::ROAD_ISO],
-        // A multi-corner model's `bump` becomes the axle bumps it means.
-        RoadSpec::AxleBumps(_) if resolved_kind(&road_t) == "bump" => {
-            &[keys::ROAD, keys::ROAD_BUMP]
-        }
-        RoadSpec::AxleBumps(_) => &[keys::ROAD, keys::ROAD_AXLE_BUMPS],
-        RoadSpec::Profile(_) => &[keys::ROAD, keys::ROAD_PROFILE],
-    };
+    let road_keys: &[&[keys::Key]] = &[keys::ROAD, road_kind.keys];
     let info = registry::CONTROLLERS
         .iter()
         .find(|c| c.name == controller.name())
@@ -748,7 +596,7 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
         .unwrap_or(Model::QuarterCar);
     let preset_name = t
         .choice(key!(keys::VEHICLE, "preset"))?
-        .unwrap_or(multi_corner::default_preset(model));
+        .unwrap_or(model.info().default_preset);
     multi_corner::check_preset(t, model, preset_name)?;
     t.out
         .insert("preset".into(), toml::Value::String(preset_name.into()));
@@ -803,7 +651,7 @@ fn read_params(
     model: Model,
     preset_name: &str,
 ) -> Result<Vehicle, ScenarioError> {
-    if matches!(model, Model::FullCar | Model::HalfCar) {
+    if model.multi_corner() {
         let body = multi_corner::read_body(t, preset_name)?;
         let unused = params::ALLEYNE_HEDRICK;
         return Ok(Vehicle {
@@ -869,178 +717,6 @@ fn read_params(
         body: None,
         actuator: CornerActuator::IDEAL,
         damper: None,
-    })
-}
-
-fn parse_road(t: &mut Table<'_, '_>, vehicle: &Vehicle) -> Result<RoadSpec, ScenarioError> {
-    if !t.present() {
-        return Err(t.src.error(
-            &t.span(),
-            "road",
-            format!(
-                "missing table [road] (needs `kind`, one of {})",
-                quoted(keys::ROAD_KINDS)
-            ),
-            None,
-        ));
-    }
-    let kind = t.choice(key!(keys::ROAD, "kind"))?.unwrap_or("flat");
-    Ok(match kind {
-        "sine" => RoadSpec::Sine(Sine {
-            amplitude: t.real_req(key!(keys::ROAD_SINE, "amplitude"))?,
-            frequency: t.real_req(key!(keys::ROAD_SINE, "frequency"))?,
-            start: t.real_req(key!(keys::ROAD_SINE, "start"))?,
-        }),
-        "bump" => {
-            let height = t.real_req(key!(keys::ROAD_BUMP, "height"))?;
-            let duration = t.real(key!(keys::ROAD_BUMP, "duration"), None)?;
-            let length = t.real(key!(keys::ROAD_BUMP, "length"), None)?;
-            let speed = t.real(key!(keys::ROAD_BUMP, "speed"), None)?;
-            let start = t.real_req(key!(keys::ROAD_BUMP, "start"))?;
-            let duration = match (duration, length, speed) {
-                (Some(d), None, None) => d,
-                (None, Some(l), Some(v)) => l / v,
-                (Some(_), _, _) => {
-                    return Err(t.error(
-                        "duration",
-                        "give either `duration` or `length` with `speed`, not both".into(),
-                        None,
-                    ));
-                }
-                (None, Some(_), None) => {
-                    return Err(t.error(
-                        "length",
-                        "`length` needs `speed` (m/s) to give the bump's duration".into(),
-                        None,
-                    ));
-                }
-                (None, None, _) => {
-                    return Err(t.error(
-                        "duration",
-                        "a bump needs `duration` (s), or `length` (m) and `speed` (m/s)".into(),
-                        None,
-                    ));
-                }
-            };
-            let bump = Bump {
-                height,
-                duration,
-                start,
-            };
-            match &vehicle.body {
-                Some(body) => RoadSpec::AxleBumps(multi_corner::axle_bumps(t, bump, speed, body)?),
-                None => RoadSpec::Bump(bump),
-            }
-        }
-        "iso8608" => parse_iso(t)?,
-        "axle-bumps" => RoadSpec::AxleBumps(multi_corner::parse_axle_bumps(t)?),
-        "profile" => RoadSpec::Profile(road_profile::parse(t, vehicle)?),
-        _ => RoadSpec::Flat,
-    })
-}
-
-fn parse_iso(t: &mut Table<'_, '_>) -> Result<RoadSpec, ScenarioError> {
-    let class = t.choice(key!(keys::ROAD_ISO, "class"))?;
-    let level = match t
-        .choice(key!(keys::ROAD_ISO, "class_level"))?
-        .unwrap_or("mean")
-    {
-        "lower" => ClassLevel::Lower,
-        "upper" => ClassLevel::Upper,
-        _ => ClassLevel::Mean,
-    };
-    let explicit = t.real(key!(keys::ROAD_ISO, "gd_n0"), None)?;
-    let gd_n0 = match (class, explicit) {
-        (Some(c), None) => {
-            let v = RoadClass::from_letter(c)
-                .expect("CLASSES lists A..H")
-                .gd_n0(level);
-            t.out.insert("gd_n0".into(), toml::Value::Float(v));
-            v
-        }
-        (None, Some(g)) => g,
-        // The resolved scenario records the class's G_d(n0) next to the class; reading it back
-        // must give the same road, so a pair that agrees is accepted.
-        (Some(c), Some(g)) => {
-            let v = RoadClass::from_letter(c)
-                .expect("CLASSES lists A..H")
-                .gd_n0(level);
-            if (g - v).abs() > 1e-9 * v {
-                return Err(t.error(
-                    "gd_n0",
-                    format!(
-                        "give either `class` or `gd_n0`, not both (class \"{c}\" means gd_n0 = {v:e} m^3)"
-                    ),
-                    None,
-                ));
-            }
-            v
-        }
-        (None, None) => {
-            return Err(t.error(
-                "class",
-                format!(
-                    "an ISO 8608 road needs `class` (one of {}) or `gd_n0` (m^3)",
-                    quoted(keys::CLASSES)
-                ),
-                None,
-            ));
-        }
-    };
-    let speed = t.real_req(key!(keys::ROAD_ISO, "speed"))?;
-    let waviness = t.real_req(key!(keys::ROAD_ISO, "waviness"))?;
-    let n1 = t.real_req(key!(keys::ROAD_ISO, "n_min"))?;
-    let n2 = t.real_req(key!(keys::ROAD_ISO, "n_max"))?;
-    if n1 >= n2 {
-        return Err(t.error(
-            "n_max",
-            format!("n_max = {n2} cycles/m must exceed n_min = {n1} cycles/m"),
-            None,
-        ));
-    }
-    let method = match t
-        .choice(key!(keys::ROAD_ISO, "method"))?
-        .unwrap_or("harmonic")
-    {
-        "filtered-noise" => IsoMethod::FilteredNoise,
-        _ => IsoMethod::Harmonic,
-    };
-    let seed = t.int(key!(keys::ROAD_ISO, "seed"))?.unwrap_or(0) as u64;
-    let dx = t.real_req(key!(keys::ROAD_ISO, "dx"))?;
-    let tracks = match t
-        .choice(key!(keys::ROAD_ISO, "tracks"))?
-        .unwrap_or("identical")
-    {
-        "independent" => Tracks::Independent,
-        "isotropic" => Tracks::Isotropic,
-        _ => Tracks::Identical,
-    };
-    if method == IsoMethod::FilteredNoise && tracks == Tracks::Isotropic {
-        return Err(t.error(
-            "tracks",
-            "tracks = \"isotropic\" needs method = \"harmonic\": the coherence is imposed line by line".into(),
-            Some("use method = \"harmonic\", or tracks = \"independent\"".into()),
-        ));
-    }
-    if method == IsoMethod::FilteredNoise && (waviness - 2.0).abs() > 1e-12 {
-        return Err(t.error(
-            "waviness",
-            format!("method \"filtered-noise\" realises waviness w = 2 only (got {waviness})"),
-            Some("use method = \"harmonic\" for other waviness values".into()),
-        ));
-    }
-    Ok(RoadSpec::Iso8608 {
-        spec: Iso8608 {
-            gd_n0,
-            waviness,
-            n1,
-            n2,
-            speed,
-        },
-        method,
-        seed,
-        dx,
-        tracks,
     })
 }
 

@@ -1,9 +1,9 @@
-//! Scenario side of the multi-corner models (IFAC 2008): their presets and parameter keys, the
-//! `axle-bumps` road and the `backstepping` controller keys.
+//! Scenario side of the multi-corner models (IFAC 2008): their presets, parameters and corner
+//! actuators.
 
 use super::keys::{self, key};
 use super::reader::Table;
-use super::{Model, RoadSpec, ScenarioError, Tracks};
+use super::{Model, ScenarioError};
 use crate::plant::full_car::{IFAC_2008, PASSENGER_CAR_FULL};
 use crate::plant::half_car::{IFAC_2008_HALF, PASSENGER_CAR_HALF};
 use crate::plant::{CornerActuator, CornerParams, FullCarParams, HalfCarParams};
@@ -68,6 +68,14 @@ impl BodyParams {
         }
     }
 
+    /// The model these are parameters of.
+    pub fn model(&self) -> Model {
+        match self {
+            BodyParams::Full(_) => Model::FullCar,
+            BodyParams::Half(_) => Model::HalfCar,
+        }
+    }
+
     /// The key list of this model's parameters.
     pub fn keys(&self) -> &'static [keys::Key] {
         match self {
@@ -116,21 +124,12 @@ impl BodyParams {
     }
 }
 
-/// The model's default preset.
-pub(super) fn default_preset(model: Model) -> &'static str {
-    match model {
-        Model::FullCar => "ifac-2008",
-        Model::HalfCar => "ifac-2008-half",
-        _ => "alleyne-hedrick",
-    }
-}
-
+/// Whether `preset` is a parameter set of `model`: a body preset of its own model, or for a
+/// quarter car a preset of `plant::params` (the two tables [`keys::PRESET_NAMES`] joins).
 fn preset_fits(model: Model, preset: &str) -> bool {
-    match (model, BODY_PRESETS.iter().find(|p| p.name == preset)) {
-        (Model::FullCar, Some(p)) => matches!(p.params, BodyParams::Full(_)),
-        (Model::HalfCar, Some(p)) => matches!(p.params, BodyParams::Half(_)),
-        (Model::FullCar | Model::HalfCar, None) => false,
-        (_, b) => b.is_none(),
+    match BODY_PRESETS.iter().find(|p| p.name == preset) {
+        Some(p) => p.params.model() == model,
+        None => !model.multi_corner(),
     }
 }
 
@@ -192,97 +191,4 @@ pub(super) fn read_actuator(t: &mut Table<'_, '_>) -> Result<CornerActuator, Sce
         force_max: force_max.unwrap_or(f64::INFINITY),
         rate_max: rate_max.unwrap_or(f64::INFINITY),
     })
-}
-
-/// Explicit per-axle bumps (IFAC 2008): z_r = μ (1 − cos 2π(t − t₀)/D) for t₀ ≤ t ≤ t₀ + D.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AxleBumps {
-    /// μ, m (peak 2μ).
-    pub amplitude: f64,
-    /// D, s.
-    pub duration: f64,
-    /// t₀ of the front wheels, s.
-    pub front_start: f64,
-    /// t₀ of the rear wheels, s.
-    pub rear_start: f64,
-}
-
-/// `[road] kind = "axle-bumps"`.
-pub(super) fn parse_axle_bumps(t: &mut Table<'_, '_>) -> Result<AxleBumps, ScenarioError> {
-    Ok(AxleBumps {
-        amplitude: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "amplitude"))?,
-        duration: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "duration"))?,
-        front_start: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "front_start"))?,
-        rear_start: t.real_req(key!(keys::ROAD_AXLE_BUMPS, "rear_start"))?,
-    })
-}
-
-/// `[road] kind = "bump"` on a multi-corner model: the same 1 − cos bump under the front
-/// wheels at `start` and under the rear wheels one wheelbase later, at start + (a + b) / speed,
-/// as the axle bumps of amplitude μ = height / 2 (exact: halving is a change of exponent) that
-/// [`AxleBumps::bump`](crate::scenario::AxleBumps) turns back into the height.
-pub(super) fn axle_bumps(
-    t: &Table<'_, '_>,
-    bump: crate::road::Bump,
-    speed: Option<f64>,
-    body: &BodyParams,
-) -> Result<AxleBumps, ScenarioError> {
-    let Some(speed) = speed else {
-        return Err(t.error(
-            "duration",
-            "on a multi-corner model a bump needs `length` (m) and `speed` (m/s): the rear axle reaches it one wheelbase later, wheelbase / speed".into(),
-            Some("give `length` and `speed` instead of `duration`, or use kind = \"axle-bumps\" with the start times by hand".into()),
-        ));
-    };
-    Ok(AxleBumps {
-        amplitude: 0.5 * bump.height,
-        duration: bump.duration,
-        front_start: bump.start,
-        rear_start: bump.start + body.wheelbase() / speed,
-    })
-}
-
-/// Which roads a model can drive on: `axle-bumps` needs several axles; a multi-corner model
-/// needs a road that says what each wheel sees (`axle-bumps`, or `iso8608` whose speed delays
-/// the rear axle).
-pub(super) fn check_road(
-    t: &Table<'_, '_>,
-    road: &RoadSpec,
-    model: Model,
-) -> Result<(), ScenarioError> {
-    if let RoadSpec::Iso8608 { tracks, .. } = road
-        && *tracks != Tracks::Identical
-        && model != Model::FullCar
-    {
-        return Err(t.error(
-            "tracks",
-            format!(
-                "model \"{}\" runs on one track: `tracks` needs model \"full-car\"",
-                model.name()
-            ),
-            Some("remove `tracks`".into()),
-        ));
-    }
-    let multi = matches!(model, Model::FullCar | Model::HalfCar);
-    let ok = match road {
-        RoadSpec::AxleBumps(_) => multi,
-        RoadSpec::Flat | RoadSpec::Iso8608 { .. } | RoadSpec::Profile(_) => true,
-        RoadSpec::Sine(_) | RoadSpec::Bump(_) => !multi,
-    };
-    if ok {
-        return Ok(());
-    }
-    let message = if multi {
-        format!(
-            "model \"{}\" needs a road for every wheel: kind \"bump\", \"iso8608\" or \"profile\" (rear axle delayed by wheelbase / speed), \"axle-bumps\" or \"flat\"",
-            model.name()
-        )
-    } else {
-        format!(
-            "road kind \"axle-bumps\" needs a multi-corner model ({}), not \"{}\"",
-            super::reader::quoted(keys::MULTI_CORNER_MODELS),
-            model.name()
-        )
-    };
-    Err(t.error("kind", message, None))
 }

@@ -387,18 +387,20 @@ pub const CONTROLLER: &[Key] = &[
     ),
 ];
 
-/// Whether `name` is a key of any table, model or controller kind: tells a misspelt key from a
+/// Whether `name` is a key of any table, model, road or controller kind: tells a misspelt key from a
 /// key of another table or kind.
 pub fn is_known(name: &str) -> bool {
     let models = MODEL_NAMES
         .iter()
         .flat_map(|m| model_params(m).iter().copied());
     let kinds = CONTROLLERS.iter().map(|c| c.keys);
+    let roads = super::ROADS.iter().map(|r| r.keys);
     FIXED_GROUPS
         .iter()
         .copied()
         .chain([CONTROLLER])
         .chain(models)
+        .chain(roads)
         .chain(kinds)
         .any(|g| g.iter().any(|k| k.name == name))
 }
@@ -417,6 +419,8 @@ mod tests {
             "tau",
             "switch_gain",
             "kappa_4",
+            "front_start",
+            "class_level",
         ] {
             assert!(is_known(name), "{name}");
         }

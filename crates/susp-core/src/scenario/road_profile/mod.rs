@@ -24,8 +24,9 @@ mod csv;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use super::keys::{self, key};
+use super::keys::key;
 use super::reader::{self, Table};
+use super::road::profile;
 use super::{BodyParams, LoadError, ScenarioError, Vehicle};
 use crate::road::Profile;
 
@@ -99,12 +100,10 @@ pub(super) fn parse(
     t: &mut Table<'_, '_>,
     vehicle: &Vehicle,
 ) -> Result<ProfileSpec, ScenarioError> {
-    let file = t
-        .text(key!(keys::ROAD_PROFILE, "file"))?
-        .unwrap_or_default();
-    let speed = t.real_req(key!(keys::ROAD_PROFILE, "speed"))?;
-    let start = t.real(key!(keys::ROAD_PROFILE, "start"), None)?;
-    let offset = t.real_req(key!(keys::ROAD_PROFILE, "offset"))?;
+    let file = t.text(key!(profile::KEYS, "file"))?.unwrap_or_default();
+    let speed = t.real_req(key!(profile::KEYS, "speed"))?;
+    let start = t.real(key!(profile::KEYS, "start"), None)?;
+    let offset = t.real_req(key!(profile::KEYS, "offset"))?;
     // A base file (`extends`) holds its own relative paths: the directory of the file that
     // holds the key.
     let path = resolve(t.src.file_at(t.span_of("file").start), &file);
