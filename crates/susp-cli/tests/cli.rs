@@ -553,6 +553,95 @@ fn list_mentions_every_model_preset_controller_road_metric_and_key() {
     assert_eq!(dt["unit"], "s");
 }
 
+/// The catalogue is the tables it derives from: every model of `MODELS` with its key groups,
+/// states, lag states and inputs, every road of `ROADS` with its doc and keys, and every preset
+/// of the two preset tables, in their order (quarter-car presets, then body presets) and none
+/// beside them.
+#[test]
+fn list_json_shows_every_model_road_and_preset_of_the_tables_with_its_keys() {
+    use susp_core::plant::params::PRESETS as CAR_PRESETS;
+    use susp_core::scenario::{BODY_PRESETS, MODELS as MODEL_TABLE, ROADS as ROAD_TABLE};
+    let c = list_json();
+    let key_names = |v: &Value| names(v);
+    let group_names = |groups: &[&[susp_core::scenario::keys::Key]]| -> Vec<String> {
+        groups
+            .iter()
+            .flat_map(|g| g.iter().map(|k| k.name.to_owned()))
+            .collect()
+    };
+    let signal_names = |s: &[susp_core::signal::SignalInfo]| -> Vec<String> {
+        s.iter().map(|x| x.name.to_owned()).collect()
+    };
+    let models = c["models"].as_array().unwrap();
+    assert_eq!(models.len(), MODEL_TABLE.len());
+    for (m, listed) in MODEL_TABLE.iter().zip(models) {
+        assert_eq!(listed["name"], m.name);
+        assert_eq!(listed["doc"], m.doc);
+        assert_eq!(
+            key_names(&listed["keys"]),
+            group_names(m.params),
+            "{}",
+            m.name
+        );
+        assert_eq!(
+            names(&listed["states"]),
+            signal_names(m.states),
+            "{}",
+            m.name
+        );
+        assert_eq!(names(&listed["lag_states"]), signal_names(m.lag_states));
+        assert_eq!(
+            names(&listed["inputs"]),
+            signal_names(m.inputs),
+            "{}",
+            m.name
+        );
+    }
+    let roads = c["roads"].as_array().unwrap();
+    assert_eq!(roads.len(), ROAD_TABLE.len());
+    for (r, listed) in ROAD_TABLE.iter().zip(roads) {
+        assert_eq!(listed["name"], r.name);
+        assert_eq!(listed["doc"], r.doc);
+        assert_eq!(
+            key_names(&listed["keys"]),
+            group_names(&[r.keys]),
+            "{}",
+            r.name
+        );
+        // Every key with its unit and doc, as the table has it.
+        for (k, lk) in r.keys.iter().zip(listed["keys"].as_array().unwrap()) {
+            assert_eq!(lk["unit"], k.unit, "{}.{}", r.name, k.name);
+            assert_eq!(lk["doc"], k.doc, "{}.{}", r.name, k.name);
+        }
+    }
+    let tables: Vec<&str> = CAR_PRESETS
+        .iter()
+        .map(|p| p.name)
+        .chain(BODY_PRESETS.iter().map(|p| p.name))
+        .collect();
+    assert_eq!(names(&c["presets"]), tables);
+    // The `preset` key's choices are the same names (sorted).
+    let vehicle = c["vehicle"].as_array().unwrap();
+    let preset = vehicle.iter().find(|k| k["name"] == "preset").unwrap();
+    let choices: Vec<&str> = preset["allowed"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(sorted(&choices), sorted(&tables));
+    let model = vehicle.iter().find(|k| k["name"] == "model").unwrap();
+    assert_eq!(
+        names(&c["models"]),
+        model["allowed"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap().to_owned())
+            .collect::<Vec<_>>()
+    );
+}
+
 /// `scenarios/README.md` documents every key, model, preset, controller, road and metric of the
 /// catalogue, so the documentation cannot drift from what the parser accepts. A controller
 /// kind's keys may instead be documented only in `docs/controllers.md`, which
