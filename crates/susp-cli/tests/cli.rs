@@ -562,7 +562,6 @@ fn list_json_shows_every_model_road_and_preset_of_the_tables_with_its_keys() {
     use susp_core::plant::params::PRESETS as CAR_PRESETS;
     use susp_core::scenario::{BODY_PRESETS, MODELS as MODEL_TABLE, ROADS as ROAD_TABLE};
     let c = list_json();
-    let key_names = |v: &Value| names(v);
     let group_names = |groups: &[&[susp_core::scenario::keys::Key]]| -> Vec<String> {
         groups
             .iter()
@@ -577,37 +576,21 @@ fn list_json_shows_every_model_road_and_preset_of_the_tables_with_its_keys() {
     for (m, listed) in MODEL_TABLE.iter().zip(models) {
         assert_eq!(listed["name"], m.name);
         assert_eq!(listed["doc"], m.doc);
-        assert_eq!(
-            key_names(&listed["keys"]),
-            group_names(m.params),
-            "{}",
-            m.name
-        );
-        assert_eq!(
-            names(&listed["states"]),
-            signal_names(m.states),
-            "{}",
-            m.name
-        );
-        assert_eq!(names(&listed["lag_states"]), signal_names(m.lag_states));
-        assert_eq!(
-            names(&listed["inputs"]),
-            signal_names(m.inputs),
-            "{}",
-            m.name
-        );
+        for (field, expected) in [
+            ("keys", group_names(m.params)),
+            ("states", signal_names(m.states)),
+            ("lag_states", signal_names(m.lag_states)),
+            ("inputs", signal_names(m.inputs)),
+        ] {
+            assert_eq!(names(&listed[field]), expected, "{}.{field}", m.name);
+        }
     }
     let roads = c["roads"].as_array().unwrap();
     assert_eq!(roads.len(), ROAD_TABLE.len());
     for (r, listed) in ROAD_TABLE.iter().zip(roads) {
         assert_eq!(listed["name"], r.name);
         assert_eq!(listed["doc"], r.doc);
-        assert_eq!(
-            key_names(&listed["keys"]),
-            group_names(&[r.keys]),
-            "{}",
-            r.name
-        );
+        assert_eq!(names(&listed["keys"]), group_names(&[r.keys]), "{}", r.name);
         // Every key with its unit and doc, as the table has it.
         for (k, lk) in r.keys.iter().zip(listed["keys"].as_array().unwrap()) {
             assert_eq!(lk["unit"], k.unit, "{}.{}", r.name, k.name);

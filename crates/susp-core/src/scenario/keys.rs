@@ -37,6 +37,21 @@ macro_rules! key {
 }
 pub(crate) use key;
 
+/// The `name` of every entry of a const table (models, road kinds, controller kinds), as an
+/// array in table order: the table's name list, derived where a `const` needs it.
+macro_rules! names {
+    ($table:expr) => {{
+        let mut out = [""; $table.len()];
+        let mut i = 0;
+        while i < out.len() {
+            out[i] = $table[i].name;
+            i += 1;
+        }
+        out
+    }};
+}
+pub(crate) use names;
+
 /// The key of `table` called `name`. Panics if there is none, so call it in a const context
 /// (the `key!` macro, a `const` item): there the panic is a compile error naming the key.
 pub const fn named(table: &'static [Key], name: &str) -> &'static Key {

@@ -390,7 +390,7 @@ pub(crate) fn parse_doc(
     // Suggestions for an unknown key come from the keys valid for the chosen model or kind
     // only: a bump key on a sine road is not "did you mean `height`?".
     let vehicle_keys: Vec<&[keys::Key]> = core::iter::once(keys::VEHICLE)
-        .chain(keys::model_params(vehicle.model.name()).iter().copied())
+        .chain(vehicle.model.info().params.iter().copied())
         .collect();
     let road_keys: &[&[keys::Key]] = &[keys::ROAD, road_kind.keys];
     let info = registry::CONTROLLERS
@@ -611,7 +611,7 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
     if v.body.is_some() {
         v.actuator = multi_corner::read_actuator(t)?;
     }
-    if keys::model_params(model.name()).contains(&keys::semi_active::DAMPER) {
+    if model.info().params.contains(&keys::semi_active::DAMPER) {
         semi_active::read_damper(t, &mut v)?;
     }
     Ok(v)

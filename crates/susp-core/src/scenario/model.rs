@@ -2,8 +2,9 @@
 //! the `models!` list below, from which the [`Model`] enum, [`MODEL_NAMES`] (the `model`
 //! key's choices), [`MULTI_CORNER_MODELS`], [`model_params`], the known-key set and the
 //! `susp list` catalogue all derive. Adding a model: its plant in `plant/`, one entry here
-//! (and its key group in `keys.rs` if it has new parameters), the arm that builds its plant
-//! (`check_step` in `scenario/mod.rs`, `engine/drive.rs` or `engine/multi_corner.rs`), its tests.
+//! (a new parameter group is a key table in `keys.rs`, read in `read_params`), the
+//! monomorphised arms that name its plant type (`check_step` in `scenario/mod.rs`,
+//! `engine/drive.rs` or `engine/multi_corner.rs`, `linear/scenario.rs`), its tests.
 
 use super::keys::{
     self, CAR_PARAMS, CORNER_ACTUATOR, FORCE_ACTUATOR_PARAMS, FULL_CAR_PARAMS, HALF_CAR_PARAMS,
@@ -157,15 +158,7 @@ impl Model {
 }
 
 /// Model names, in the order of [`MODELS`] (the `model` key's choices).
-pub const MODEL_NAMES: &[&str] = &{
-    let mut out = [""; MODELS.len()];
-    let mut i = 0;
-    while i < out.len() {
-        out[i] = MODELS[i].name;
-        i += 1;
-    }
-    out
-};
+pub const MODEL_NAMES: &[&str] = &keys::names!(MODELS);
 
 /// Multi-corner models (one actuator and one road input per corner), in the order of
 /// [`MODELS`].

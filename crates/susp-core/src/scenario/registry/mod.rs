@@ -35,9 +35,7 @@ pub use skyhook::SkyhookSpec;
 pub use state_feedback::StateFeedbackSpec;
 pub use two_loop::{OuterDesign, TwoLoopSpec};
 
-use super::keys::{
-    ControllerInfo, Default, FIXED_GROUPS, Key, MODEL_NAMES, choice, model_params, pos,
-};
+use super::keys::{ControllerInfo, Default, FIXED_GROUPS, Key, choice, pos};
 use super::reader::Table;
 use super::{ScenarioError, Sim, Vehicle};
 use crate::control::{Controller, Passive};
@@ -360,15 +358,7 @@ pub fn is_semi_active(kind: &str) -> bool {
 }
 
 /// Controller kinds (the names of [`CONTROLLERS`], as the `kind` key's choices).
-pub const CONTROLLER_KINDS: &[&str] = &{
-    let mut out = [""; CONTROLLERS.len()];
-    let mut i = 0;
-    while i < out.len() {
-        out[i] = CONTROLLERS[i].name;
-        i += 1;
-    }
-    out
-};
+pub const CONTROLLER_KINDS: &[&str] = &super::keys::names!(CONTROLLERS);
 
 /// `[controller]` keys common to every kind.
 pub const CONTROLLER: &[Key] = &[
@@ -390,9 +380,7 @@ pub const CONTROLLER: &[Key] = &[
 /// Whether `name` is a key of any table, model, road or controller kind: tells a misspelt key from a
 /// key of another table or kind.
 pub fn is_known(name: &str) -> bool {
-    let models = MODEL_NAMES
-        .iter()
-        .flat_map(|m| model_params(m).iter().copied());
+    let models = super::MODELS.iter().flat_map(|m| m.params.iter().copied());
     let kinds = CONTROLLERS.iter().map(|c| c.keys);
     let roads = super::ROADS.iter().map(|r| r.keys);
     FIXED_GROUPS

@@ -2,8 +2,10 @@
 //! [`RoadKind`] — and the one list [`ROADS`] from which the `kind` key's choices
 //! ([`ROAD_KINDS`]), the known-key set, the parser's dispatch and the `susp list` catalogue
 //! derive. Adding a road: the road itself in `road/`, its file here with a [`RoadSpec`]
-//! variant and one line in [`ROADS`], its `build_road` arm in `engine/mod.rs` (and its
-//! `corner_road` arm in `engine/multi_corner.rs` if the multi-corner models drive it), its tests.
+//! variant and one line in [`ROADS`], the `RoadSpec` arms the compiler then asks for
+//! (`build_road` in `engine/mod.rs`, `check` below, the accuracy rule in `numerics.rs`) and
+//! its `corner_road` arm in `engine/multi_corner.rs` if the multi-corner models drive it, its
+//! tests.
 
 mod axle_bumps;
 mod bump;
@@ -46,15 +48,7 @@ pub const ROADS: &[RoadKind] = &[
 ];
 
 /// Road kinds: the names of [`ROADS`], as the `kind` key's choices.
-pub const ROAD_KINDS: &[&str] = &{
-    let mut out = [""; ROADS.len()];
-    let mut i = 0;
-    while i < out.len() {
-        out[i] = ROADS[i].name;
-        i += 1;
-    }
-    out
-};
+pub const ROAD_KINDS: &[&str] = &keys::names!(ROADS);
 
 /// `[road]`.
 #[derive(Debug, Clone, PartialEq)]
