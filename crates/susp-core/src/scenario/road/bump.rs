@@ -55,6 +55,7 @@ pub const KEYS: &[Key] = &[
         "time the wheel reaches the bump",
     ),
 ];
+
 fn parse(t: &mut Table<'_, '_>, vehicle: &Vehicle) -> Result<RoadSpec, ScenarioError> {
     let height = t.real_req(key!(KEYS, "height"))?;
     let duration = t.real(key!(KEYS, "duration"), None)?;

@@ -18,6 +18,7 @@ pub(super) const KIND: RoadKind = RoadKind {
 
 /// ISO 8608 classes.
 pub const CLASSES: &[&str] = &["A", "B", "C", "D", "E", "F", "G", "H"];
+
 /// `[road] kind = "iso8608"`.
 pub const KEYS: &[Key] = &[
     choice(
@@ -90,6 +91,7 @@ pub const KEYS: &[Key] = &[
         "left and right tracks of a full car: the same profile, independent profiles, or the isotropic coherence γ(n) for the track width c + d (harmonic method)",
     ),
 ];
+
 /// `[road] tracks` of an ISO 8608 road.
 pub const TRACKS: &[&str] = &["identical", "independent", "isotropic"];
 

@@ -46,6 +46,7 @@ pub const KEYS: &[Key] = &[
         "OpenCRG only: lateral position v of the wheel track (one-track models) or of the full car's CG (left wheels at offset + d, right at offset − c), positive left of the reference line",
     ),
 ];
+
 fn parse(t: &mut Table<'_, '_>, vehicle: &Vehicle) -> Result<RoadSpec, ScenarioError> {
     Ok(RoadSpec::Profile(road_profile::parse(t, vehicle)?))
 }

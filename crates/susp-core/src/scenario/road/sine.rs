@@ -35,6 +35,7 @@ pub const KEYS: &[Key] = &[
         "start time (flat before)",
     ),
 ];
+
 fn parse(t: &mut Table<'_, '_>, _: &Vehicle) -> Result<RoadSpec, ScenarioError> {
     Ok(RoadSpec::Sine(Sine {
         amplitude: t.real_req(key!(KEYS, "amplitude"))?,
