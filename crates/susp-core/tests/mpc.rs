@@ -8,7 +8,7 @@ use susp_core::control::lq::mpc::{Formulation, QpSolver};
 use susp_core::control::lq::outer::LqLaw;
 use susp_core::control::{LqWeights, Mpc, MpcConfig};
 use susp_core::engine::{self, Columns, Hooks};
-use susp_core::plant::QuarterCarParams;
+use susp_core::plant::{QuarterCar, QuarterCarParams};
 use susp_core::scenario::Scenario;
 
 fn params() -> QuarterCarParams {
@@ -67,7 +67,7 @@ fn unconstrained_is_lqr(formulation: Formulation) {
     ];
     for s in states {
         let xi = SVector::from(s);
-        let want = car.lqr_forces(&xi)[0];
+        let want = car.lqr_forces(&QuarterCar::rest_deviation(&xi))[0];
         // A fresh solve from a held command equal to the LQR force keeps the rate box centred.
         let got = mpc.force(0.0, &xi);
         let r = mpc.last().unwrap();
@@ -97,8 +97,9 @@ fn infeasible_still_commands(formulation: Formulation) {
     let mut mpc = Mpc::new(&params(), &cfg, 200.0, Some(travel), None, 4).unwrap();
     let car = *mpc.model();
     let xi = SVector::from([0.049, 3.0, 0.0, -3.0]);
-    // |ξ_{1,1}| ≥ |(A_d ξ_0)_1| − |B_d,1| F_max > L for every admissible F_0.
-    let reach_min = (car.ad * xi)[0].abs() - car.bd[0].abs() * f_max;
+    // |travel_1| ≥ |travel·A_d x̃_0| − |travel·B_d| F_max > L for every admissible F_0.
+    let xt = QuarterCar::rest_deviation(&xi);
+    let reach_min = (car.travel * car.ad * xt)[0].abs() - (car.travel * car.bd)[0].abs() * f_max;
     assert!(reach_min > travel, "not infeasible: {reach_min} m");
     let f = mpc.force(0.0, &xi);
     let r = *mpc.last().unwrap();

@@ -47,17 +47,17 @@ fn road(heights: [f64; 4]) -> [RoadSample; 4] {
 #[test]
 fn rest_map_is_the_plants_static_equilibrium() {
     let car = FullCar::new(IFAC_2008);
-    let lq = LqModel::corners(&car, &WEIGHTS, 5e-3).unwrap();
+    let lq = LqModel::linearised(&car, &WEIGHTS, 5e-3).unwrap();
     // The plant solves K q = K_t r with its own stiffness matrix: an independent path.
     for h in [[0.01, 0.0, 0.0, 0.0], [0.0, 0.0, 0.02, -0.01], [0.03; 4]] {
         let r = road(h);
         let truth = car.equilibrium(&r);
-        let got = lq.rest().unwrap() * LqModel::<14, 4>::heights(&r);
+        let got = lq.rest * LqModel::<14, 4>::heights(&r);
         assert!((got - truth).amax() < 1e-9, "{h:?}: {got} vs {truth}");
         assert!(lq.deviation(&truth, &r).amax() < 1e-9);
     }
     // A uniformly raised road raises everything by the same height.
-    let up = lq.rest().unwrap() * SVector::<f64, 4>::repeat(0.03);
+    let up = lq.rest * SVector::<f64, 4>::repeat(0.03);
     assert!((up[0] - 0.03).abs() < 1e-12 && up[2].abs() < 1e-12 && up[4].abs() < 1e-12);
     // The discrete model is the exact ZOH of a stable plant: |eig(A_d)| < 1.
     let ev = susp_core::linalg::eigenvalues(&lq.ad).unwrap();
@@ -68,8 +68,8 @@ fn rest_map_is_the_plants_static_equilibrium() {
 fn unconstrained_mpc_equals_the_lqr_of_the_same_problem() {
     let car = FullCar::new(IFAC_2008);
     let flat = road([0.0; 4]);
-    let mut mpc = Mpc::corners(&car, &cfg(1e7, 1e12, 0), 200.0, None, None, 10).unwrap();
-    let lqr = LqModel::corners(&car, &WEIGHTS, 5e-3).unwrap();
+    let mut mpc = Mpc::linearised(&car, &cfg(1e7, 1e12, 0), 200.0, None, None, 10).unwrap();
+    let lqr = LqModel::linearised(&car, &WEIGHTS, 5e-3).unwrap();
     for k in 0..5 {
         let x = SVector::<f64, 14>::from_fn(|i, _| 1e-3 * ((k * 14 + i) as f64 * 0.7).sin());
         let f = mpc.step(k as f64 * 5e-3, &x, &flat);
@@ -86,8 +86,8 @@ fn unconstrained_mpc_equals_the_lqr_of_the_same_problem() {
     assert_eq!(mpc.failures(), 0);
     // And the half car, two corners.
     let half = HalfCar::new(IFAC_2008_HALF);
-    let mut mpc = Mpc::corners(&half, &cfg(1e7, 1e12, 0), 200.0, None, None, 10).unwrap();
-    let lqr = LqModel::corners(&half, &WEIGHTS, 5e-3).unwrap();
+    let mut mpc = Mpc::linearised(&half, &cfg(1e7, 1e12, 0), 200.0, None, None, 10).unwrap();
+    let lqr = LqModel::linearised(&half, &WEIGHTS, 5e-3).unwrap();
     let x = SVector::<f64, 8>::from_fn(|i, _| 2e-3 * (i as f64 - 3.5));
     let f = mpc.step(0.0, &x, &[RoadSample::default(); 2]);
     let truth = lqr.lqr_forces(&x);
@@ -102,7 +102,7 @@ fn lqr_gain_stabilises_and_is_optimal_against_perturbed_gains() {
     // The closed loop A_d − B_d K is stable, and the LQR cost from a state is lower than with
     // a perturbed gain: a check of the cross-term elimination independent of the DARE residual.
     let car = FullCar::new(IFAC_2008);
-    let lq = LqModel::corners(&car, &WEIGHTS, 5e-3).unwrap();
+    let lq = LqModel::linearised(&car, &WEIGHTS, 5e-3).unwrap();
     let ev = susp_core::linalg::eigenvalues(&(lq.ad - lq.bd * lq.k)).unwrap();
     assert!(ev.iter().all(|l| l.norm() < 1.0));
     let cost = |k: &nalgebra::SMatrix<f64, 4, 14>| {
@@ -269,7 +269,7 @@ fn the_mpc_model_includes_a_lagging_actuator() {
         FullCar::new(IFAC_2008),
         lagged.vehicle.actuator,
     );
-    let lq = LqModel::<18, 4>::corners(&car, &WEIGHTS, 5e-3).unwrap();
+    let lq = LqModel::<18, 4>::linearised(&car, &WEIGHTS, 5e-3).unwrap();
     assert!(
         (lq.bd.rows(0, 14).amax()) < 1e-3 * lq.bd.rows(14, 4).amax(),
         "forces reach the body through the lag"
@@ -325,7 +325,7 @@ fn full_car_sparse_and_condensed_have_the_same_minimiser() {
             road([h(t), h(t), h(t - 0.1), h(t - 0.1)])
         };
         let sensor = susp_core::control::Preview::new(Box::new(bump), 0.0, 0);
-        Mpc::corners(&car, &c, 200.0, Some(0.03), Some(sensor), 8).unwrap()
+        Mpc::linearised(&car, &c, 200.0, Some(0.03), Some(sensor), 8).unwrap()
     };
     let (mut sparse, mut condensed) = (mk(Formulation::Sparse), mk(Formulation::Condensed));
     let flat = road([0.0; 4]);

@@ -178,7 +178,7 @@ fn quarter_twin(scn: &Scenario) -> Seen {
             .then(|| Preview::of_road(build_road(&scn.road), cfg.preview_noise, cfg.preview_seed));
         let updates = (scn.sim.duration * rate(scn)).ceil() as usize + 1;
         let mut mpc = Mpc::designed(
-            &car.model(),
+            car,
             &with_solver(cfg, solver),
             scn.travel_limit,
             preview,

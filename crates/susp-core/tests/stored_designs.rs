@@ -3,10 +3,9 @@
 //! multi-corner body, sampled at the law's rate), and a design of the wrong size is an error
 //! of the run, not a panic.
 
-use susp_core::control::LqCar;
 use susp_core::control::LqModel;
 use susp_core::engine::{self, Error, Hooks};
-use susp_core::plant::{Actuated, FullCar, HalfCar};
+use susp_core::plant::{Actuated, FullCar, HalfCar, QuarterCar};
 use susp_core::scenario::{BodyParams, ControllerKind, LqDesign, LqProblem, LqSpec, Scenario};
 
 const FULL_CAR_LQR: &str = include_str!("../../../scenarios/mpc/full-car-bump-lqr.toml");
@@ -52,19 +51,22 @@ fn multi_corner_designs_are_the_actuated_nominal_models() {
         let same = match (scn.controller.nominal.body, lag) {
             (Some(BodyParams::Full(p)), false) => {
                 let m = Actuated::new(FullCar::new(p), act);
-                design.corners::<14, 4>() == Some(&LqModel::corners(&m, weights, period).unwrap())
+                design.corners::<14, 4>()
+                    == Some(&LqModel::linearised(&m, weights, period).unwrap())
             }
             (Some(BodyParams::Full(p)), true) => {
                 let m = Actuated::new(FullCar::new(p), act);
-                design.corners::<18, 4>() == Some(&LqModel::corners(&m, weights, period).unwrap())
+                design.corners::<18, 4>()
+                    == Some(&LqModel::linearised(&m, weights, period).unwrap())
             }
             (Some(BodyParams::Half(p)), false) => {
                 let m = Actuated::new(HalfCar::new(p), act);
-                design.corners::<8, 2>() == Some(&LqModel::corners(&m, weights, period).unwrap())
+                design.corners::<8, 2>() == Some(&LqModel::linearised(&m, weights, period).unwrap())
             }
             (Some(BodyParams::Half(p)), true) => {
                 let m = Actuated::new(HalfCar::new(p), act);
-                design.corners::<10, 2>() == Some(&LqModel::corners(&m, weights, period).unwrap())
+                design.corners::<10, 2>()
+                    == Some(&LqModel::linearised(&m, weights, period).unwrap())
             }
             (None, _) => false,
         };
@@ -84,7 +86,10 @@ fn inner_loop_design_is_sampled_at_the_engines_law_rate() {
         panic!("an mpc over an inner loop");
     };
     let law_rate = rate(&scn) / f64::from(*every);
-    let want = LqCar::new(&scn.controller.nominal.car, &cfg.weights, 1.0 / law_rate).unwrap();
+    let car = QuarterCar {
+        p: scn.controller.nominal.car,
+    };
+    let want = LqModel::linearised(&car, &cfg.weights, 1.0 / law_rate).unwrap();
     assert_eq!(design.quarter(), Some(&want));
 }
 

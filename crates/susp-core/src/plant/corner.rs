@@ -274,6 +274,17 @@ where
     }
 }
 
+/// A corner tyre's linear law as a linear design reads it: the spring k_t δ of the multi-corner
+/// models, or k_t δ + b_t δ' with the quarter cars' damper (δ = z_u − z_r).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearTyre {
+    /// Tyre stiffness k_t, N/m.
+    pub kt: f64,
+    /// Tyre damping b_t, N s/m; None for a spring without a damper, so that a design adds no
+    /// damper term at all (not even b_t = 0: a +0.0 would move the last bits).
+    pub damping: Option<f64>,
+}
+
 /// The corner view of a model: a body on `C` suspension corners ([`CornerParams`], a force
 /// input in each strut), what corner-wise laws (sky-hook, the semi-active laws) and elements
 /// (a semi-active damper in every strut) are written against. The quarter car is its one-corner
@@ -288,6 +299,16 @@ pub trait CornerModel<const N: usize, const C: usize>:
     fn heave(&self, x: &SVector<f64, N>) -> (f64, f64);
     /// Heights and velocities of the body corners and the wheels.
     fn motion(&self, x: &SVector<f64, N>) -> CornerMotion<C>;
+    /// The linear law of each corner's tyre (the LQ designs' tyre-force rows).
+    fn tyres(&self) -> [LinearTyre; C];
+}
+
+/// The spring tyres of multi-corner corners ([`SpringTyre`]) as [`LinearTyre`]s.
+pub(crate) fn spring_tyres<const C: usize>(corners: &[CornerParams; C]) -> [LinearTyre; C] {
+    core::array::from_fn(|i| LinearTyre {
+        kt: corners[i].kt,
+        damping: None,
+    })
 }
 
 /// A model whose body rests on `C > 1` suspension corners, each with its own force actuator,

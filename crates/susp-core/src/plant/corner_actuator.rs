@@ -21,7 +21,7 @@
 
 use nalgebra::SVector;
 
-use super::corner::{CornerModel, CornerMotion, CornerParams, MultiCorner};
+use super::corner::{CornerModel, CornerMotion, CornerParams, LinearTyre, MultiCorner};
 use super::{Outputs, Plant, RoadSample};
 use crate::SimError;
 use crate::num::clamp;
@@ -210,6 +210,9 @@ where
     }
     fn motion(&self, x: &SVector<f64, M>) -> CornerMotion<C> {
         self.plant.motion(&Self::inner(x))
+    }
+    fn tyres(&self) -> [LinearTyre; C] {
+        self.plant.tyres()
     }
 }
 

@@ -35,8 +35,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::corner::{
-    BODY_DERIVED, CornerForce, CornerModel, CornerMotion, CornerParams, MultiCorner, corner_forces,
-    corner_outputs, write_derived,
+    BODY_DERIVED, CornerForce, CornerModel, CornerMotion, CornerParams, LinearTyre, MultiCorner,
+    corner_forces, corner_outputs, spring_tyres, write_derived,
 };
 use super::corner_actuator::with_force_states;
 use super::params::PASSENGER_CAR;
@@ -374,6 +374,9 @@ impl CornerModel<14, 4> for FullCar {
     }
     fn motion(&self, x: &SVector<f64, 14>) -> CornerMotion<4> {
         self.kinematics(x).0
+    }
+    fn tyres(&self) -> [LinearTyre; 4] {
+        spring_tyres(&self.corners)
     }
 }
 

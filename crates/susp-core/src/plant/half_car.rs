@@ -17,8 +17,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::corner::{
-    BODY_DERIVED, CornerForce, CornerModel, CornerMotion, CornerParams, MultiCorner, corner_forces,
-    corner_outputs, write_derived,
+    BODY_DERIVED, CornerForce, CornerModel, CornerMotion, CornerParams, LinearTyre, MultiCorner,
+    corner_forces, corner_outputs, spring_tyres, write_derived,
 };
 use super::corner_actuator::with_force_states;
 use super::full_car::{IFAC_2008, PASSENGER_CAR_FULL, corner_fields};
@@ -233,6 +233,9 @@ impl CornerModel<8, 2> for HalfCar {
     }
     fn motion(&self, x: &SVector<f64, 8>) -> CornerMotion<2> {
         self.kinematics(x).0
+    }
+    fn tyres(&self) -> [LinearTyre; 2] {
+        spring_tyres(&self.corners)
     }
 }
 

@@ -32,7 +32,7 @@ pub mod valve;
 pub mod wheels;
 
 pub use cdc::Cdc;
-pub use corner::{CornerInput, CornerModel, CornerParams, MultiCorner};
+pub use corner::{CornerInput, CornerModel, CornerParams, LinearTyre, MultiCorner};
 pub use corner_actuator::{Actuated, CornerActuator};
 pub use damper::DamperTable;
 pub use force_actuator::ForceActuatorQuarterCar;

@@ -15,8 +15,8 @@
 use nalgebra::SVector;
 
 use super::corner::{
-    CornerForce, CornerModel, CornerMotion, CornerParams, CornerPoint, DampedTyre, corner_force,
-    corner_output,
+    CornerForce, CornerModel, CornerMotion, CornerParams, CornerPoint, DampedTyre, LinearTyre,
+    corner_force, corner_output,
 };
 use super::kernel::{Kernel, KernelUser};
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
@@ -213,6 +213,16 @@ impl Plant<4> for QuarterCar {
     }
 }
 
+impl QuarterCar {
+    /// The state from the static equilibrium on the road, x − (z_r, 0, z_r, 0) =
+    /// (ξ₁ + ξ₃, ξ₂, ξ₃, ξ₄), of the relative state ξ = (z_s − z_u, z_s', z_u − z_r, z_u')
+    /// (m, m/s): what the LQ laws (taken from the rest state, `control/lq/model.rs`) read from
+    /// an actuator model's travel and tyre-deflection sensors, the road's height unknown.
+    pub fn rest_deviation(xi: &SVector<f64, 4>) -> SVector<f64, 4> {
+        SVector::from([xi[0] + xi[2], xi[1], xi[2], xi[3]])
+    }
+}
+
 /// The quarter car is the one-corner model: its body point is the sprung mass, its input the
 /// one actuator force.
 impl CornerModel<4, 1> for QuarterCar {
@@ -230,5 +240,12 @@ impl CornerModel<4, 1> for QuarterCar {
             zu: [x[2]],
             vu: [x[3]],
         }
+    }
+    /// The damped tyre of [`DampedTyre`].
+    fn tyres(&self) -> [LinearTyre; 1] {
+        [LinearTyre {
+            kt: self.p.kt,
+            damping: Some(self.p.bt),
+        }]
     }
 }

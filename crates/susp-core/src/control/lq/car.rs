@@ -1,5 +1,7 @@
-//! The sampled linear-quadratic problem of the quarter car, shared by the `lqr` and `mpc`
-//! controllers so that both solve the *same* discrete problem.
+//! The sampled linear-quadratic problem of the quarter car in its analytic form: the test
+//! oracle of the model every LQ law runs on, [`LqModel::linearised`] of the quarter car
+//! (`linearised.rs`; the tests there compare the two after the change of coordinates between ξ
+//! and x̃ = x − M r), and the home of the stage-cost weights.
 //!
 //! # Prediction model
 //!
@@ -35,9 +37,11 @@
 //! semidefinite stage matrix, so Q̃ ⪰ 0), K = K̃ + R⁻¹Nᵀ, and the same S is the MPC's terminal
 //! cost ξ_Hᵀ S ξ_H, so the unconstrained finite-horizon MPC equals this LQR exactly.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Const, SMatrix, SVector};
 
-use crate::control::lq::model::{LqModel, QpOrder, RoadEntry};
+#[cfg(doc)]
+use crate::control::LqModel;
+
 use crate::linalg::{RiccatiError, dlqr, expm};
 use crate::plant::{QuarterCarParams, RoadSample};
 
@@ -87,32 +91,12 @@ impl LqCar {
     /// The DARE's own error when its preconditions fail (R must be positive: w_a > 0 or
     /// w_f > 0).
     pub fn new(p: &QuarterCarParams, w: &LqWeights, period: f64) -> Result<Self, RiccatiError> {
-        let mut m = SMatrix::<f64, 6, 6>::zeros();
-        let (ms, mu) = (p.ms, p.mu);
-        // Rows: ξ₁'..ξ₄'; columns: ξ₁..ξ₄, F, w.
-        let a: [[f64; 6]; 4] = [
-            [0.0, 1.0, 0.0, -1.0, 0.0, 0.0],
-            [-p.ks / ms, -p.bs / ms, 0.0, p.bs / ms, 1.0 / ms, 0.0],
-            [0.0, 0.0, 0.0, 1.0, 0.0, -1.0],
-            [
-                p.ks / mu,
-                p.bs / mu,
-                -p.kt / mu,
-                -(p.bs + p.bt) / mu,
-                -1.0 / mu,
-                p.bt / mu,
-            ],
-        ];
-        for (i, row) in a.iter().enumerate() {
-            for (j, v) in row.iter().enumerate() {
-                m[(i, j)] = v * period;
-            }
-        }
-        let e = expm(&m);
+        let e = expm(&(Self::continuous(p).resize_generic(Const::<6>, Const::<6>, 0.0) * period));
         let ad: SMatrix<f64, 4, 4> = e.fixed_view::<4, 4>(0, 0).into();
         let bd: SVector<f64, 4> = e.fixed_view::<4, 1>(0, 4).into();
         let ed: SVector<f64, 4> = e.fixed_view::<4, 1>(0, 5).into();
 
+        let ms = p.ms;
         let ca = SVector::<f64, 4>::new(-p.ks / ms, -p.bs / ms, 0.0, p.bs / ms);
         let da = 1.0 / ms;
         let mut q = ca * ca.transpose() * w.accel;
@@ -146,6 +130,19 @@ impl LqCar {
         })
     }
 
+    /// The continuous model [A, B, E] of the module doc (rows ξ₁'..ξ₄'; columns ξ₁..ξ₄, F, w).
+    pub fn continuous(p: &QuarterCarParams) -> SMatrix<f64, 4, 6> {
+        let (ms, mu) = (p.ms, p.mu);
+        #[rustfmt::skip]
+        let m = SMatrix::<f64, 4, 6>::from_row_slice(&[
+            0.0,        1.0,        0.0,        -1.0,                0.0,       0.0,
+            -p.ks / ms, -p.bs / ms, 0.0,        p.bs / ms,           1.0 / ms,  0.0,
+            0.0,        0.0,        0.0,        1.0,                 0.0,       -1.0,
+            p.ks / mu,  p.bs / mu,  -p.kt / mu, -(p.bs + p.bt) / mu, -1.0 / mu, p.bt / mu,
+        ]);
+        m
+    }
+
     /// Relative state ξ of absolute plant state x = (z_s, z_s', z_u, z_u') on `road`.
     pub fn state(x: &[f64], road: &RoadSample) -> SVector<f64, 4> {
         SVector::from([x[0] - x[2], x[1], x[2] - road.height, x[3]])
@@ -164,32 +161,6 @@ impl LqCar {
     /// Static tyre load (m_s + m_u) g, N.
     pub fn static_load(&self) -> f64 {
         (self.p.ms + self.p.mu) * crate::GRAVITY
-    }
-
-    /// The quarter car's [`LqModel`]: this analytic problem as it is (the shared LQR and MPC
-    /// then run on exactly these matrices), in ξ — travel ξ₁, dynamic tyre force
-    /// k_t ξ₃ + b_t ξ₄ − b_t w — with the road entering through its velocity only.
-    pub fn model(&self) -> LqModel<4, 1> {
-        LqModel {
-            period: self.period,
-            ad: self.ad,
-            bd: self.bd,
-            ed: self.ed,
-            q: self.q,
-            n: self.n,
-            r: SMatrix::from_element(self.r),
-            k: self.k,
-            s: self.s,
-            travel: SMatrix::<f64, 1, 4>::new(1.0, 0.0, 0.0, 0.0),
-            tyre: SMatrix::<f64, 1, 4>::new(0.0, 0.0, self.p.kt, self.p.bt),
-            tyre_gain: [1.0],
-            static_load: [self.static_load()],
-            road: RoadEntry::Relative {
-                damping: [self.p.bt],
-            },
-            scaled: false,
-            order: QpOrder::Quarter,
-        }
     }
 }
 

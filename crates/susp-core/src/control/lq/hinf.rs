@@ -3,7 +3,8 @@
 //!
 //! # Generalised plant
 //!
-//! In the relative coordinates ξ = (z_s − z_u, z_s', z_u − z_r, z_u') of [`super::car`], with
+//! In the relative coordinates ξ = (z_s − z_u, z_s', z_u − z_r, z_u') (which remove the road
+//! height's integrator; A and B from the shared linearisation, [`generalised_plant`]), with
 //! the road velocity w = z_r' (m/s) as the disturbance, scaled by `road` (m/s), measurement
 //! noise n (unit size, scaled by `noise_travel` m and `noise_accel` m/s²) and the force F (N):
 //!
@@ -25,6 +26,7 @@ use nalgebra::{DMatrix, SMatrix, SVector};
 use crate::SimError;
 use crate::control::{Context, Controller};
 use crate::linalg::{HinfError, expm, hinfsyn};
+use crate::linear::jacobian::linearise;
 use crate::plant::{QuarterCar, QuarterCarParams};
 use crate::signal::SignalInfo;
 
@@ -69,33 +71,50 @@ pub struct HinfLaw {
 }
 
 /// The generalised plant of the module doc: (A, B, C, D) with inputs (w, n₁, n₂, F) and
-/// outputs (z₁..z₄, y₁, y₂), D22 left out (zero).
-#[rustfmt::skip]
+/// outputs (z₁..z₄, y₁, y₂), D22 left out (zero). A, B and the body acceleration's row are the
+/// shared linearisation of the car ([`linearise`], absolute x = (z_s, z_s', z_u, z_u'), road
+/// height r and velocity w) in ξ = T x − e₃ r:
+///
+/// ```text
+/// A_ξ = T A T⁻¹,   B_ξ = T B,   E_ξ = T G_v − e₃,   (C_a, D_a) = row 2 of (A_ξ, B_ξ)
+/// ```
+///
+/// (the road height drops out: the raised car at rest, x = (r, 0, r, 0), has ξ = 0 and x' = 0).
 pub fn generalised_plant(p: &QuarterCarParams, w: &HinfWeights) -> [DMatrix<f64>; 4] {
-    let (ms, mu) = (p.ms, p.mu);
-    let a = DMatrix::from_row_slice(4, 4, &[
-        0.0,        1.0,        0.0,        -1.0,
-        -p.ks / ms, -p.bs / ms, 0.0,        p.bs / ms,
-        0.0,        0.0,        0.0,        1.0,
-        p.ks / mu,  p.bs / mu,  -p.kt / mu, -(p.bs + p.bt) / mu,
-    ]);
+    let lin = linearise(&QuarterCar { p: *p });
+    // ξ = T x (+ the road term): T has ξ₁ = z_s − z_u; T⁻¹ has z_s = ξ₁ + ξ₃.
+    let t = SMatrix::<f64, 4, 4>::new(
+        1.0, 0.0, -1.0, 0.0, //
+        0.0, 1.0, 0.0, 0.0, //
+        0.0, 0.0, 1.0, 0.0, //
+        0.0, 0.0, 0.0, 1.0,
+    );
+    let t_inv = SMatrix::<f64, 4, 4>::new(
+        1.0, 0.0, 1.0, 0.0, //
+        0.0, 1.0, 0.0, 0.0, //
+        0.0, 0.0, 1.0, 0.0, //
+        0.0, 0.0, 0.0, 1.0,
+    );
+    let a_xi = t * lin.a * t_inv;
+    let b_xi = t * SVector::<f64, 4>::from_fn(|i, _| lin.b_u[(i, 0)]);
+    let mut e_xi = t * SVector::<f64, 4>::from_fn(|i, _| lin.b_r[(i, 1)]);
+    e_xi[2] -= 1.0;
+    let a = DMatrix::from_fn(4, 4, |i, j| a_xi[(i, j)]);
     let mut b = DMatrix::zeros(4, 4);
-    // Road velocity: ξ₃' gets −w, ξ₄' gets b_t w / m_u.
-    b[(2, 0)] = -w.road;
-    b[(3, 0)] = p.bt / mu * w.road;
-    b[(1, 3)] = 1.0 / ms;
-    b[(3, 3)] = -1.0 / mu;
-    let ca = [-p.ks / ms, -p.bs / ms, 0.0, p.bs / ms];
+    for i in 0..4 {
+        b[(i, 0)] = e_xi[i] * w.road;
+        b[(i, 3)] = b_xi[i];
+    }
     let mut c = DMatrix::zeros(6, 4);
     let mut d = DMatrix::zeros(6, 4);
     for j in 0..4 {
-        c[(0, j)] = w.accel * ca[j];
-        c[(5, j)] = ca[j];
+        c[(0, j)] = w.accel * a_xi[(1, j)];
+        c[(5, j)] = a_xi[(1, j)];
     }
     c[(1, 0)] = w.travel;
     c[(2, 2)] = w.tyre;
     c[(4, 0)] = 1.0;
-    d[(0, 3)] = w.accel / ms;
+    d[(0, 3)] = w.accel * b_xi[1];
     d[(3, 3)] = w.force;
     d[(4, 1)] = w.noise_travel;
     d[(5, 2)] = w.noise_accel;

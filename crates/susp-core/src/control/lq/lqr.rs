@@ -5,14 +5,16 @@
 use nalgebra::SVector;
 
 use crate::SimError;
-use crate::control::lq::car::{LqCar, LqWeights};
+use crate::control::lq::car::LqWeights;
 use crate::control::lq::model::LqModel;
 use crate::control::lq::outer::{LqLaw, TRACKING_SIGNALS, concat};
 use crate::control::two_loop::DEMAND_SIGNALS;
 use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
 use crate::plant::corner::MultiCorner;
-use crate::plant::{QuarterCar, QuarterCarParams, RoadSample};
+#[cfg(feature = "std")]
+use crate::plant::{CornerModel, QuarterCarParams, Wheels};
+use crate::plant::{QuarterCar, RoadSample};
 use crate::signal::{InputVector, SignalInfo};
 
 /// Clamped discrete LQR.
@@ -49,33 +51,34 @@ impl<const N: usize, const C: usize> Lqr<N, C> {
 }
 
 #[cfg(feature = "std")]
-impl<const N: usize, const C: usize> Lqr<N, C>
-where
-    [f64; C]: InputVector,
-    [RoadSample; C]: Default,
-{
-    /// LQR of the multi-corner model `plant` (the controller's model, [`LqModel::corners`])
-    /// with `weights`, sampled at `rate` Hz, saturated at ±`force_max` N.
+impl<const N: usize, const C: usize> Lqr<N, C> {
+    /// LQR of the corner model `plant` (the controller's model, [`LqModel::linearised`]) with
+    /// `weights`, sampled at `rate` Hz, saturated at ±`force_max` N.
     ///
     /// # Errors
     ///
     /// The DARE's error when the weights make the problem ill posed.
-    pub fn corners<P: MultiCorner<N, C>>(
+    pub fn linearised<P>(
         plant: &P,
         weights: &LqWeights,
         rate: f64,
         force_max: f64,
-    ) -> Result<Self, RiccatiError> {
+    ) -> Result<Self, RiccatiError>
+    where
+        P: CornerModel<N, C>,
+        P::Road: Wheels,
+    {
         Ok(Self::designed(
-            LqModel::corners(plant, weights, 1.0 / rate)?,
+            LqModel::linearised(plant, weights, 1.0 / rate)?,
             force_max,
         ))
     }
 }
 
+#[cfg(feature = "std")]
 impl Lqr<4, 1> {
-    /// LQR of the nominal quarter car `p` ([`LqCar`]) with `weights`, sampled at `rate` Hz,
-    /// saturated at ±`force_max` N.
+    /// LQR of the nominal quarter car `p` ([`Lqr::linearised`] of [`QuarterCar`]) with
+    /// `weights`, sampled at `rate` Hz, saturated at ±`force_max` N.
     ///
     /// # Errors
     ///
@@ -86,14 +89,11 @@ impl Lqr<4, 1> {
         rate: f64,
         force_max: f64,
     ) -> Result<Self, RiccatiError> {
-        Ok(Self::designed(
-            LqCar::new(p, weights, 1.0 / rate)?.model(),
-            force_max,
-        ))
+        Self::linearised(&QuarterCar { p: *p }, weights, rate, force_max)
     }
 }
 
-const SIGNALS: [SignalInfo; 1] = [SignalInfo::new("f_lqr", "N", "unclamped LQR force −K ξ")];
+const SIGNALS: [SignalInfo; 1] = [SignalInfo::new("f_lqr", "N", "unclamped LQR force −K x̃")];
 
 impl LqLaw for Lqr<4, 1> {
     const SIGNALS: &'static [SignalInfo] = &SIGNALS;
@@ -101,7 +101,7 @@ impl LqLaw for Lqr<4, 1> {
     const TRACKING_SIGNALS: &'static [SignalInfo] = &concat::<5>(&TRACKING_SIGNALS, &SIGNALS);
 
     fn force(&mut self, _t: f64, xi: &SVector<f64, 4>) -> f64 {
-        self.command(xi)[0]
+        self.command(&QuarterCar::rest_deviation(xi))[0]
     }
     fn signal_values(&self, out: &mut [f64]) {
         out[0] = self.forces[0];
@@ -110,7 +110,8 @@ impl LqLaw for Lqr<4, 1> {
 
 impl Controller<4, QuarterCar> for Lqr<4, 1> {
     fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
-        Ok(self.command(&LqCar::state(cx.x.as_slice(), cx.road))[0])
+        let road = core::slice::from_ref(cx.road);
+        Ok(self.command(&self.lq.deviation(cx.x, road))[0])
     }
     fn signals(&self) -> &'static [SignalInfo] {
         &SIGNALS

@@ -1,6 +1,6 @@
-//! The sampled linear-quadratic stack, one for every model: the model type ([`model`]), provided
-//! by the quarter car from its analytic form ([`car`]) and by the multi-corner models from the
-//! shared linearisation ([`corners`], std); the clamped LQR ([`lqr`]), the constrained MPC with
+//! The sampled linear-quadratic stack, one for every model: the model type ([`model`]), which
+//! every corner model gets from the shared linearisation ([`linearised`], std; the quarter
+//! car's analytic form [`car`] is its test oracle); the clamped LQR ([`lqr`]), the constrained MPC with
 //! road preview ([`mpc`], std: Clarabel, sparse or condensed, or the Riccati interior-point
 //! solver of [`crate::linalg::lq_ipm`]) and its look-ahead sensor ([`preview`], std), and the
 //! quarter car's laws as outer loops over the actuators' force loops ([`outer`]); H∞ output
@@ -9,11 +9,11 @@
 
 pub mod car;
 #[cfg(feature = "std")]
-pub mod corners;
-#[cfg(feature = "std")]
 pub mod hinf;
 #[cfg(feature = "std")]
 pub mod hinf_sampled;
+#[cfg(feature = "std")]
+pub mod linearised;
 pub mod lqr;
 pub mod model;
 #[cfg(feature = "std")]

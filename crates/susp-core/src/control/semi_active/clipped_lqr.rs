@@ -3,7 +3,7 @@
 //! the active LQR design, requested of the semi-active damper and clipped to what it can give at
 //! the current strut velocity.
 //!
-//! The LQR of `kind = "lqr"` (`control/lq/car.rs`, `control/lq/corners.rs`) is designed on
+//! The LQR of `kind = "lqr"` (`control/lq/linearised.rs`) is designed on
 //! the nominal model with its passive damper b_s and an ideal actuator force f beside it,
 //! f = −K x̃ with x̃ = x − R h the state from rest on the road heights h. The strut force that
 //! the designed system has is then b_s r' − f (extension positive: the damper's b_s r' and the
@@ -17,20 +17,8 @@
 //! The gain is stored at the largest size (the full car's 14 states and 4 corners), so the law is
 //! one type for every model.
 
-use nalgebra::SMatrix;
-
 use super::{DamperRequest, SemiActiveLaw, SemiContext};
 use crate::plant::MAX_CORNERS;
-
-/// T of the quarter car's relative state ξ = T x = (z_s − z_u, z_s', z_u, z_u') from
-/// x = (z_s, z_s', z_u, z_u') (the road height enters through x̃ = x − R z_r): a gain K on ξ is
-/// K T on x.
-pub const RELATIVE_STATE: SMatrix<f64, 4, 4> = SMatrix::<f64, 4, 4>::new(
-    1.0, 0.0, -1.0, 0.0, //
-    0.0, 1.0, 0.0, 0.0, //
-    0.0, 0.0, 1.0, 0.0, //
-    0.0, 0.0, 0.0, 1.0,
-);
 
 /// Most model states the law reads (the full car's).
 pub const MAX_STATES: usize = 14;

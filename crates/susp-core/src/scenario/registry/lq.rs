@@ -1,5 +1,5 @@
-//! `kind = "lqr"` and `"mpc"`: the sampled LQ model ([`LqModel`]: the quarter car's
-//! [`LqCar`](crate::control::LqCar), a multi-corner model's [`LqModel::corners`]), its DARE solved
+//! `kind = "lqr"` and `"mpc"`: the sampled LQ model of the controller's corner model
+//! ([`LqModel::linearised`]: the quarter car, the half and full car), its DARE solved
 //! while the parser validates the weights, run directly on the linear quarter car and the multi-corner models or, on the
 //! actuator models, over an inner force loop ([`crate::control::lq::outer`]). The MPC gets its
 //! preview sensor: its own instance of the scenario's road.
@@ -15,12 +15,14 @@ use crate::control::lq::mpc::{Formulation, QpSolver};
 use crate::control::lq::outer::{ForceTracked, LqLaw, LqOuter};
 use crate::control::two_loop::TwoLoop;
 use crate::control::two_loop::force_linearising::{ForceLinearising, InnerGains};
-use crate::control::{LqCar, LqModel, LqWeights, Lqr, Mpc, MpcConfig, Preview};
+use crate::control::{LqModel, LqWeights, Lqr, Mpc, MpcConfig, Preview};
 use crate::engine::{CornerRun, Error, QuarterRun, RoadValues, build_road};
 use crate::linalg::RiccatiError;
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
 use crate::metrics::MetricSet;
-use crate::plant::{Actuated, CornerActuator, FullCar, HalfCar, MultiCorner, RoadSample};
+use crate::plant::{
+    Actuated, CornerActuator, FullCar, HalfCar, MultiCorner, QuarterCar, RoadSample,
+};
 use crate::scenario::keys::{ControllerInfo, Default, Key, choice, int, join, key, pos, real};
 use crate::scenario::reader::Table;
 use crate::scenario::{BodyParams, Model, Scenario, ScenarioError, Vehicle};
@@ -156,7 +158,7 @@ const MPC_OWN: [Key; 8] = [
 #[derive(Debug, Clone, PartialEq)]
 pub enum LqProblem {
     /// The linear quarter car (also under an inner force loop).
-    Quarter(Box<LqCar>),
+    Quarter(Box<LqModel<4, 1>>),
     /// The half car with ideal actuators.
     Half(Box<LqModel<8, 2>>),
     /// The half car with lagging actuators.
@@ -181,25 +183,28 @@ impl LqProblem {
             Some(BodyParams::Full(p)) => {
                 let m = Actuated::new(FullCar::new(p), act);
                 if act.lagged() {
-                    Self::FullLagged(Box::new(LqModel::<18, 4>::corners(&m, w, period)?))
+                    Self::FullLagged(Box::new(LqModel::<18, 4>::linearised(&m, w, period)?))
                 } else {
-                    Self::Full(Box::new(LqModel::<14, 4>::corners(&m, w, period)?))
+                    Self::Full(Box::new(LqModel::<14, 4>::linearised(&m, w, period)?))
                 }
             }
             Some(BodyParams::Half(p)) => {
                 let m = Actuated::new(HalfCar::new(p), act);
                 if act.lagged() {
-                    Self::HalfLagged(Box::new(LqModel::<10, 2>::corners(&m, w, period)?))
+                    Self::HalfLagged(Box::new(LqModel::<10, 2>::linearised(&m, w, period)?))
                 } else {
-                    Self::Half(Box::new(LqModel::<8, 2>::corners(&m, w, period)?))
+                    Self::Half(Box::new(LqModel::<8, 2>::linearised(&m, w, period)?))
                 }
             }
-            None => Self::Quarter(Box::new(LqCar::new(&nominal.car, w, period)?)),
+            None => {
+                let car = QuarterCar { p: nominal.car };
+                Self::Quarter(Box::new(LqModel::linearised(&car, w, period)?))
+            }
         })
     }
 
     /// The quarter car's problem; None for a multi-corner one.
-    pub fn quarter(&self) -> Option<&LqCar> {
+    pub fn quarter(&self) -> Option<&LqModel<4, 1>> {
         match self {
             Self::Quarter(car) => Some(car),
             _ => None,
@@ -458,7 +463,7 @@ impl Law for LqSpec {
                 LqDesign::Lqr {
                     force_max, design, ..
                 } => {
-                    let mut c = Lqr::designed(quarter(design, "lqr")?.model(), *force_max);
+                    let mut c = Lqr::designed(*quarter(design, "lqr")?, *force_max);
                     run.simulate(&car, &mut c)
                 }
                 LqDesign::Mpc { cfg, design } => {
@@ -472,7 +477,7 @@ impl Law for LqSpec {
             LqDesign::Lqr {
                 force_max, design, ..
             } => {
-                let lqr = Lqr::designed(quarter(design, "lqr")?.model(), *force_max);
+                let lqr = Lqr::designed(*quarter(design, "lqr")?, *force_max);
                 run_over(run, LqOuter::new(lqr, *every), inner)
             }
             LqDesign::Mpc { cfg, design } => {
@@ -520,7 +525,7 @@ impl Law for LqSpec {
     fn linear_quarter(&self, lin: &QuarterLinear) -> Option<Result<LinearModel, LinearError>> {
         let (force_max, design) = self.static_feedback()?;
         Some(match design.quarter() {
-            Some(lq) => lin.closed("lqr", || Lqr::designed(lq.model(), *force_max)),
+            Some(lq) => lin.closed("lqr", || Lqr::designed(*lq, *force_max)),
             None => Err(LinearError::Design("lqr")),
         })
     }
@@ -580,16 +585,16 @@ fn rate(scn: &Scenario) -> f64 {
 }
 
 /// The quarter car's problem of the parser's `design`.
-fn quarter<'a>(design: &'a LqProblem, law: &'static str) -> Result<&'a LqCar, Error> {
+fn quarter<'a>(design: &'a LqProblem, law: &'static str) -> Result<&'a LqModel<4, 1>, Error> {
     design.quarter().ok_or(Error::Design(law))
 }
 
 /// The MPC of the scenario on the problem `car`, sampled at `rate` Hz.
-fn mpc(scn: &Scenario, cfg: &MpcConfig, car: &LqCar, rate: f64) -> Mpc<4, 1> {
+fn mpc(scn: &Scenario, cfg: &MpcConfig, lq: &LqModel<4, 1>, rate: f64) -> Mpc<4, 1> {
     let preview = (cfg.preview > 0)
         .then(|| Preview::of_road(build_road(&scn.road), cfg.preview_noise, cfg.preview_seed));
     let updates = (scn.sim.duration * rate).ceil() as usize + 1;
-    Mpc::designed(&car.model(), cfg, scn.travel_limit, preview, updates)
+    Mpc::designed(lq, cfg, scn.travel_limit, preview, updates)
 }
 
 /// Runs `outer` over the inner loop on its plant, both with the controller's nominal model.

@@ -5,7 +5,6 @@
 
 use super::lq::{LQ_WEIGHTS, LqProblem, weights};
 use super::{Law, ParseCx};
-use crate::control::LqModel;
 use crate::control::semi_active::Mode;
 use crate::control::semi_active::add::Add;
 use crate::control::semi_active::clipped_lqr::{ClippedLqr, MAX_STATES};
@@ -236,11 +235,6 @@ fn invariant_frequency(nominal: &Vehicle) -> f64 {
     core::f64::consts::SQRT_2 * (ks / ms).sqrt()
 }
 
-/// The rest state per road height of a multi-corner design (zero if it had none).
-fn rest<const N: usize, const C: usize>(lq: &LqModel<N, C>) -> nalgebra::SMatrix<f64, N, C> {
-    lq.rest().copied().unwrap_or_else(nalgebra::SMatrix::zeros)
-}
-
 /// The clipped law of an LQR design (the nominal model's b_s per corner).
 fn clipped(design: &LqProblem, nominal: &Vehicle) -> ClippedLqr {
     let mut law = ClippedLqr {
@@ -261,14 +255,9 @@ fn clipped(design: &LqProblem, nominal: &Vehicle) -> ClippedLqr {
         }
     };
     match design {
-        // F = −K ξ with ξ = (z_s − z_u, z_s', z_u − z_r, z_u') = T (x − R z_r), R = (1, 0, 1, 0):
-        // the gain on x is K T.
-        LqProblem::Quarter(car) => {
-            let kx = car.k * crate::control::semi_active::clipped_lqr::RELATIVE_STATE;
-            set(&|_, j| kx[j], &|j, _| [1.0, 0.0, 1.0, 0.0][j], 4, 1);
-        }
-        LqProblem::Half(lq) => set(&|i, j| lq.k[(i, j)], &|j, i| rest(lq)[(j, i)], 8, 2),
-        LqProblem::Full(lq) => set(&|i, j| lq.k[(i, j)], &|j, i| rest(lq)[(j, i)], 14, 4),
+        LqProblem::Quarter(lq) => set(&|i, j| lq.k[(i, j)], &|j, i| lq.rest[(j, i)], 4, 1),
+        LqProblem::Half(lq) => set(&|i, j| lq.k[(i, j)], &|j, i| lq.rest[(j, i)], 8, 2),
+        LqProblem::Full(lq) => set(&|i, j| lq.k[(i, j)], &|j, i| lq.rest[(j, i)], 14, 4),
         // The corner actuators of a semi-active vehicle are ideal (the parser refuses a lag).
         LqProblem::HalfLagged(_) | LqProblem::FullLagged(_) => {}
     }

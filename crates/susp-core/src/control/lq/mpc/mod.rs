@@ -33,7 +33,7 @@ use clarabel::solver::SolverStatus;
 use nalgebra::SVector;
 
 use crate::SimError;
-use crate::control::lq::car::{LqCar, LqWeights};
+use crate::control::lq::car::LqWeights;
 use crate::control::lq::model::LqModel;
 use crate::control::lq::outer::{LqLaw, TRACKING_SIGNALS, concat};
 use crate::control::lq::preview::Preview;
@@ -42,7 +42,7 @@ use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
 use crate::metrics::{MetricSet, MetricValue};
 use crate::plant::corner::MultiCorner;
-use crate::plant::{QuarterCar, QuarterCarParams, RoadSample};
+use crate::plant::{CornerModel, QuarterCar, QuarterCarParams, RoadSample, Wheels};
 use crate::signal::{InputVector, SignalInfo};
 pub use qp::{Formulation, MpcQp, QpLimits};
 pub use riccati::RiccatiQp;
@@ -246,13 +246,13 @@ impl<const N: usize, const C: usize> Mpc<N, C> {
         }
     }
 
-    /// The MPC of the multi-corner model `plant` (the controller's model) at `rate` Hz; the
-    /// other arguments as in [`Mpc::designed`].
+    /// The MPC of the corner model `plant` (the controller's model, [`LqModel::linearised`])
+    /// at `rate` Hz; the other arguments as in [`Mpc::designed`].
     ///
     /// # Errors
     ///
     /// The DARE's error when the weights make the problem ill posed.
-    pub fn corners<P: MultiCorner<N, C>>(
+    pub fn linearised<P>(
         plant: &P,
         cfg: &MpcConfig,
         rate: f64,
@@ -261,10 +261,10 @@ impl<const N: usize, const C: usize> Mpc<N, C> {
         expected_updates: usize,
     ) -> Result<Self, RiccatiError>
     where
-        [f64; C]: InputVector,
-        [RoadSample; C]: Default,
+        P: CornerModel<N, C>,
+        P::Road: Wheels,
     {
-        let lq = LqModel::corners(plant, &cfg.weights, 1.0 / rate)?;
+        let lq = LqModel::linearised(plant, &cfg.weights, 1.0 / rate)?;
         Ok(Self::designed(&lq, cfg, travel, sensor, expected_updates))
     }
 
@@ -316,9 +316,9 @@ impl<const N: usize, const C: usize> Mpc<N, C> {
         )
     }
 
-    /// One step from plant state `x` on road `road` at time `t` (s), for a model from the rest
-    /// state ([`LqModel::deviation`]): the forces to hold, N.
-    pub fn step(&mut self, t: f64, x: &SVector<f64, N>, road: &[RoadSample; C]) -> [f64; C] {
+    /// One step from plant state `x` on the wheels' road `road` at time `t` (s)
+    /// ([`LqModel::deviation`]): the forces to hold, N.
+    pub fn step(&mut self, t: f64, x: &SVector<f64, N>, road: &[RoadSample]) -> [f64; C] {
         let xt = self.lq.deviation(x, road);
         self.command(t, &xt, &LqModel::<N, C>::heights(road)).into()
     }
@@ -405,8 +405,8 @@ impl<const N: usize, const C: usize> Mpc<N, C> {
 }
 
 impl Mpc<4, 1> {
-    /// MPC of the nominal quarter car `p` sampled at `rate` Hz ([`LqCar`]); the other arguments
-    /// as in [`Mpc::designed`].
+    /// MPC of the nominal quarter car `p` sampled at `rate` Hz ([`Mpc::linearised`] of
+    /// [`QuarterCar`]); the other arguments as in [`Mpc::designed`].
     ///
     /// # Errors
     ///
@@ -419,14 +419,8 @@ impl Mpc<4, 1> {
         preview: Option<Preview<1>>,
         expected_updates: usize,
     ) -> Result<Self, RiccatiError> {
-        let car = LqCar::new(p, &cfg.weights, 1.0 / rate)?;
-        Ok(Self::designed(
-            &car.model(),
-            cfg,
-            travel,
-            preview,
-            expected_updates,
-        ))
+        let car = QuarterCar { p: *p };
+        Self::linearised(&car, cfg, rate, travel, preview, expected_updates)
     }
 }
 
@@ -467,7 +461,7 @@ impl LqLaw for Mpc<4, 1> {
     const TRACKING_SIGNALS: &'static [SignalInfo] = &concat::<10>(&TRACKING_SIGNALS, &SIGNALS);
 
     fn force(&mut self, t: f64, xi: &SVector<f64, 4>) -> f64 {
-        self.command(t, xi, &SVector::zeros())[0]
+        self.command(t, &QuarterCar::rest_deviation(xi), &SVector::zeros())[0]
     }
     fn signal_values(&self, out: &mut [f64]) {
         out[0] = self.force[0];
@@ -483,8 +477,7 @@ impl LqLaw for Mpc<4, 1> {
 
 impl Controller<4, QuarterCar> for Mpc<4, 1> {
     fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
-        let xi = LqCar::state(cx.x.as_slice(), cx.road);
-        Ok(self.command(cx.t, &xi, &SVector::from([cx.road.height]))[0])
+        Ok(self.step(cx.t, cx.x, core::slice::from_ref(cx.road))[0])
     }
     fn signals(&self) -> &'static [SignalInfo] {
         &SIGNALS

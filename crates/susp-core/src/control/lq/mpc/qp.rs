@@ -8,8 +8,7 @@
 //! z = (ũ_0 … ũ_{H−1},  x̂_1 … x̂_H,  σ_1 … σ_H,  τ_1 … τ_H)
 //! ```
 //!
-//! with the forces scaled as f = f_max ũ and the states x̂ = D⁻¹ x̃ (`scaling.rs`; D = I for
-//! the quarter car) so that every column is O(1), travel slacks σ_k (per corner, fraction of
+//! with the forces scaled as f = f_max ũ and the states x̂ = D⁻¹ x̃ (`scaling.rs`) so that every column is O(1), travel slacks σ_k (per corner, fraction of
 //! the travel limit; only when `[limits] travel` is set) and tyre slacks τ_k (fraction of the
 //! static load). The problem is
 //!
@@ -52,7 +51,7 @@ use nalgebra::{DMatrix, DVector, DVectorViewMut, RowSVector, SVector};
 
 use super::Outcome;
 use super::scaling::Scaled;
-use crate::control::lq::model::{LqModel, QpOrder};
+use crate::control::lq::model::LqModel;
 
 /// How the QP is posed to the solver (same minimiser).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -230,8 +229,9 @@ fn input_rows(r: &mut Rows, l: &mut Layout, du: f64) {
 type StateEntries<'a, const N: usize> =
     dyn FnMut(usize, &RowSVector<f64, N>, usize) -> Vec<(usize, f64)> + 'a;
 
-/// The soft rows of both formulations, in the model's slack order: `state(row, g, k)` gives
-/// the entries of g x̂_k in the row about to be pushed (and records its data).
+/// The soft rows of both formulations, each slack's bound after its own soft rows:
+/// `state(row, g, k)` gives the entries of g x̂_k in the row about to be pushed (and records
+/// its data).
 fn soft_rows<const N: usize, const C: usize>(
     r: &mut Rows,
     l: &mut Layout,
@@ -240,7 +240,7 @@ fn soft_rows<const N: usize, const C: usize>(
     travel: Option<f64>,
     state: &mut StateEntries<'_, N>,
 ) {
-    let (h, after_row) = (l.h, lq.order == QpOrder::Corners);
+    let h = l.h;
     if let Some(lim) = travel {
         for k in 1..=h {
             for i in 0..C {
@@ -251,37 +251,18 @@ fn soft_rows<const N: usize, const C: usize>(
                     e.push((l.sigma(k, i), -lim));
                     r.push(e, lim);
                 }
-                if after_row {
-                    r.push([(l.sigma(k, i), -1.0)], 0.0);
-                }
+                r.push([(l.sigma(k, i), -1.0)], 0.0);
             }
-        }
-        if !after_row {
-            bounds(r, h, C, |k, i| l.sigma(k, i));
         }
     }
     for k in 1..=h {
         for i in 0..C {
             l.tyre_rows.push(r.b.len());
-            let g = sc.tyre.row(i) * lq.tyre_gain[i];
+            let g = lq.tyre_row(&sc.wheel, &sc.wheel_velocity, i);
             let mut e = state(r.b.len(), &g, k);
             e.push((l.tau(k, i), -lq.static_load[i]));
             r.push(e, lq.static_load[i]);
-            if after_row {
-                r.push([(l.tau(k, i), -1.0)], 0.0);
-            }
-        }
-    }
-    if !after_row {
-        bounds(r, h, C, |k, i| l.tau(k, i));
-    }
-}
-
-/// The slack bounds −s ≤ 0 of the slacks in columns `col(k, i)`, k = 1 … H, i < C.
-fn bounds(r: &mut Rows, h: usize, c: usize, col: impl Fn(usize, usize) -> usize) {
-    for k in 1..=h {
-        for i in 0..c {
-            r.push([(col(k, i), -1.0)], 0.0);
+            r.push([(l.tau(k, i), -1.0)], 0.0);
         }
     }
 }
@@ -405,10 +386,7 @@ impl<const N: usize, const C: usize> MpcQp<N, C> {
         match self.condensed.as_mut() {
             None => {
                 for i in 0..C {
-                    let cross = match lq.order {
-                        QpOrder::Quarter => sc.n.column(i).dot(&x0),
-                        QpOrder::Corners => (sc.n.column(i).transpose() * x0)[0],
-                    };
+                    let cross = (sc.n.column(i).transpose() * x0)[0];
                     self.q[l.u(0, i)] = 2.0 * fs * cross;
                 }
                 let x1 = sc.ad * x0;
@@ -441,9 +419,9 @@ impl<const N: usize, const C: usize> MpcQp<N, C> {
             let (travel, tyre) = lq.offsets(r, k);
             for i in 0..C {
                 let at = C * (k - 1) + i;
-                if let (Some(o), true) = (travel, l.travel) {
-                    self.b[l.travel_rows[at]] -= o[i];
-                    self.b[l.travel_rows[at] + 1] += o[i];
+                if l.travel {
+                    self.b[l.travel_rows[at]] -= travel[i];
+                    self.b[l.travel_rows[at] + 1] += travel[i];
                 }
                 self.b[l.tyre_rows[at]] -= tyre[i];
             }

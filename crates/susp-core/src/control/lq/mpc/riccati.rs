@@ -60,7 +60,7 @@ impl<const N: usize, const C: usize> RiccatiQp<N, C> {
         let sc = Scaled::new(lq, fs, lim.horizon);
         let travel = lim.travel.unwrap_or(1.0);
         let tyre = SMatrix::<f64, C, N>::from_fn(|i, j| {
-            lq.tyre_gain[i] * sc.tyre[(i, j)] / lq.static_load[i]
+            lq.tyre_row(&sc.wheel, &sc.wheel_velocity, i)[j] / lq.static_load[i]
         });
         let problem = LqProblem {
             a: sc.ad,
@@ -124,10 +124,8 @@ impl<const N: usize, const C: usize> RiccatiQp<N, C> {
             st.c = self.sc.ed * lq.velocity(r, k);
             let (travel, tyre) = lq.offsets(r, k + 1);
             for i in 0..C {
-                if let Some(o) = travel {
-                    st.hi[0][i] = 1.0 - o[i] / lim;
-                    st.lo[0][i] = -1.0 - o[i] / lim;
-                }
+                st.hi[0][i] = 1.0 - travel[i] / lim;
+                st.lo[0][i] = -1.0 - travel[i] / lim;
                 st.hi[1][i] = 1.0 - tyre[i] / lq.static_load[i];
             }
         }

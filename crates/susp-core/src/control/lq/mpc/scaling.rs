@@ -1,8 +1,7 @@
 //! The model in the QP's scaled states x̂ = D⁻¹ x̃: d_j is the largest |x̃_j| that full force
 //! reaches within the horizon from rest, max_k |(A_d^k B_d)_j·| F_max, so that every variable is
 //! O(1) (metres, m/s and — with lagging actuators — newtons side by side would leave the
-//! interior-point KKT systems ill conditioned). A model posed unscaled ([`LqModel::scaled`]
-//! false: the quarter car's ξ) keeps its own matrices, D = I without a product.
+//! interior-point KKT systems ill conditioned).
 
 use nalgebra::{SMatrix, SVector};
 
@@ -18,25 +17,13 @@ pub(super) struct Scaled<const N: usize, const C: usize> {
     pub(super) n: SMatrix<f64, N, C>,
     pub(super) s: SMatrix<f64, N, N>,
     pub(super) travel: SMatrix<f64, C, N>,
-    pub(super) tyre: SMatrix<f64, C, N>,
+    pub(super) wheel: SMatrix<f64, C, N>,
+    pub(super) wheel_velocity: SMatrix<f64, C, N>,
 }
 
 impl<const N: usize, const C: usize> Scaled<N, C> {
     /// The scaling of `lq` for force limit `force_max` (N) and `horizon` samples.
     pub(super) fn new(lq: &LqModel<N, C>, force_max: f64, horizon: usize) -> Self {
-        if !lq.scaled {
-            return Self {
-                d_inv: SVector::repeat(1.0),
-                ad: lq.ad,
-                bd: lq.bd,
-                ed: lq.ed,
-                q: lq.q,
-                n: lq.n,
-                s: lq.s,
-                travel: lq.travel,
-                tyre: lq.tyre,
-            };
-        }
         let mut d = SVector::<f64, N>::zeros();
         let mut reach = lq.bd;
         for _ in 0..horizon.max(1) {
@@ -58,7 +45,8 @@ impl<const N: usize, const C: usize> Scaled<N, C> {
             n: dm * lq.n,
             s: dm * lq.s * dm,
             travel: lq.travel * dm,
-            tyre: lq.tyre * dm,
+            wheel: lq.wheel * dm,
+            wheel_velocity: lq.wheel_velocity * dm,
         }
     }
 
