@@ -113,13 +113,13 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::{LqCar, LqWeights};
+    use crate::control::{LqModel, LqWeights};
     use crate::plant::params::ALLEYNE_HEDRICK;
     use crate::plant::{QuarterCar, RoadSample};
 
-    /// On the quarter car x̃ = (z_s − z_r, z_s', z_u − z_r, z_u'): the lqr law's ξ is T x̃ with
-    /// T the travel row, so K_ξ T applied here is the lqr force (an independent formula for the
-    /// same coordinates).
+    /// On the quarter car x̃ = (z_s − z_r, z_s', z_u − z_r, z_u'): the state-feedback law with
+    /// the lqr design's gain K gives the lqr force −K x̃ of the design's own rest map (two
+    /// independent ways to the same coordinates: the plant's equilibrium, M = −A⁻¹G).
     #[test]
     fn quarter_car_deviation_maps_to_the_lqr_coordinates() {
         let car = QuarterCar {
@@ -131,15 +131,14 @@ mod tests {
             tyre: 1e4,
             force: 1e-8,
         };
-        let lq = LqCar::new(&car.p, &w, 1e-3).unwrap();
-        let kx = SMatrix::<f64, 1, 4>::new(lq.k[0], lq.k[1], lq.k[2] - lq.k[0], lq.k[3]);
-        let sf = StateFeedback::new(&car, kx, f64::INFINITY);
+        let lq = LqModel::linearised(&car, &w, 1e-3).unwrap();
+        let sf = StateFeedback::new(&car, lq.k, f64::INFINITY);
         let x = SVector::<f64, 4>::new(0.013, -0.2, 0.004, 0.7);
         let road = RoadSample {
             height: 0.0021,
             velocity: 0.3,
         };
-        let want = lq.lqr_force(&LqCar::state(x.as_slice(), &road));
+        let want = lq.lqr_forces(&lq.deviation(&x, &[road]))[0];
         let got = -(sf.gain() * sf.deviation(&x, &road))[0];
         assert!((got - want).abs() <= 1e-12 * want.abs(), "{got} vs {want}");
         assert_eq!(

@@ -5,11 +5,13 @@
 use nalgebra::SVector;
 
 use crate::SimError;
+#[cfg(feature = "std")]
 use crate::control::lq::car::LqWeights;
 use crate::control::lq::model::LqModel;
 use crate::control::lq::outer::{LqLaw, TRACKING_SIGNALS, concat};
 use crate::control::two_loop::DEMAND_SIGNALS;
 use crate::control::{Context, Controller};
+#[cfg(feature = "std")]
 use crate::linalg::RiccatiError;
 use crate::plant::corner::MultiCorner;
 #[cfg(feature = "std")]

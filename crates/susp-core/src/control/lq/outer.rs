@@ -1,9 +1,11 @@
 //! The sampled LQ laws of the linear quarter car (`lqr`, `mpc`) as outer loops over an
 //! actuator's force loop.
 //!
-//! The law is designed on the linear quarter car with an ideal force actuator (see
-//! [`LqCar`](crate::control::LqCar)): its prediction model holds the force F_k over each of its periods
-//! T. On the fast-valve plant ([`ForceActuatorQuarterCar`](crate::plant::ForceActuatorQuarterCar))
+//! The law is designed on the linear quarter car with an ideal force actuator (its
+//! [`LqModel`](crate::control::LqModel) from the shared linearisation): its prediction model
+//! holds the force F_k over each of its periods T. The actuator models measure the relative
+//! state ξ, which the law maps to its state from rest on the road
+//! ([`QuarterCar::rest_deviation`](crate::plant::QuarterCar::rest_deviation)). On the fast-valve plant ([`ForceActuatorQuarterCar`](crate::plant::ForceActuatorQuarterCar))
 //! the demand is tracked by the feedback-linearising loop through the two-loop seam
 //! ([`LqOuter`] is an [`OuterLoop`] of [`TwoLoop`](crate::control::two_loop::TwoLoop)); on the 6-state
 //! hydraulic plant by the Alleyne–Hedrick sliding force-tracking law ([`ForceTracked`]).

@@ -7,7 +7,7 @@
 //! solver's data are A = Â, B = B̂ F_max, Q = 2Q̂, N = 2N̂ F_max, R = 2R F_max², Q_f = 2Ŝ,
 //! ū = 1, δ = Ḟ_max T / F_max, c_k = Ê w_k, and the two soft blocks, each row normalised by its
 //! limit so that a unit slack is the same normalised violation as Clarabel's σ and τ:
-//! travel −1 − σ ≤ (travel·x̃ + o_t)/L ≤ 1 + σ, and lift-off (g tyre·x̃ + o_f)/F_s ≤ 1 + τ.
+//! travel −1 − σ ≤ (travel·x̃ + o_t)/L ≤ 1 + σ, and lift-off (g·x̃ + o_f)/F_s ≤ 1 + τ.
 
 use clarabel::solver::SolverStatus;
 use nalgebra::{SMatrix, SVector};
