@@ -7,7 +7,7 @@
 //! solver's data are A = Â, B = B̂ F_max, Q = 2Q̂, N = 2N̂ F_max, R = 2R F_max², Q_f = 2Ŝ,
 //! ū = 1, δ = Ḟ_max T / F_max, c_k = Ê w_k, and the two soft blocks, each row normalised by its
 //! limit so that a unit slack is the same normalised violation as Clarabel's σ and τ:
-//! travel −1 − σ ≤ (travel·x̃ + o_t)/L ≤ 1 + σ, and lift-off (g tyre·x̃ + o_f)/F_s ≤ 1 + τ.
+//! travel −1 − σ ≤ (travel·x̃ + o_t)/L ≤ 1 + σ, and lift-off (g·x̃ + o_f)/F_s ≤ 1 + τ.
 
 use clarabel::solver::SolverStatus;
 use nalgebra::{SMatrix, SVector};
@@ -60,7 +60,7 @@ impl<const N: usize, const C: usize> RiccatiQp<N, C> {
         let sc = Scaled::new(lq, fs, lim.horizon);
         let travel = lim.travel.unwrap_or(1.0);
         let tyre = SMatrix::<f64, C, N>::from_fn(|i, j| {
-            lq.tyre_gain[i] * sc.tyre[(i, j)] / lq.static_load[i]
+            lq.tyre_row(&sc.wheel, &sc.wheel_velocity, i)[j] / lq.static_load[i]
         });
         let problem = LqProblem {
             a: sc.ad,
@@ -124,10 +124,8 @@ impl<const N: usize, const C: usize> RiccatiQp<N, C> {
             st.c = self.sc.ed * lq.velocity(r, k);
             let (travel, tyre) = lq.offsets(r, k + 1);
             for i in 0..C {
-                if let Some(o) = travel {
-                    st.hi[0][i] = 1.0 - o[i] / lim;
-                    st.lo[0][i] = -1.0 - o[i] / lim;
-                }
+                st.hi[0][i] = 1.0 - travel[i] / lim;
+                st.lo[0][i] = -1.0 - travel[i] / lim;
                 st.hi[1][i] = 1.0 - tyre[i] / lq.static_load[i];
             }
         }
