@@ -1,4 +1,4 @@
-//! Corner actuator dynamics of the multi-corner models against closed-form truths: the
+//! Corner actuator dynamics of the multi-corner models (the quarter car's: `quarter_car_actuator.rs`) against closed-form truths: the
 //! first-order step response, the rate-limited ramp-then-exponential response, exact
 //! saturation, the block-triangular spectrum, and the scenario keys and their errors.
 
@@ -273,9 +273,10 @@ fn actuator_key_errors_name_the_key() {
     assert!(case2("actuator_tau = 1e-4", 2e-4).is_ok());
     let e = case2("actuator_tau = 0.01\nactuator_force_max = 0.0", 1e-3).unwrap_err();
     assert!(e.contains("actuator_force_max"), "{e}");
-    // Quarter cars model their actuator in the plant: the keys are unknown there.
+    // The hydraulic quarter cars model their actuator in the plant: the keys are unknown there
+    // (the linear quarter car takes them: tests/quarter_car_actuator.rs).
     let e = Scenario::parse(
-        "name = \"q\"\n[sim]\nduration = 1.0\ndt = 1e-3\n[vehicle]\nmodel = \"quarter-car\"\nactuator_tau = 0.01\n[road]\nkind = \"flat\"\n",
+        "name = \"q\"\n[sim]\nduration = 1.0\ndt = 1e-4\n[vehicle]\nmodel = \"quarter-car-hydraulic\"\nactuator_tau = 0.01\n[road]\nkind = \"flat\"\n",
         None,
     )
     .unwrap_err()

@@ -22,7 +22,7 @@ mod exc {
 
 fn reason(e: &LinearError) -> &'static str {
     match e {
-        LinearError::NotLinear { .. } => "not_linear",
+        LinearError::NotLinear { .. } | LinearError::ActuatedQuarter { .. } => "not_linear",
         LinearError::UnknownInput { .. } => "unknown_input",
         LinearError::UnknownOutput { .. } => "unknown_output",
         LinearError::Frequency(_) => "frequency",

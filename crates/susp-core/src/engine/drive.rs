@@ -10,7 +10,8 @@ use crate::SimError;
 use crate::control::Controller;
 use crate::metrics::MetricSet;
 use crate::plant::{
-    ForceActuatorQuarterCar, HydraulicQuarterCar, MultiCorner, Plant, QuarterCar, RoadSample,
+    Actuated, CornerActuator, CornerModel, ForceActuatorQuarterCar, HydraulicQuarterCar,
+    MultiCorner, Plant, QuarterCar, RoadSample,
 };
 use crate::scenario::{Model, Scenario};
 use crate::signal::InputVector;
@@ -50,7 +51,8 @@ impl<'a, 'r, 'h> QuarterRun<'a, 'r, 'h> {
         self.scn.vehicle.model
     }
 
-    /// The simulated vehicle as the linear quarter car (an ideal force actuator).
+    /// The simulated vehicle as the linear quarter car with an ideal force actuator (the
+    /// scenario's corner actuator left out: [`QuarterRun::on_quarter_car`] adds it).
     pub fn quarter_car(&self) -> QuarterCar {
         QuarterCar {
             p: self.scn.vehicle.car,
@@ -95,17 +97,50 @@ impl<'a, 'r, 'h> QuarterRun<'a, 'r, 'h> {
     }
 }
 
-/// A law that runs on whichever plant a quarter-car model is (the linear car, the hydraulic or
-/// the fast-valve actuator model), commanding the model's own input.
+/// A law that runs on whichever plant a quarter-car model is (the linear car behind its corner
+/// actuator, the hydraulic or the fast-valve actuator model), commanding the model's own input.
 pub(crate) trait OnQuarterPlant {
-    /// Runs on `plant`, the simulated model of `run`.
+    /// Runs on `plant`, the simulated model of `run` (plain data, as every plant).
     fn run_on<const N: usize, P>(
         &mut self,
         run: QuarterRun<'_, '_, '_>,
         plant: &P,
     ) -> Result<MetricSet, Error>
     where
-        P: Plant<N, Road = RoadSample>;
+        P: Plant<N, Road = RoadSample> + Copy;
+}
+
+/// A law that runs on whichever plant the linear quarter car is: the car itself (an ideal
+/// actuator), or the car behind the scenario's corner actuator (`Actuated`, N = 4 when it only
+/// saturates, 5 when it lags) — a one-corner [`CornerModel`] either way.
+pub(crate) trait OnQuarterCar {
+    /// Runs on `plant`, the simulated car of `run`; `nominal` is the controller's model of it
+    /// (the nominal car behind the same actuator, as on the multi-corner models).
+    fn run_on_car<const N: usize, P>(
+        &mut self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+        nominal: P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: CornerModel<N, 1> + Plant<N, Road = RoadSample>;
+}
+
+/// Any [`OnQuarterPlant`] law on the linear car's plant.
+struct OnCar<'l, L>(&'l mut L);
+
+impl<L: OnQuarterPlant> OnQuarterCar for OnCar<'_, L> {
+    fn run_on_car<const N: usize, P>(
+        &mut self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+        _: P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: CornerModel<N, 1> + Plant<N, Road = RoadSample>,
+    {
+        self.0.run_on(run, plant)
+    }
 }
 
 impl QuarterRun<'_, '_, '_> {
@@ -120,10 +155,32 @@ impl QuarterRun<'_, '_, '_> {
                 let plant = self.force_actuator();
                 law.run_on(self, &plant)
             }
-            _ => {
-                let plant = self.quarter_car();
-                law.run_on(self, &plant)
-            }
+            _ => self.on_quarter_car(&mut OnCar(law)),
+        }
+    }
+
+    /// Runs `law` on the linear quarter car behind the scenario's corner actuator: the plain
+    /// car when the actuator is ideal (today's run, bit for bit, on its own kernel), else the
+    /// [`Actuated`] car with 4 states (saturation only) or 5 (a lag, its force the fifth).
+    pub(crate) fn on_quarter_car(self, law: &mut impl OnQuarterCar) -> Result<MetricSet, Error> {
+        let act = self.scn.vehicle.actuator;
+        let (car, nominal) = (self.quarter_car(), self.nominal_quarter_car());
+        if act == CornerActuator::IDEAL {
+            return law.run_on_car::<4, _>(self, &car, nominal);
+        }
+        let (plant, nominal) = (Actuated::new(car, act), Actuated::new(nominal, act));
+        if act.lagged() {
+            law.run_on_car::<5, _>(self, &plant, nominal)
+        } else {
+            law.run_on_car::<4, _>(self, &plant, nominal)
+        }
+    }
+
+    /// The controller's nominal linear quarter car (its model of the plant; a copy of the
+    /// vehicle for a kind without one).
+    fn nominal_quarter_car(&self) -> QuarterCar {
+        QuarterCar {
+            p: self.scn.controller.nominal.car,
         }
     }
 }

@@ -111,7 +111,7 @@ impl OnQuarterPlant for External<'_> {
         plant: &P,
     ) -> Result<MetricSet, Error>
     where
-        P: Plant<N, Road = RoadSample>,
+        P: Plant<N, Road = RoadSample> + Copy,
     {
         let mut law = Adapter::new(plant, &mut *self.0)?;
         run.simulate(plant, &mut law)

@@ -23,7 +23,8 @@ pub const LANES: usize = 4;
 /// The outcome of each sample of a group.
 pub type LaneResults = [Result<MetricSet, Error>; LANES];
 
-/// Whether `b` can share a run loop with `a`: everything but the quarter car's parameters equal.
+/// Whether `b` can share a run loop with `a`: everything but the quarter car's parameters equal
+/// (its corner actuator too: it decides the plant).
 /// The controllers' nominal models may differ (a controller without one copies the vehicle):
 /// each lane builds its controller from its own scenario.
 fn compatible(a: &Scenario, b: &Scenario) -> bool {
@@ -34,6 +35,7 @@ fn compatible(a: &Scenario, b: &Scenario) -> bool {
         && a.travel_limit == b.travel_limit
         && a.window == b.window
         && a.vehicle.model == b.vehicle.model
+        && a.vehicle.actuator == b.vehicle.actuator
         && a.vehicle.body.is_none()
         && b.vehicle.body.is_none()
 }

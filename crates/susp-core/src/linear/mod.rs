@@ -78,6 +78,17 @@ pub enum LinearError {
         /// The law's kind.
         law: &'static str,
     },
+    /// A closed loop of the linear quarter car behind a lagging or saturating corner actuator:
+    /// only its plant is linearised.
+    #[error(
+        "the `{law}` loop of the quarter car behind a non-ideal actuator (actuator_tau, \
+         actuator_force_max, actuator_rate_max) is not linearised: its plant alone is (--open-loop, \
+         open_loop=True; the lag state f_1 included); any law: the sine sweep"
+    )]
+    ActuatedQuarter {
+        /// The law's kind.
+        law: &'static str,
+    },
     /// The law failed at an update about rest.
     #[error("the law failed at rest: {0}")]
     Law(#[from] SimError),

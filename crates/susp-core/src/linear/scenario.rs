@@ -6,15 +6,16 @@
 //! Which laws are linear, and how, is each controller kind's own answer
 //! (`Law::linear_quarter` / `Law::linear_corners` of its registry file, default: not linear);
 //! this file only builds the plants the kinds close. As in the engine, `passive`, `skyhook` and
-//! `lqr` on a quarter car drive the linear quarter car (the actuator is an ideal force), and
-//! every law of a multi-corner model sits behind the scenario's corner actuators; the laws
-//! carry the controller's nominal model.
+//! `lqr` on a quarter car drive the linear quarter car (the actuator is an ideal force; behind a
+//! lagging or saturating one only the plant is linearised), and every law of a multi-corner
+//! model sits behind the scenario's corner actuators; the laws carry the controller's nominal
+//! model.
 
 use super::{LinearError, LinearModel, law_gains};
 use crate::control::Controller;
 use crate::plant::{
-    Actuated, ForceActuatorQuarterCar, FullCar, HalfCar, HydraulicQuarterCar, MultiCorner, Plant,
-    QuarterCar, RoadSample, Wheels,
+    Actuated, CornerActuator, ForceActuatorQuarterCar, FullCar, HalfCar, HydraulicQuarterCar,
+    MultiCorner, Plant, QuarterCar, RoadSample, Wheels,
 };
 use crate::scenario::{BodyParams, Model, Scenario};
 use crate::signal::InputVector;
@@ -110,6 +111,9 @@ pub fn linearize(scn: &Scenario, open_loop: bool) -> Result<LinearModel, LinearE
         };
     }
     let car = QuarterCar { p: v.car };
+    if v.model == Model::QuarterCar && v.actuator != CornerActuator::IDEAL {
+        return actuated_quarter(scn, car, open_loop);
+    }
     let vehicle = match v.model {
         Model::Hydraulic => LinearModel::plant(
             &HydraulicQuarterCar {
@@ -152,6 +156,28 @@ where
 {
     let k = law_gains(plant, make)?;
     Ok(LinearModel::plant(plant, model).closed(law, &k))
+}
+
+/// The linear quarter car behind the scenario's non-ideal corner actuator (4 states, or 5 when
+/// it lags): the plant alone. Its closed loops are not linearised: the kinds' linear loops
+/// (`Law::linear_quarter`) are written for the plain car.
+fn actuated_quarter(
+    scn: &Scenario,
+    car: QuarterCar,
+    open_loop: bool,
+) -> Result<LinearModel, LinearError> {
+    if !open_loop {
+        return Err(LinearError::ActuatedQuarter {
+            law: scn.controller.name(),
+        });
+    }
+    let (act, name) = (scn.vehicle.actuator, scn.vehicle.model.name());
+    let plant = Actuated::new(car, act);
+    Ok(if act.lagged() {
+        LinearModel::plant::<5, _>(&plant, name)
+    } else {
+        LinearModel::plant::<4, _>(&plant, name)
+    })
 }
 
 /// A multi-corner model (simulated and nominal) behind the scenario's corner actuators: N

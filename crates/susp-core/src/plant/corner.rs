@@ -255,12 +255,18 @@ pub(crate) fn write_derived(y: &Outputs, roll: bool, out: &mut [f64]) {
 pub trait CornerInput<const C: usize>: InputVector {
     /// The input applying force `f[i]` at corner i.
     fn from_corners(f: [f64; C]) -> Self;
+    /// The force of each corner, the inverse of [`CornerInput::from_corners`].
+    fn corners(&self) -> [f64; C];
 }
 
 impl CornerInput<1> for f64 {
     #[inline(always)]
     fn from_corners(f: [f64; 1]) -> f64 {
         f[0]
+    }
+    #[inline(always)]
+    fn corners(&self) -> [f64; 1] {
+        [*self]
     }
 }
 
@@ -271,6 +277,10 @@ where
     #[inline(always)]
     fn from_corners(f: [f64; C]) -> [f64; C] {
         f
+    }
+    #[inline(always)]
+    fn corners(&self) -> [f64; C] {
+        *self
     }
 }
 
@@ -288,11 +298,14 @@ pub trait CornerModel<const N: usize, const C: usize>:
     fn heave(&self, x: &SVector<f64, N>) -> (f64, f64);
     /// Heights and velocities of the body corners and the wheels.
     fn motion(&self, x: &SVector<f64, N>) -> CornerMotion<C>;
+    /// The model's state names followed by those of the C actuator force states (what
+    /// [`super::corner_actuator::Actuated`] integrates when the actuators lag).
+    fn states_with_forces(&self) -> &'static [SignalInfo];
 }
 
 /// A model whose body rests on `C > 1` suspension corners, each with its own force actuator,
 /// driven by one force and one road sample per corner: what the multi-corner laws (the LQ
-/// designs, backstepping) and the corner actuators ([`super::corner_actuator::Actuated`]) need.
+/// designs, backstepping) need.
 pub trait MultiCorner<const N: usize, const C: usize>:
     CornerModel<N, C> + Plant<N, Input = [f64; C], Road = [RoadSample; C]>
 where
@@ -301,7 +314,4 @@ where
 {
     /// The corners' parameters.
     fn corners(&self) -> &[CornerParams; C];
-    /// The model's state names followed by those of the C actuator force states (what
-    /// [`super::corner_actuator::Actuated`] integrates when the actuators lag).
-    fn states_with_forces(&self) -> &'static [SignalInfo];
 }

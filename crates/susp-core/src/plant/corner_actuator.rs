@@ -1,5 +1,6 @@
-//! Force-actuator dynamics at every corner of a multi-corner model: saturation, a first-order
-//! lag and a rate limit, the same at each corner.
+//! Force-actuator dynamics at every corner of a corner model (the quarter car's one corner, the
+//! half and full car's each): saturation, a first-order lag and a rate limit, the same at each
+//! corner.
 //!
 //! The controller commands f_cᵢ (N); the force acting on the body and the wheel is fᵢ:
 //!
@@ -15,13 +16,14 @@
 //! the remaining error is τ Ḟ_max, then the exponential approach. |fᵢ| ≤ F_max holds at all
 //! times when it holds at the start, since fᵢ only moves towards sat(f_cᵢ).
 //!
-//! [`Actuated`] wraps any [`MultiCorner`] model with these dynamics; its state is the model's
+//! [`Actuated`] wraps any [`CornerModel`] with these dynamics; its state is the model's
 //! followed by the C force states when lagged (`M = N + C`), or the model's alone (`M = N`).
-//! IFAC 2008 assumes ideal actuators; the lag and limits are the extension.
+//! IFAC 2008 and the quarter-car papers assume ideal actuators; the lag and limits are the
+//! issue's extension.
 
 use nalgebra::SVector;
 
-use super::corner::{CornerModel, CornerMotion, CornerParams, MultiCorner};
+use super::corner::{CornerInput, CornerModel, CornerMotion, CornerParams, MultiCorner};
 use super::{Outputs, Plant, RoadSample};
 use crate::SimError;
 use crate::num::clamp;
@@ -93,8 +95,10 @@ pub(crate) const fn with_force_states<const N: usize, const M: usize>(
     out
 }
 
-/// A multi-corner model `P` (N states, C corners) driven through [`CornerActuator`]s; as a
-/// [`Plant<M>`] it has M = N states (no lag) or M = N + C (lagged), chosen by the caller.
+/// A corner model `P` (N states, C corners: the quarter car's one, the half and full car's)
+/// driven through [`CornerActuator`]s; as a [`Plant<M>`] it has M = N states (no lag) or
+/// M = N + C (lagged), chosen by the caller. Its input and road are the model's (the quarter
+/// car's one force `f64`, a multi-corner model's `[f64; C]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuated<P, const N: usize, const C: usize> {
     /// The vehicle model.
@@ -105,9 +109,7 @@ pub struct Actuated<P, const N: usize, const C: usize> {
 
 impl<P, const N: usize, const C: usize> Actuated<P, N, C>
 where
-    P: MultiCorner<N, C>,
-    [f64; C]: InputVector,
-    [RoadSample; C]: Default,
+    P: CornerModel<N, C>,
 {
     /// `plant` with `actuator` at every corner.
     pub fn new(plant: P, actuator: CornerActuator) -> Self {
@@ -136,12 +138,10 @@ where
 
 impl<P, const N: usize, const C: usize, const M: usize> Plant<M> for Actuated<P, N, C>
 where
-    P: MultiCorner<N, C>,
-    [f64; C]: InputVector,
-    [RoadSample; C]: Default,
+    P: CornerModel<N, C>,
 {
-    type Input = [f64; C];
-    type Road = [RoadSample; C];
+    type Input = P::Input;
+    type Road = P::Road;
 
     fn states(&self) -> &'static [SignalInfo; M] {
         self.plant
@@ -156,14 +156,12 @@ where
     }
 
     #[inline]
-    fn derivative(
-        &self,
-        x: &SVector<f64, M>,
-        u: &[f64; C],
-        road: &[RoadSample; C],
-    ) -> SVector<f64, M> {
-        let f = self.forces(x, u);
-        let inner = self.plant.derivative(&Self::inner(x), &f, road);
+    fn derivative(&self, x: &SVector<f64, M>, u: &P::Input, road: &P::Road) -> SVector<f64, M> {
+        let u = u.corners();
+        let f = self.forces(x, &u);
+        let inner = self
+            .plant
+            .derivative(&Self::inner(x), &P::Input::from_corners(f), road);
         SVector::<f64, M>::from_fn(|i, _| {
             if i < N {
                 inner[i]
@@ -173,9 +171,10 @@ where
         })
     }
 
-    fn outputs(&self, x: &SVector<f64, M>, u: &[f64; C], road: &[RoadSample; C]) -> Outputs {
+    fn outputs(&self, x: &SVector<f64, M>, u: &P::Input, road: &P::Road) -> Outputs {
+        let f = self.forces(x, &u.corners());
         self.plant
-            .outputs(&Self::inner(x), &self.forces(x, u), road)
+            .outputs(&Self::inner(x), &P::Input::from_corners(f), road)
     }
 
     fn input_feedthrough(&self) -> bool {
@@ -183,7 +182,7 @@ where
     }
 
     /// The model's equilibrium with the actuators at rest (zero force).
-    fn equilibrium(&self, road: &[RoadSample; C]) -> SVector<f64, M> {
+    fn equilibrium(&self, road: &P::Road) -> SVector<f64, M> {
         let inner = self.plant.equilibrium(road);
         SVector::<f64, M>::from_fn(|i, _| if i < N { inner[i] } else { 0.0 })
     }
@@ -198,9 +197,7 @@ where
 
 impl<P, const N: usize, const C: usize, const M: usize> CornerModel<M, C> for Actuated<P, N, C>
 where
-    P: MultiCorner<N, C>,
-    [f64; C]: InputVector,
-    [RoadSample; C]: Default,
+    P: CornerModel<N, C>,
 {
     fn body_mass(&self) -> f64 {
         self.plant.body_mass()
@@ -210,6 +207,9 @@ where
     }
     fn motion(&self, x: &SVector<f64, M>) -> CornerMotion<C> {
         self.plant.motion(&Self::inner(x))
+    }
+    fn states_with_forces(&self) -> &'static [SignalInfo] {
+        self.plant.states_with_forces()
     }
 }
 
@@ -221,8 +221,5 @@ where
 {
     fn corners(&self) -> &[CornerParams; C] {
         self.plant.corners()
-    }
-    fn states_with_forces(&self) -> &'static [SignalInfo] {
-        self.plant.states_with_forces()
     }
 }

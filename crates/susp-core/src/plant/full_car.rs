@@ -375,13 +375,13 @@ impl CornerModel<14, 4> for FullCar {
     fn motion(&self, x: &SVector<f64, 14>) -> CornerMotion<4> {
         self.kinematics(x).0
     }
+    fn states_with_forces(&self) -> &'static [SignalInfo] {
+        &STATES_WITH_FORCES
+    }
 }
 
 impl MultiCorner<14, 4> for FullCar {
     fn corners(&self) -> &[CornerParams; 4] {
         &self.corners
-    }
-    fn states_with_forces(&self) -> &'static [SignalInfo] {
-        &STATES_WITH_FORCES
     }
 }

@@ -234,13 +234,13 @@ impl CornerModel<8, 2> for HalfCar {
     fn motion(&self, x: &SVector<f64, 8>) -> CornerMotion<2> {
         self.kinematics(x).0
     }
+    fn states_with_forces(&self) -> &'static [SignalInfo] {
+        &STATES_WITH_FORCES
+    }
 }
 
 impl MultiCorner<8, 2> for HalfCar {
     fn corners(&self) -> &[CornerParams; 2] {
         &self.corners
-    }
-    fn states_with_forces(&self) -> &'static [SignalInfo] {
-        &STATES_WITH_FORCES
     }
 }

@@ -1,4 +1,5 @@
-//! Linear 2-DOF quarter car with an ideal actuator force.
+//! Linear 2-DOF quarter car with an ideal actuator force (a lagging or saturating actuator is
+//! the [`super::Actuated`] wrapper around it, as on the half and full car).
 //!
 //! ```text
 //! m_s z_s'' = −k_s (z_s − z_u) − b_s (z_s' − z_u') + F
@@ -18,6 +19,7 @@ use super::corner::{
     CornerForce, CornerModel, CornerMotion, CornerParams, CornerPoint, DampedTyre, corner_force,
     corner_output,
 };
+use super::corner_actuator::with_force_states;
 use super::kernel::{Kernel, KernelUser};
 use super::{CornerOutputs, MAX_CORNERS, Outputs, Plant, QuarterCarParams, RoadSample};
 use crate::GRAVITY;
@@ -37,6 +39,9 @@ pub const CAR_STATES: [SignalInfo; 4] = [
     SignalInfo::new("z_u", "m", "unsprung-mass height from equilibrium"),
     SignalInfo::new("z_u_dot", "m/s", "unsprung-mass velocity"),
 ];
+
+/// [`CAR_STATES`] and the lag state of a lagging corner actuator (`plant/corner_actuator.rs`).
+static STATES_WITH_FORCES: [SignalInfo; 5] = with_force_states(&CAR_STATES);
 
 pub(crate) const FORCE_INPUT: [SignalInfo; 1] = [SignalInfo::new(
     "force",
@@ -230,5 +235,8 @@ impl CornerModel<4, 1> for QuarterCar {
             zu: [x[2]],
             vu: [x[3]],
         }
+    }
+    fn states_with_forces(&self) -> &'static [SignalInfo] {
+        &STATES_WITH_FORCES
     }
 }

@@ -496,7 +496,7 @@ pub const ACCURACY: &[&str] = &["warn", "strict"];
 pub const MODELS: &[(&str, &str)] = &[
     (
         "quarter-car",
-        "linear 2-DOF quarter car, ideal actuator force between body and wheel (input: force, N)",
+        "linear 2-DOF quarter car, one force actuator between body and wheel, ideal unless the actuator_* keys add saturation, lag and rate limit (input: force, N)",
     ),
     (
         "quarter-car-hydraulic",
@@ -522,6 +522,7 @@ pub fn model_params(name: &str) -> &'static [&'static [Key]] {
     match name {
         "quarter-car" => &[
             CAR_PARAMS,
+            CORNER_ACTUATOR,
             physics::SUSPENSION,
             semi_active::DAMPER,
             mr_damper::MR,
@@ -1070,8 +1071,9 @@ pub const HALF_CAR_PARAMS: &[Key] = &[
     CG_REAR,
 ];
 
-/// Corner actuator dynamics of the multi-corner models (`[vehicle]`, the same at every corner;
-/// see `plant/corner_actuator.rs`). The defaults are ideal actuators.
+/// Corner actuator dynamics of the force-actuated corner models, the quarter car and the
+/// multi-corner models (`[vehicle]`, the same at every corner; see `plant/corner_actuator.rs`).
+/// The defaults are ideal actuators.
 pub const CORNER_ACTUATOR: &[Key] = &[
     real(
         "actuator_tau",

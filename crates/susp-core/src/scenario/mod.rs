@@ -120,13 +120,15 @@ impl Model {
         }
     }
 
-    /// The lag states (one actuator force per corner, N) a multi-corner model appends to
-    /// [`Model::states`] when its actuators lag; none for the quarter cars.
+    /// The lag states (one actuator force per corner, N) a corner model (the linear quarter
+    /// car, a multi-corner model) appends to [`Model::states`] when its actuators lag; none for
+    /// the quarter cars with a hydraulic actuator, which model their own.
     pub fn lag_states(self) -> &'static [SignalInfo] {
         use crate::plant::corner_actuator::FORCE_STATES;
         match self {
             Model::FullCar => &FORCE_STATES,
             Model::HalfCar => &FORCE_STATES[..2],
+            Model::QuarterCar => &FORCE_STATES[..1],
             _ => &[],
         }
     }
@@ -172,8 +174,8 @@ pub struct Vehicle {
     /// then the only parameters; multi-corner models leave those at the alleyne-hedrick values
     /// and never read them).
     pub body: Option<BodyParams>,
-    /// Corner actuator dynamics of a multi-corner model (ideal for the quarter cars, which
-    /// model their actuator in the plant).
+    /// Corner actuator dynamics of the linear quarter car and the multi-corner models (ideal
+    /// for the hydraulic quarter cars, which model their actuator in the plant).
     pub actuator: CornerActuator,
     /// The semi-active damper in every strut (None: the passive damper b_s).
     pub damper: Option<crate::plant::SemiActiveDamper>,
@@ -498,6 +500,7 @@ pub(crate) fn parse_doc(
         Some(c) => c.clone(),
         None => parse_controller(&mut ctl_t, &vehicle, &sim)?,
     };
+    multi_corner::check_actuator_kind(&veh_t, &vehicle, controller.name())?;
     let mut lim_t = sub(src, root, "limits", span.clone())?.with_set(set("limits"));
     let travel_limit = lim_t.real(key!(keys::LIMITS, "travel"), None)?;
     let mut met_t = sub(src, root, "metrics", span.clone())?;
@@ -760,7 +763,7 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
         physics::read_valve(t, &mut v.hyd)?;
     }
     physics::read_suspension(t, &mut v)?;
-    if v.body.is_some() {
+    if keys::model_params(model.name()).contains(&keys::CORNER_ACTUATOR) {
         v.actuator = multi_corner::read_actuator(t)?;
     }
     if keys::model_params(model.name()).contains(&keys::semi_active::DAMPER) {
@@ -1130,6 +1133,11 @@ fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<f64, Sc
         mr_damper::check_step(t, sim.dt, d)?;
     }
     let vehicle = &semi_active::stiffest(vehicle);
+    let lag = if vehicle.actuator.lagged() {
+        1.0 / vehicle.actuator.tau
+    } else {
+        0.0
+    };
     let rho = match vehicle.model {
         Model::QuarterCar => fastest_mode(&QuarterCar { p: vehicle.car }),
         Model::Hydraulic => fastest_mode(&HydraulicQuarterCar {
@@ -1144,15 +1152,11 @@ fn check_step(t: &Table<'_, '_>, sim: &Sim, vehicle: &Vehicle) -> Result<f64, Sc
             Some(BodyParams::Full(p)) => fastest_mode(&FullCar::new(p)),
             Some(BodyParams::Half(p)) => fastest_mode(&HalfCar::new(p)),
             None => unreachable!("multi-corner models carry their body parameters"),
-        }
-        // The lag's mode −1/τ: the force states do not depend on the vehicle's, so the
-        // Jacobian is block triangular and its eigenvalues are the union of the blocks'.
-        .max(if vehicle.actuator.lagged() {
-            1.0 / vehicle.actuator.tau
-        } else {
-            0.0
-        }),
+        },
     }
+    // The corner actuators' lag mode −1/τ: the force states do not depend on the vehicle's,
+    // so the Jacobian is block triangular and its eigenvalues are the union of the blocks'.
+    .max(lag)
     // The device's own modes (a lag that does not depend on the vehicle's states, like the
     // actuators' above).
     .max(vehicle.damper.map_or(0.0, |d| d.fastest_mode()));

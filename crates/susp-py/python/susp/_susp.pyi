@@ -494,7 +494,8 @@ class LinearError(SuspError):
 
     * ``"not_linear"``: the scenario's law is not a static linear feedback (the closed loop is
       linearised for passive, skyhook, lqr, hinf and open-loop; ``open_loop=True`` gives the
-      plant);
+      plant), or it closes the ``quarter-car`` behind a non-ideal actuator (``actuator_tau``,
+      ``actuator_force_max``: only its plant is linearised, with the lag state ``f_1``);
     * ``"unknown_input"`` / ``"unknown_output"``: a name the model does not have (the message
       lists the allowed ones);
     * ``"frequency"``: a frequency that is not finite and positive;

@@ -11,7 +11,7 @@
 use super::{Law, ParseCx};
 use crate::control::lq::hinf::{Hinf, HinfLaw, HinfWeights};
 use crate::control::lq::hinf_sampled::{HinfSampled, HinfSampledLaw};
-use crate::engine::{CornerRun, Error, QuarterRun, RoadValues};
+use crate::engine::{CornerRun, Error, OnQuarterPlant, QuarterRun, RoadValues};
 use crate::linear::hinf_plant::{
     HinfPlantError, HinfWeighting, Measurements, Weight, closed_loop, default_measurements, design,
 };
@@ -210,7 +210,10 @@ impl Law for HinfSpec {
             noise_accel: t.real_req(key!(CTRL_HINF, "noise_accel"))?,
         };
         let force_max = t.real_req(key!(CTRL_HINF, "force_max"))?;
-        if !filtered && cx.nominal.model == Model::QuarterCar {
+        // The constant-weight law is the linear car's; behind a non-ideal corner actuator the
+        // general design linearises the actuated car.
+        let ideal = cx.vehicle.actuator == CornerActuator::IDEAL;
+        if !filtered && ideal && cx.nominal.model == Model::QuarterCar {
             let law = HinfLaw::new(&cx.nominal.car, &w, 1.0 / cx.rate_hz(), force_max).map_err(|e| {
                 t.error(
                     "w_force",
@@ -241,14 +244,7 @@ impl Law for HinfSpec {
                 let car = run.quarter_car();
                 run.simulate(&car, &mut Hinf::new(**law))
             }
-            Self::General(law) if run.model() == Model::ForceActuator => {
-                let plant = run.force_actuator();
-                run.simulate(&plant, &mut sampled(law, plant)?)
-            }
-            Self::General(law) => {
-                let car = run.quarter_car();
-                run.simulate(&car, &mut sampled(law, car)?)
-            }
+            Self::General(law) => run.on_model_plant(&mut General(law)),
         }
     }
 
@@ -290,6 +286,23 @@ impl Law for HinfSpec {
             Self::Quarter(_) => Err(LinearError::Design("hinf")),
             Self::General(law) => closed_loop(lin.plant_model(), law),
         })
+    }
+}
+
+/// The general law on the quarter-car model's own plant (the fast-valve model, or the linear
+/// car behind its corner actuator).
+struct General<'a>(&'a HinfSampledLaw);
+
+impl OnQuarterPlant for General<'_> {
+    fn run_on<const N: usize, P>(
+        &mut self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: Plant<N, Road = RoadSample> + Copy,
+    {
+        run.simulate(plant, &mut sampled(self.0, *plant)?)
     }
 }
 
@@ -433,7 +446,7 @@ fn design_error(t: &Table<'_, '_>, e: &HinfPlantError) -> ScenarioError {
 }
 
 /// The controller's model of the vehicle, linearised at rest (behind the corner actuators of
-/// the simulated vehicle on a multi-corner body).
+/// the simulated vehicle on the linear quarter car and a multi-corner body).
 fn nominal_model(n: &Vehicle, act: CornerActuator) -> LinearModel {
     let name = n.model.name();
     match n.body {
@@ -460,6 +473,14 @@ fn nominal_model(n: &Vehicle, act: CornerActuator) -> LinearModel {
             },
             name,
         ),
-        None => LinearModel::plant(&QuarterCar { p: n.car }, name),
+        None if act == CornerActuator::IDEAL => LinearModel::plant(&QuarterCar { p: n.car }, name),
+        None => {
+            let m = Actuated::new(QuarterCar { p: n.car }, act);
+            if act.lagged() {
+                LinearModel::plant::<5, _>(&m, name)
+            } else {
+                LinearModel::plant::<4, _>(&m, name)
+            }
+        }
     }
 }

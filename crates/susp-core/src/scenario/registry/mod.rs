@@ -42,10 +42,12 @@ use super::reader::Table;
 use super::{ScenarioError, Sim, Vehicle};
 use crate::control::{Controller, Passive};
 use crate::engine::lanes::{LANES, LaneResults};
-use crate::engine::{CornerRun, Error, Hooks, QuarterRun, RoadFn, RoadValues, SemiPlant, SemiRun};
+use crate::engine::{
+    CornerRun, Error, Hooks, OnQuarterCar, QuarterRun, RoadFn, RoadValues, SemiPlant, SemiRun,
+};
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
 use crate::metrics::MetricSet;
-use crate::plant::{CornerModel, MultiCorner, RoadSample};
+use crate::plant::{CornerModel, MultiCorner, Plant, RoadSample};
 use crate::signal::InputVector;
 
 use super::Scenario;
@@ -113,13 +115,9 @@ pub(crate) trait Law: Sized + Clone + PartialEq + core::fmt::Debug {
     const LINEAR_CORNER_LAW: bool = false;
 
     /// Runs the law on a one-corner (quarter-car) model (default: the [`Law::corner_law`] on
-    /// the linear quarter car).
+    /// the linear quarter car behind its corner actuator).
     fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
-        let car = run.quarter_car();
-        match self.corner_law(car) {
-            Some(mut law) => run.simulate(&car, &mut law),
-            None => Err(run.unsupported(self.name())),
-        }
+        run.on_quarter_car(&mut CornerLawOnCar(self))
     }
 
     /// Runs the law on a multi-corner model (default: the [`Law::corner_law`]).
@@ -182,6 +180,26 @@ pub(crate) trait Law: Sized + Clone + PartialEq + core::fmt::Debug {
             .corner_law(lin.nominal)
             .filter(|_| Self::LINEAR_CORNER_LAW)?;
         Some(lin.closed(self.name(), move || law.clone()))
+    }
+}
+
+/// A kind's [`Law::corner_law`] on the quarter car's plant, built on its nominal model.
+struct CornerLawOnCar<'a, L>(&'a L);
+
+impl<L: Law> OnQuarterCar for CornerLawOnCar<'_, L> {
+    fn run_on_car<const N: usize, P>(
+        &mut self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+        nominal: P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: CornerModel<N, 1> + Plant<N, Road = RoadSample>,
+    {
+        match self.0.corner_law(nominal) {
+            Some(mut law) => run.simulate(plant, &mut law),
+            None => Err(run.unsupported(self.0.name())),
+        }
     }
 }
 

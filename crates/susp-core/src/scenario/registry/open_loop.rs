@@ -3,10 +3,10 @@
 use super::{Law, ParseCx};
 use crate::control::{OpenLoop, Waveform};
 use crate::engine::lanes::{self, LANES, LaneResults};
-use crate::engine::{CornerRun, Error, Hooks, QuarterRun, RoadValues};
+use crate::engine::{CornerRun, Error, Hooks, OnQuarterPlant, QuarterRun, RoadValues};
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
 use crate::metrics::MetricSet;
-use crate::plant::{MultiCorner, RoadSample};
+use crate::plant::{MultiCorner, Plant, RoadSample};
 use crate::scenario::keys::{ControllerInfo, Default, Key, MODEL_NAMES, choice, key, pos, real};
 use crate::scenario::reader::Table;
 use crate::scenario::{Model, Scenario, ScenarioError};
@@ -75,6 +75,21 @@ impl OpenLoopSpec {
     }
 }
 
+/// The waveform on the model's own plant (the linear car behind its corner actuator, or an
+/// actuator model's valve).
+impl OnQuarterPlant for &OpenLoopSpec {
+    fn run_on<const N: usize, P>(
+        &mut self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: Plant<N, Road = RoadSample> + Copy,
+    {
+        run.simulate(plant, &mut self.law())
+    }
+}
+
 impl Law for OpenLoopSpec {
     const KINDS: &'static [ControllerInfo] = &[ControllerInfo {
         name: "open-loop",
@@ -104,21 +119,7 @@ impl Law for OpenLoopSpec {
     }
 
     fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
-        let mut ol = self.law();
-        match run.model() {
-            Model::Hydraulic => {
-                let plant = run.hydraulic();
-                run.simulate(&plant, &mut ol)
-            }
-            Model::ForceActuator => {
-                let plant = run.force_actuator();
-                run.simulate(&plant, &mut ol)
-            }
-            _ => {
-                let plant = run.quarter_car();
-                run.simulate(&plant, &mut ol)
-            }
-        }
+        run.on_model_plant(&mut &*self)
     }
 
     fn corners<const N: usize, const C: usize, P>(

@@ -3,10 +3,10 @@
 use super::{Law, ParseCx};
 use crate::control::Passive;
 use crate::engine::lanes::{self, LANES, LaneResults};
-use crate::engine::{CornerRun, Error, Hooks, QuarterRun, RoadValues};
+use crate::engine::{CornerRun, Error, Hooks, OnQuarterCar, QuarterRun, RoadValues};
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
 use crate::metrics::MetricSet;
-use crate::plant::{MultiCorner, QuarterCar, RoadSample};
+use crate::plant::{CornerActuator, CornerModel, MultiCorner, Plant, QuarterCar, RoadSample};
 use crate::scenario::keys::{ControllerInfo, MODEL_NAMES};
 use crate::scenario::reader::Table;
 use crate::scenario::{Scenario, ScenarioError};
@@ -15,6 +15,20 @@ use crate::signal::InputVector;
 /// `kind = "passive"` (no keys).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PassiveSpec;
+
+impl OnQuarterCar for PassiveSpec {
+    fn run_on_car<const N: usize, P>(
+        &mut self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+        _: P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: CornerModel<N, 1> + Plant<N, Road = RoadSample>,
+    {
+        run.simulate(plant, &mut Passive)
+    }
+}
 
 impl Law for PassiveSpec {
     const KINDS: &'static [ControllerInfo] = &[ControllerInfo {
@@ -30,10 +44,10 @@ impl Law for PassiveSpec {
     }
 
     /// Spring and damper only: a hydraulic cylinder with a closed valve would still be a stiff
-    /// spring, so every quarter-car model runs as the linear car without its actuator.
+    /// spring, so every quarter-car model runs as the linear car without its actuator (behind
+    /// the scenario's corner actuator, commanded to zero, as on the multi-corner models).
     fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
-        let car = run.quarter_car();
-        run.simulate(&car, &mut Passive)
+        run.on_quarter_car(&mut PassiveSpec)
     }
 
     fn corners<const N: usize, const C: usize, P>(
@@ -48,7 +62,12 @@ impl Law for PassiveSpec {
         run.simulate(&mut Passive)
     }
 
+    /// Side by side on the linear car (a group of equal corner actuators, `lanes.rs`): the
+    /// ideal one only, the others run alone on their actuated car.
     fn lanes(&self, scns: &[Scenario; LANES], hooks: &mut Hooks<'_>) -> Option<LaneResults> {
+        if scns[0].vehicle.actuator != CornerActuator::IDEAL {
+            return None;
+        }
         lanes::group(
             scns,
             |s| QuarterCar { p: s.vehicle.car },
@@ -69,7 +88,7 @@ impl Law for PassiveSpec {
     where
         P: MultiCorner<N, C> + Copy,
         [f64; C]: InputVector,
-        [RoadSample; C]: Default,
+        [RoadSample; C]: core::default::Default,
     {
         Some(Ok(lin.plant_model().with_law("passive")))
     }

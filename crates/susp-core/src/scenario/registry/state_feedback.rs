@@ -107,7 +107,7 @@ impl OnQuarterPlant for &StateFeedbackSpec {
         plant: &P,
     ) -> Result<MetricSet, Error>
     where
-        P: Plant<N, Road = RoadSample>,
+        P: Plant<N, Road = RoadSample> + Copy,
     {
         let mut law = self.law::<N, 1, _>(plant)?;
         run.simulate(plant, &mut law)
