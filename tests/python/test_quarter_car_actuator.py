@@ -39,9 +39,10 @@ def test_shipped_scenario_lags_and_saturates_the_skyhook_force() -> None:
     r = susp.run(SHIPPED)
     f, cmd = r.signals["actuator_force"], r.signals["force"]
     assert np.array_equal(r.signals["f_1"], f)
-    assert np.abs(f).max() <= 1500.0 < np.abs(cmd).max()
-    # The 60 kN/s slew limit holds on the logged force (500 Hz log).
-    assert np.abs(np.diff(f)).max() / 2e-3 <= 6e4 * (1 + 1e-9)
+    assert np.abs(f).max() <= 500.0 < np.abs(cmd).max()
+    # The 20 kN/s slew limit holds on the logged force (500 Hz log) and is reached.
+    slew = np.abs(np.diff(f)).max() / 2e-3
+    assert 0.95 * 2e4 < slew <= 2e4 * (1 + 1e-9)
     ideal = susp.run(SCENARIO_DIR / "examples" / "bump-skyhook.toml").metrics
     assert r.metrics["actuator_force_peak"] < ideal["actuator_force_peak"]
 
