@@ -23,7 +23,9 @@
 
 use nalgebra::SVector;
 
-use super::corner::{CornerInput, CornerModel, CornerMotion, CornerParams, MultiCorner};
+use super::corner::{
+    CornerInput, CornerModel, CornerMotion, CornerParams, LinearTyre, MultiCorner,
+};
 use super::{Outputs, Plant, RoadSample};
 use crate::SimError;
 use crate::num::clamp;
@@ -210,6 +212,9 @@ where
     }
     fn states_with_forces(&self) -> &'static [SignalInfo] {
         self.plant.states_with_forces()
+    }
+    fn tyres(&self) -> [LinearTyre; C] {
+        self.plant.tyres()
     }
 }
 
