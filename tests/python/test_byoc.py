@@ -73,8 +73,10 @@ def discrete_lq_gain(text: str, w: dict[str, float], period: float) -> np.ndarra
     ad, bd = e[:n, :n], e[:n, [n]]
     acc = lin.outputs.index("sprung_accel")
     ca, da = c[[acc], :], d[[acc]][:, [f]]
-    travel = np.array([[1.0, 0.0, -1.0, 0.0]])
-    tyre = np.array([[0.0, 0.0, 1.0, 0.0]])
+    # z_s − z_u and z_u − z_r on the car's first four states (a lag state after them: no term).
+    travel, tyre = np.zeros((1, n)), np.zeros((1, n))
+    travel[0, [0, 2]] = 1.0, -1.0
+    tyre[0, 2] = 1.0
     q = w["accel"] * ca.T @ ca + w["travel"] * travel.T @ travel + w["tyre"] * tyre.T @ tyre
     nn = w["accel"] * ca.T @ da
     r = w["accel"] * da.T @ da + w["force"]

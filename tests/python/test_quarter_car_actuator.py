@@ -72,11 +72,21 @@ def test_python_law_on_the_actuated_car_equals_the_kind() -> None:
     assert seen[0][:5] == ["z_s", "z_s_dot", "z_u", "z_u_dot", "f_1"]
 
 
-def test_lq_kinds_name_the_actuator_key() -> None:
-    text = TEXT.replace('kind = "skyhook"\nc_sky = 3000.0', 'kind = "lqr"')
-    with pytest.raises(susp.ScenarioError) as e:
-        susp.check(text)
-    assert e.value.key == "vehicle.actuator_tau" and "skyhook" in str(e.value)
+def test_lqr_on_the_lagged_car_is_the_dlqr_of_its_linearisation() -> None:
+    """The lqr kind behind the 10 ms lag is the DLQR of the 5-state model (the lag state f_1
+    included) built independently from susp.linearize with scipy's expm, run as
+    state-feedback: the same metrics to 1e-9 (test_byoc.py's construction for the ideal car)."""
+    from test_byoc import close, discrete_lq_gain, gain_toml
+
+    text = TEXT.replace("actuator_force_max = 600.0\n", "")
+    w = {"accel": 1.0, "travel": 1e4, "tyre": 1e5, "force": 1e-8}
+    lqr = 'kind = "lqr"\nw_accel = 1.0\nw_travel = 1e4\nw_tyre = 1e5\nw_force = 1e-8\nforce_max = 1e6'
+    sky = 'kind = "skyhook"\nc_sky = 3000.0'
+    want = susp.run(text.replace(sky, lqr)).metrics
+    k = discrete_lq_gain(text, w, 1.0 / 500.0)
+    assert k.shape == (1, 5) and k[0, 4] != 0.0
+    got = susp.run(text.replace(sky, f'kind = "state-feedback"\n{gain_toml(k)}')).metrics
+    assert close(want, got, 1e-9) == []
 
 
 @pytest.mark.skipif(importlib.util.find_spec("gymnasium") is None, reason="gymnasium not installed")

@@ -1,7 +1,8 @@
 //! The corner actuator (τ lag, F_max saturation, Ḟ_max rate limit) at the linear quarter car's
 //! one corner, against independent truths: the plain car bit for bit when ideal, the textbook
 //! step responses of the lag, exact saturation, the lag's ODE on the logged forces, the
-//! O(τ) convergence to the ideal loop, the kinds that drive the actuated car, and the errors.
+//! O(τ) convergence to the ideal loop, the kinds that drive the actuated car (the LQ kinds on
+//! their linearisation with the lag state), and the errors.
 
 use nalgebra::SVector;
 use susp_core::SimError;
@@ -323,20 +324,42 @@ fn hinf_is_designed_on_the_actuated_car() {
 }
 
 #[test]
-fn lq_kinds_refuse_a_non_ideal_actuator_at_its_key() {
-    let lqr = "kind = \"lqr\"\nforce_max = 2000.0";
-    let e = scenario(
-        "preset = \"alleyne-hedrick\"\nactuator_force_max = 900.0",
-        lqr,
-    )
-    .unwrap_err();
-    assert!(
-        e.contains("qa.toml:9") && e.contains("actuator_force_max") && e.contains("\"skyhook\""),
-        "{e}"
-    );
-    let e = scenario("actuator_tau = 0.01", "kind = \"mpc\"").unwrap_err();
-    assert!(e.contains("actuator_tau") && e.contains("\"mpc\""), "{e}");
-    assert!(scenario("", lqr).is_ok());
+fn lq_kinds_drive_the_actuated_car() {
+    let lqr = "kind = \"lqr\"\nforce_max = 2000.0\nrate = 500.0";
+    let mpc = "kind = \"mpc\"\nforce_max = 1500.0\nrate = 500.0";
+    for law in [lqr, mpc] {
+        // Saturation only, never reached: the car's design on the actuated plant, the plain
+        // car's run bit for bit.
+        // (The MPC's solve times are wall clock: left out.)
+        let untimed = |m: &MetricSet| -> Vec<_> {
+            m.as_slice()
+                .iter()
+                .filter(|v| !v.name.starts_with("qp_solve_time"))
+                .cloned()
+                .collect()
+        };
+        let plain = run(&scenario("", law).unwrap()).0;
+        let loose = run(&scenario("actuator_force_max = 1e6", law).unwrap()).0;
+        assert_eq!(untimed(&plain), untimed(&loose), "{law}");
+        // Behind a lag (in the LQ model: its fifth state) and a saturation below the law's own
+        // limit: the force obeys both limits, the command only the law's.
+        let (m, cols) =
+            run(&scenario("actuator_tau = 0.01\nactuator_force_max = 800.0", law).unwrap());
+        assert!(
+            column(&cols, "f_1").iter().all(|f| f.abs() <= 800.0),
+            "{law}"
+        );
+        let cmd = column(&cols, "force");
+        assert!(cmd.iter().all(|f| f.abs() <= 2000.0) && cmd.iter().any(|f| f.abs() > 800.0));
+        assert!(metric(&m, "sprung_accel_rms").is_finite());
+        // A fast lag costs little: within 2 % of the ideal loop's comfort.
+        let fast = run(&scenario("actuator_tau = 0.001", law).unwrap()).0;
+        let (a, b) = (
+            metric(&fast, "sprung_accel_rms"),
+            metric(&plain, "sprung_accel_rms"),
+        );
+        assert!(a != b && (a / b - 1.0).abs() < 0.02, "{law}: {a} vs {b}");
+    }
 }
 
 #[test]

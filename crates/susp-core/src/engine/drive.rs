@@ -126,6 +126,16 @@ pub(crate) trait OnQuarterCar {
         P: CornerModel<N, 1> + Plant<N, Road = RoadSample>;
 }
 
+/// The linear quarter car behind a corner actuator, by its plant type.
+pub(crate) enum CarPlant {
+    /// An ideal actuator: the car itself (4 states).
+    Ideal(QuarterCar),
+    /// A saturating actuator without lag (4 states).
+    Saturating(Actuated<QuarterCar, 4, 1>),
+    /// A lagging actuator (5 states: the force is the fifth).
+    Lagged(Actuated<QuarterCar, 4, 1>),
+}
+
 /// Any [`OnQuarterPlant`] law on the linear car's plant.
 struct OnCar<'l, L>(&'l mut L);
 
@@ -163,16 +173,35 @@ impl QuarterRun<'_, '_, '_> {
     /// car when the actuator is ideal (today's run, bit for bit, on its own kernel), else the
     /// [`Actuated`] car with 4 states (saturation only) or 5 (a lag, its force the fifth).
     pub(crate) fn on_quarter_car(self, law: &mut impl OnQuarterCar) -> Result<MetricSet, Error> {
-        let act = self.scn.vehicle.actuator;
-        let (car, nominal) = (self.quarter_car(), self.nominal_quarter_car());
-        if act == CornerActuator::IDEAL {
-            return law.run_on_car::<4, _>(self, &car, nominal);
+        let plants = (
+            self.car_plant(self.quarter_car()),
+            self.car_plant(self.nominal_quarter_car()),
+        );
+        match plants {
+            (CarPlant::Ideal(car), CarPlant::Ideal(nominal)) => {
+                law.run_on_car::<4, _>(self, &car, nominal)
+            }
+            (CarPlant::Saturating(car), CarPlant::Saturating(nominal)) => {
+                law.run_on_car::<4, _>(self, &car, nominal)
+            }
+            (CarPlant::Lagged(car), CarPlant::Lagged(nominal)) => {
+                law.run_on_car::<5, _>(self, &car, nominal)
+            }
+            _ => unreachable!("one actuator, one kind of plant"),
         }
-        let (plant, nominal) = (Actuated::new(car, act), Actuated::new(nominal, act));
-        if act.lagged() {
-            law.run_on_car::<5, _>(self, &plant, nominal)
+    }
+
+    /// `car` behind the scenario's corner actuator: the plant [`QuarterRun::on_quarter_car`]
+    /// runs, for a kind whose law exists for each plant type rather than for any corner model
+    /// (the LQ laws).
+    pub(crate) fn car_plant(&self, car: QuarterCar) -> CarPlant {
+        let act = self.scn.vehicle.actuator;
+        if act == CornerActuator::IDEAL {
+            CarPlant::Ideal(car)
+        } else if act.lagged() {
+            CarPlant::Lagged(Actuated::new(car, act))
         } else {
-            law.run_on_car::<4, _>(self, &plant, nominal)
+            CarPlant::Saturating(Actuated::new(car, act))
         }
     }
 

@@ -500,7 +500,6 @@ pub(crate) fn parse_doc(
         Some(c) => c.clone(),
         None => parse_controller(&mut ctl_t, &vehicle, &sim)?,
     };
-    multi_corner::check_actuator_kind(&veh_t, &vehicle, controller.name())?;
     let mut lim_t = sub(src, root, "limits", span.clone())?.with_set(set("limits"));
     let travel_limit = lim_t.real(key!(keys::LIMITS, "travel"), None)?;
     let mut met_t = sub(src, root, "metrics", span.clone())?;

@@ -194,46 +194,6 @@ pub(super) fn read_actuator(t: &mut Table<'_, '_>) -> Result<CornerActuator, Sce
     })
 }
 
-/// The kinds whose quarter-car design is written for the plain car alone (the LQ model of
-/// `lqr` and `mpc` is the ideal car's, `control/lq/car.rs`): on the linear quarter car behind a
-/// non-ideal corner actuator they are refused until their model includes it.
-const IDEAL_QUARTER_ONLY: &[&str] = &["lqr", "mpc"];
-
-/// Refuses a kind of [`IDEAL_QUARTER_ONLY`] on the linear quarter car behind a lagging or
-/// saturating actuator, at the actuator key that makes it non-ideal; the error names the kinds
-/// that drive the actuated car.
-pub(super) fn check_actuator_kind(
-    t: &Table<'_, '_>,
-    v: &super::Vehicle,
-    kind: &str,
-) -> Result<(), ScenarioError> {
-    if v.model != Model::QuarterCar
-        || v.actuator == CornerActuator::IDEAL
-        || !IDEAL_QUARTER_ONLY.contains(&kind)
-    {
-        return Ok(());
-    }
-    let at = keys::CORNER_ACTUATOR
-        .iter()
-        .map(|k| k.name)
-        .find(|k| t.has(k))
-        .unwrap_or("actuator_tau");
-    let kinds: Vec<&str> = super::registry::CONTROLLERS
-        .iter()
-        .filter(|c| c.models.contains(&"quarter-car") && !IDEAL_QUARTER_ONLY.contains(&c.name))
-        .filter(|c| !super::registry::is_semi_active(c.name))
-        .map(|c| c.name)
-        .collect();
-    Err(t.error(
-        at,
-        format!(
-            "controller \"{kind}\" is designed on the quarter car with an ideal actuator, but `{at}` makes the actuator of model \"quarter-car\" non-ideal; the kinds that drive the actuated car: {} (and external laws)",
-            super::reader::quoted(&kinds)
-        ),
-        Some("remove actuator_tau, actuator_force_max and actuator_rate_max, or use one of those kinds".into()),
-    ))
-}
-
 /// Explicit per-axle bumps (IFAC 2008): z_r = μ (1 − cos 2π(t − t₀)/D) for t₀ ≤ t ≤ t₀ + D.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxleBumps {

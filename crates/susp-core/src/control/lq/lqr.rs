@@ -12,9 +12,9 @@ use crate::control::two_loop::DEMAND_SIGNALS;
 use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
 use crate::plant::corner::MultiCorner;
+use crate::plant::{Actuated, QuarterCar, RoadSample};
 #[cfg(feature = "std")]
 use crate::plant::{CornerModel, QuarterCarParams, Wheels};
-use crate::plant::{QuarterCar, RoadSample};
 use crate::signal::{InputVector, SignalInfo};
 
 /// Clamped discrete LQR.
@@ -108,21 +108,31 @@ impl LqLaw for Lqr<4, 1> {
     }
 }
 
-impl Controller<4, QuarterCar> for Lqr<4, 1> {
-    fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
-        let road = core::slice::from_ref(cx.road);
-        Ok(self.command(&self.lq.deviation(cx.x, road))[0])
-    }
-    fn signals(&self) -> &'static [SignalInfo] {
-        &SIGNALS
-    }
-    fn signal_values(&self, out: &mut [f64]) {
-        LqLaw::signal_values(self, out);
-    }
-    fn desired_force(&self) -> Option<f64> {
-        Some(self.forces[0])
-    }
+/// The LQR of the linear quarter car's plants (`$n` states): the car itself, and the car behind
+/// its corner actuator (`Actuated`: 4 states when it only saturates, 5 with the lag state,
+/// which its [`LqModel::linearised`] then includes).
+macro_rules! quarter_lqr {
+    ([$($generics:tt)*] $n:tt, $plant:ty) => {
+        impl<$($generics)*> Controller<$n, $plant> for Lqr<$n, 1> {
+            fn update(&mut self, cx: &Context<'_, $n, $plant>) -> Result<f64, SimError> {
+                let road = core::slice::from_ref(cx.road);
+                Ok(self.command(&self.lq.deviation(cx.x, road))[0])
+            }
+            fn signals(&self) -> &'static [SignalInfo] {
+                &SIGNALS
+            }
+            fn signal_values(&self, out: &mut [f64]) {
+                out[0] = self.forces[0];
+            }
+            fn desired_force(&self) -> Option<f64> {
+                Some(self.forces[0])
+            }
+        }
+    };
 }
+
+quarter_lqr!([] 4, QuarterCar);
+quarter_lqr!([const M: usize] M, Actuated<QuarterCar, 4, 1>);
 
 impl<P, const N: usize, const C: usize> Controller<N, P> for Lqr<N, C>
 where

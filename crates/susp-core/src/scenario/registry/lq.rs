@@ -15,13 +15,13 @@ use crate::control::lq::mpc::{Formulation, QpSolver};
 use crate::control::lq::outer::{ForceTracked, LqLaw, LqOuter};
 use crate::control::two_loop::TwoLoop;
 use crate::control::two_loop::force_linearising::{ForceLinearising, InnerGains};
-use crate::control::{LqModel, LqWeights, Lqr, Mpc, MpcConfig, Preview};
-use crate::engine::{CornerRun, Error, QuarterRun, RoadValues, build_road};
+use crate::control::{Controller, LqModel, LqWeights, Lqr, Mpc, MpcConfig, Preview};
+use crate::engine::{CarPlant, CornerRun, Error, QuarterRun, RoadValues, build_road};
 use crate::linalg::RiccatiError;
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
 use crate::metrics::MetricSet;
 use crate::plant::{
-    Actuated, CornerActuator, FullCar, HalfCar, MultiCorner, QuarterCar, RoadSample,
+    Actuated, CornerActuator, FullCar, HalfCar, MultiCorner, Plant, QuarterCar, RoadSample,
 };
 use crate::scenario::keys::{ControllerInfo, Default, Key, choice, int, join, key, pos, real};
 use crate::scenario::reader::Table;
@@ -157,8 +157,11 @@ const MPC_OWN: [Key; 8] = [
 /// simulated vehicle's corner actuators, as the engine wraps it (more states when they lag).
 #[derive(Debug, Clone, PartialEq)]
 pub enum LqProblem {
-    /// The linear quarter car (also under an inner force loop).
+    /// The linear quarter car (also under an inner force loop; behind a corner actuator that
+    /// only saturates, its linearisation is the car's).
     Quarter(Box<LqModel<4, 1>>),
+    /// The linear quarter car behind a lagging corner actuator (its force the fifth state).
+    QuarterLagged(Box<LqModel<5, 1>>),
     /// The half car with ideal actuators.
     Half(Box<LqModel<8, 2>>),
     /// The half car with lagging actuators.
@@ -196,11 +199,26 @@ impl LqProblem {
                     Self::Half(Box::new(LqModel::<8, 2>::linearised(&m, w, period)?))
                 }
             }
+            None if act.lagged() => {
+                let m = Actuated::new(QuarterCar { p: nominal.car }, act);
+                Self::QuarterLagged(Box::new(LqModel::<5, 1>::linearised(&m, w, period)?))
+            }
             None => {
                 let car = QuarterCar { p: nominal.car };
                 Self::Quarter(Box::new(LqModel::linearised(&car, w, period)?))
             }
         })
+    }
+
+    /// The quarter car's problem with `N` states (4, or 5 behind a lagging actuator); None for
+    /// a multi-corner one or another size.
+    fn quarter_of<const N: usize>(&self) -> Option<&LqModel<N, 1>> {
+        let lq: &dyn Any = match self {
+            Self::Quarter(lq) => lq.as_ref(),
+            Self::QuarterLagged(lq) => lq.as_ref(),
+            _ => return None,
+        };
+        lq.downcast_ref()
     }
 
     /// The quarter car's problem; None for a multi-corner one.
@@ -215,7 +233,7 @@ impl LqProblem {
     /// another size.
     pub fn corners<const N: usize, const C: usize>(&self) -> Option<&LqModel<N, C>> {
         let lq: &dyn Any = match self {
-            Self::Quarter(_) => return None,
+            Self::Quarter(_) | Self::QuarterLagged(_) => return None,
             Self::Half(lq) => lq.as_ref(),
             Self::HalfLagged(lq) => lq.as_ref(),
             Self::Full(lq) => lq.as_ref(),
@@ -381,6 +399,34 @@ pub struct LqSpec {
 }
 
 impl LqSpec {
+    /// The law on the linear quarter car's plant `plant` (N states: the car, or the car behind
+    /// its corner actuator), its stored design of that size.
+    fn on_car<const N: usize, P>(
+        &self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: Plant<N, Road = RoadSample>,
+        Lqr<N, 1>: Controller<N, P>,
+        Mpc<N, 1>: Controller<N, P>,
+    {
+        let scn = run.scn;
+        match &self.law {
+            LqDesign::Lqr {
+                force_max, design, ..
+            } => {
+                let lq = design.quarter_of::<N>().ok_or(Error::Design("lqr"))?;
+                run.simulate(plant, &mut Lqr::designed(*lq, *force_max))
+            }
+            LqDesign::Mpc { cfg, design } => {
+                let lq = design.quarter_of::<N>().ok_or(Error::Design("mpc"))?;
+                let mut c = mpc(scn, cfg, lq, rate(scn));
+                run.simulate(plant, &mut c)
+            }
+        }
+    }
+
     /// The force limit (N) and design of an `lqr` without an inner force loop: a static state
     /// feedback, hence a linear loop; None for `mpc` and for the actuator models.
     fn static_feedback(&self) -> Option<(&f64, &LqProblem)> {
@@ -458,18 +504,11 @@ impl Law for LqSpec {
     fn quarter(&self, run: QuarterRun<'_, '_, '_>) -> Result<MetricSet, Error> {
         let scn = run.scn;
         let Some((inner, every)) = &self.inner else {
-            let car = run.quarter_car();
-            return match &self.law {
-                LqDesign::Lqr {
-                    force_max, design, ..
-                } => {
-                    let mut c = Lqr::designed(*quarter(design, "lqr")?, *force_max);
-                    run.simulate(&car, &mut c)
-                }
-                LqDesign::Mpc { cfg, design } => {
-                    let mut c = mpc(scn, cfg, quarter(design, "mpc")?, rate(scn));
-                    run.simulate(&car, &mut c)
-                }
+            // On the linear car behind its corner actuator.
+            return match run.car_plant(run.quarter_car()) {
+                CarPlant::Ideal(car) => self.on_car::<4, _>(run, &car),
+                CarPlant::Saturating(car) => self.on_car::<4, _>(run, &car),
+                CarPlant::Lagged(car) => self.on_car::<5, _>(run, &car),
             };
         };
         let law_rate = rate(scn) / f64::from(*every);
@@ -589,8 +628,13 @@ fn quarter<'a>(design: &'a LqProblem, law: &'static str) -> Result<&'a LqModel<4
     design.quarter().ok_or(Error::Design(law))
 }
 
-/// The MPC of the scenario on the problem `car`, sampled at `rate` Hz.
-fn mpc(scn: &Scenario, cfg: &MpcConfig, lq: &LqModel<4, 1>, rate: f64) -> Mpc<4, 1> {
+/// The MPC of the scenario on the quarter car's problem `lq` (N states), sampled at `rate` Hz.
+fn mpc<const N: usize>(
+    scn: &Scenario,
+    cfg: &MpcConfig,
+    lq: &LqModel<N, 1>,
+    rate: f64,
+) -> Mpc<N, 1> {
     let preview = (cfg.preview > 0)
         .then(|| Preview::of_road(build_road(&scn.road), cfg.preview_noise, cfg.preview_seed));
     let updates = (scn.sim.duration * rate).ceil() as usize + 1;

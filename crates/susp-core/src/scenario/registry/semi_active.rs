@@ -259,7 +259,7 @@ fn clipped(design: &LqProblem, nominal: &Vehicle) -> ClippedLqr {
         LqProblem::Half(lq) => set(&|i, j| lq.k[(i, j)], &|j, i| lq.rest[(j, i)], 8, 2),
         LqProblem::Full(lq) => set(&|i, j| lq.k[(i, j)], &|j, i| lq.rest[(j, i)], 14, 4),
         // The corner actuators of a semi-active vehicle are ideal (the parser refuses a lag).
-        LqProblem::HalfLagged(_) | LqProblem::FullLagged(_) => {}
+        LqProblem::QuarterLagged(_) | LqProblem::HalfLagged(_) | LqProblem::FullLagged(_) => {}
     }
     law.bs = match &nominal.body {
         Some(BodyParams::Full(p)) => [p.front.bs, p.front.bs, p.rear.bs, p.rear.bs],

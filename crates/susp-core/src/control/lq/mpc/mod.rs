@@ -42,7 +42,7 @@ use crate::control::{Context, Controller};
 use crate::linalg::RiccatiError;
 use crate::metrics::{MetricSet, MetricValue};
 use crate::plant::corner::MultiCorner;
-use crate::plant::{CornerModel, QuarterCar, QuarterCarParams, RoadSample, Wheels};
+use crate::plant::{Actuated, CornerModel, QuarterCar, QuarterCarParams, RoadSample, Wheels};
 use crate::signal::{InputVector, SignalInfo};
 pub use qp::{Formulation, MpcQp, QpLimits};
 pub use riccati::RiccatiQp;
@@ -475,26 +475,37 @@ impl LqLaw for Mpc<4, 1> {
     }
 }
 
-impl Controller<4, QuarterCar> for Mpc<4, 1> {
-    fn update(&mut self, cx: &Context<'_, 4, QuarterCar>) -> Result<f64, SimError> {
-        Ok(self.step(cx.t, cx.x, core::slice::from_ref(cx.road))[0])
-    }
-    fn signals(&self) -> &'static [SignalInfo] {
-        &SIGNALS
-    }
-    fn signal_values(&self, out: &mut [f64]) {
-        LqLaw::signal_values(self, out);
-    }
-    fn desired_force(&self) -> Option<f64> {
-        Some(self.force[0])
-    }
-    fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
-        LqLaw::drain_warnings(self, emit);
-    }
-    fn extra_metrics(&self, out: &mut MetricSet) {
-        LqLaw::extra_metrics(self, out);
-    }
+/// The MPC of the linear quarter car's plants (`$n` states): the car itself, and the car behind
+/// its corner actuator (`Actuated`: 4 states when it only saturates, 5 with the lag state,
+/// which its [`LqModel::linearised`] then includes).
+macro_rules! quarter_mpc {
+    ([$($generics:tt)*] $n:tt, $plant:ty) => {
+        impl<$($generics)*> Controller<$n, $plant> for Mpc<$n, 1> {
+            fn update(&mut self, cx: &Context<'_, $n, $plant>) -> Result<f64, SimError> {
+                Ok(self.step(cx.t, cx.x, core::slice::from_ref(cx.road))[0])
+            }
+            fn signals(&self) -> &'static [SignalInfo] {
+                &SIGNALS
+            }
+            fn signal_values(&self, out: &mut [f64]) {
+                out[0] = self.force[0];
+                self.qp_signal_values(&mut out[1..]);
+            }
+            fn desired_force(&self) -> Option<f64> {
+                Some(self.force[0])
+            }
+            fn drain_warnings(&mut self, emit: &mut dyn FnMut(&str)) {
+                self.record.drain_warnings(emit);
+            }
+            fn extra_metrics(&self, out: &mut MetricSet) {
+                self.record.metrics(out);
+            }
+        }
+    };
 }
+
+quarter_mpc!([] 4, QuarterCar);
+quarter_mpc!([const M: usize] M, Actuated<QuarterCar, 4, 1>);
 
 impl<P, const N: usize, const C: usize> Controller<N, P> for Mpc<N, C>
 where
