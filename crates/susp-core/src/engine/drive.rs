@@ -10,7 +10,8 @@ use crate::SimError;
 use crate::control::Controller;
 use crate::metrics::MetricSet;
 use crate::plant::{
-    ForceActuatorQuarterCar, HydraulicQuarterCar, MultiCorner, Plant, QuarterCar, RoadSample,
+    Actuated, CornerActuator, CornerModel, ForceActuatorQuarterCar, HydraulicQuarterCar,
+    MultiCorner, Plant, QuarterCar, RoadSample,
 };
 use crate::scenario::{Model, Scenario};
 use crate::signal::InputVector;
@@ -50,7 +51,8 @@ impl<'a, 'r, 'h> QuarterRun<'a, 'r, 'h> {
         self.scn.vehicle.model
     }
 
-    /// The simulated vehicle as the linear quarter car (an ideal force actuator).
+    /// The simulated vehicle as the linear quarter car with an ideal force actuator (the
+    /// scenario's corner actuator left out: [`QuarterRun::on_quarter_car`] adds it).
     pub fn quarter_car(&self) -> QuarterCar {
         QuarterCar {
             p: self.scn.vehicle.car,
@@ -95,17 +97,60 @@ impl<'a, 'r, 'h> QuarterRun<'a, 'r, 'h> {
     }
 }
 
-/// A law that runs on whichever plant a quarter-car model is (the linear car, the hydraulic or
-/// the fast-valve actuator model), commanding the model's own input.
+/// A law that runs on whichever plant a quarter-car model is (the linear car behind its corner
+/// actuator, the hydraulic or the fast-valve actuator model), commanding the model's own input.
 pub(crate) trait OnQuarterPlant {
-    /// Runs on `plant`, the simulated model of `run`.
+    /// Runs on `plant`, the simulated model of `run` (plain data, as every plant).
     fn run_on<const N: usize, P>(
         &mut self,
         run: QuarterRun<'_, '_, '_>,
         plant: &P,
     ) -> Result<MetricSet, Error>
     where
-        P: Plant<N, Road = RoadSample>;
+        P: Plant<N, Road = RoadSample> + Copy;
+}
+
+/// A law that runs on whichever plant the linear quarter car is: the car itself (an ideal
+/// actuator), or the car behind the scenario's corner actuator (`Actuated`, N = 4 when it only
+/// saturates, 5 when it lags) — a one-corner [`CornerModel`] either way.
+pub(crate) trait OnQuarterCar {
+    /// Runs on `plant`, the simulated car of `run`; `nominal` is the controller's model of it
+    /// (the nominal car behind the same actuator, as on the multi-corner models).
+    fn run_on_car<const N: usize, P>(
+        &mut self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+        nominal: P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: CornerModel<N, 1> + Plant<N, Road = RoadSample>;
+}
+
+/// The linear quarter car behind a corner actuator, by its plant type.
+pub(crate) enum CarPlant {
+    /// An ideal actuator: the car itself (4 states).
+    Ideal(QuarterCar),
+    /// A saturating actuator without lag (4 states).
+    Saturating(Actuated<QuarterCar, 4, 1>),
+    /// A lagging actuator (5 states: the force is the fifth).
+    Lagged(Actuated<QuarterCar, 4, 1>),
+}
+
+/// Any [`OnQuarterPlant`] law on the linear car's plant.
+struct OnCar<'l, L>(&'l mut L);
+
+impl<L: OnQuarterPlant> OnQuarterCar for OnCar<'_, L> {
+    fn run_on_car<const N: usize, P>(
+        &mut self,
+        run: QuarterRun<'_, '_, '_>,
+        plant: &P,
+        _: P,
+    ) -> Result<MetricSet, Error>
+    where
+        P: CornerModel<N, 1> + Plant<N, Road = RoadSample>,
+    {
+        self.0.run_on(run, plant)
+    }
 }
 
 impl QuarterRun<'_, '_, '_> {
@@ -120,10 +165,51 @@ impl QuarterRun<'_, '_, '_> {
                 let plant = self.force_actuator();
                 law.run_on(self, &plant)
             }
-            _ => {
-                let plant = self.quarter_car();
-                law.run_on(self, &plant)
+            _ => self.on_quarter_car(&mut OnCar(law)),
+        }
+    }
+
+    /// Runs `law` on the linear quarter car behind the scenario's corner actuator: the plain
+    /// car when the actuator is ideal (today's run, bit for bit, on its own kernel), else the
+    /// [`Actuated`] car with 4 states (saturation only) or 5 (a lag, its force the fifth).
+    pub(crate) fn on_quarter_car(self, law: &mut impl OnQuarterCar) -> Result<MetricSet, Error> {
+        let plants = (
+            self.car_plant(self.quarter_car()),
+            self.car_plant(self.nominal_quarter_car()),
+        );
+        match plants {
+            (CarPlant::Ideal(car), CarPlant::Ideal(nominal)) => {
+                law.run_on_car::<4, _>(self, &car, nominal)
             }
+            (CarPlant::Saturating(car), CarPlant::Saturating(nominal)) => {
+                law.run_on_car::<4, _>(self, &car, nominal)
+            }
+            (CarPlant::Lagged(car), CarPlant::Lagged(nominal)) => {
+                law.run_on_car::<5, _>(self, &car, nominal)
+            }
+            _ => unreachable!("one actuator, one kind of plant"),
+        }
+    }
+
+    /// `car` behind the scenario's corner actuator: the plant [`QuarterRun::on_quarter_car`]
+    /// runs, for a kind whose law exists for each plant type rather than for any corner model
+    /// (the LQ laws).
+    pub(crate) fn car_plant(&self, car: QuarterCar) -> CarPlant {
+        let act = self.scn.vehicle.actuator;
+        if act == CornerActuator::IDEAL {
+            CarPlant::Ideal(car)
+        } else if act.lagged() {
+            CarPlant::Lagged(Actuated::new(car, act))
+        } else {
+            CarPlant::Saturating(Actuated::new(car, act))
+        }
+    }
+
+    /// The controller's nominal linear quarter car (its model of the plant; a copy of the
+    /// vehicle for a kind without one).
+    fn nominal_quarter_car(&self) -> QuarterCar {
+        QuarterCar {
+            p: self.scn.controller.nominal.car,
         }
     }
 }

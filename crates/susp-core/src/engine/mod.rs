@@ -29,7 +29,7 @@ pub use api::{MAX_ROAD_GRID_VALUES, RoadError, road_from_table, sample_road};
 pub use atomic_file::AtomicFile;
 pub use catalog::catalog;
 pub use config::{ConfigError, MAX_STEPS, SimConfig};
-pub(crate) use drive::OnQuarterPlant;
+pub(crate) use drive::{CarPlant, OnQuarterCar, OnQuarterPlant};
 pub use drive::{CornerRun, QuarterRun};
 pub(crate) use drive::{design_failed, hydraulic, nominal_hydraulic};
 pub use keep_running::KeepRunning;

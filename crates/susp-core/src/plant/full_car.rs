@@ -375,6 +375,9 @@ impl CornerModel<14, 4> for FullCar {
     fn motion(&self, x: &SVector<f64, 14>) -> CornerMotion<4> {
         self.kinematics(x).0
     }
+    fn states_with_forces(&self) -> &'static [SignalInfo] {
+        &STATES_WITH_FORCES
+    }
     fn tyres(&self) -> [LinearTyre; 4] {
         spring_tyres(&self.corners)
     }
@@ -383,8 +386,5 @@ impl CornerModel<14, 4> for FullCar {
 impl MultiCorner<14, 4> for FullCar {
     fn corners(&self) -> &[CornerParams; 4] {
         &self.corners
-    }
-    fn states_with_forces(&self) -> &'static [SignalInfo] {
-        &STATES_WITH_FORCES
     }
 }

@@ -234,6 +234,9 @@ impl CornerModel<8, 2> for HalfCar {
     fn motion(&self, x: &SVector<f64, 8>) -> CornerMotion<2> {
         self.kinematics(x).0
     }
+    fn states_with_forces(&self) -> &'static [SignalInfo] {
+        &STATES_WITH_FORCES
+    }
     fn tyres(&self) -> [LinearTyre; 2] {
         spring_tyres(&self.corners)
     }
@@ -242,8 +245,5 @@ impl CornerModel<8, 2> for HalfCar {
 impl MultiCorner<8, 2> for HalfCar {
     fn corners(&self) -> &[CornerParams; 2] {
         &self.corners
-    }
-    fn states_with_forces(&self) -> &'static [SignalInfo] {
-        &STATES_WITH_FORCES
     }
 }

@@ -889,8 +889,9 @@ pub const HALF_CAR_PARAMS: &[Key] = &[
     CG_REAR,
 ];
 
-/// Corner actuator dynamics of the multi-corner models (`[vehicle]`, the same at every corner;
-/// see `plant/corner_actuator.rs`). The defaults are ideal actuators.
+/// Corner actuator dynamics of the force-actuated corner models, the quarter car and the
+/// multi-corner models (`[vehicle]`, the same at every corner; see `plant/corner_actuator.rs`).
+/// The defaults are ideal actuators.
 pub const CORNER_ACTUATOR: &[Key] = &[
     real(
         "actuator_tau",

@@ -28,7 +28,8 @@ pub struct ModelInfo {
     /// `kind = "state-feedback"`'s gain columns), without the corner actuators' lag states.
     pub states: &'static [SignalInfo],
     /// The lag states (one actuator force per corner, N) appended to `states` when its corner
-    /// actuators lag (`actuator_tau > 0`); none for a model without corner actuators.
+    /// actuators lag (`actuator_tau > 0`): the linear quarter car's and the multi-corner
+    /// models'; none for the hydraulic quarter cars, which model their own actuator.
     pub lag_states: &'static [SignalInfo],
     /// Its inputs: what a controller commands, one per actuator.
     pub inputs: &'static [SignalInfo],
@@ -64,10 +65,10 @@ models! {
     /// Linear quarter car with an ideal force actuator.
     QuarterCar => ModelInfo {
         name: "quarter-car",
-        doc: "linear 2-DOF quarter car, ideal actuator force between body and wheel (input: force, N)",
-        params: &[CAR_PARAMS, physics::SUSPENSION, semi_active::DAMPER, mr_damper::MR],
+        doc: "linear 2-DOF quarter car, one force actuator between body and wheel, ideal unless the actuator_* keys add saturation, lag and rate limit (input: force, N)",
+        params: &[CAR_PARAMS, CORNER_ACTUATOR, physics::SUSPENSION, semi_active::DAMPER, mr_damper::MR],
         states: &quarter_car::CAR_STATES,
-        lag_states: &[],
+        lag_states: FORCE_STATES.split_at(1).0,
         inputs: &quarter_car::FORCE_INPUT,
         multi_corner: false,
         default_preset: "alleyne-hedrick",
