@@ -29,10 +29,8 @@ const METRIC_NAMES: [&str; 14] = [
     "control_energy",
 ];
 // What the parser accepts: the catalogue must list exactly these.
-use susp_core::scenario::keys::{
-    MODEL_NAMES as MODELS, PRESET_NAMES as PRESETS, ROAD_KINDS as ROADS,
-};
 use susp_core::scenario::registry::CONTROLLER_KINDS as CONTROLLERS;
+use susp_core::scenario::{MODEL_NAMES as MODELS, PRESET_NAMES as PRESETS, ROAD_KINDS as ROADS};
 
 fn sorted(v: &[&str]) -> Vec<String> {
     let mut v: Vec<String> = v.iter().map(|s| s.to_string()).collect();

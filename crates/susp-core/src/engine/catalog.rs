@@ -99,8 +99,8 @@ pub fn catalog() -> Value {
             let mut ks: Vec<&Key> = c.keys.iter().collect();
             if c.nominal {
                 // The nominal model's parameters: those of every model the law drives, once.
-                let groups = c.models.iter().flat_map(|m| keys::model_params(m).iter());
-                for k in core::iter::once(&keys::NOMINAL)
+                let groups = c.models.iter().flat_map(|m| crate::scenario::model_params(m).iter());
+                for k in core::iter::once(&crate::scenario::NOMINAL)
                     .chain(groups.filter(|g| !keys::PLANT_ONLY.contains(g)))
                     .flat_map(|g| g.iter())
                 {
@@ -123,7 +123,7 @@ pub fn catalog() -> Value {
         .collect();
     json!({
         "sim": keys_json(&[keys::SIM]),
-        "vehicle": keys_json(&[keys::VEHICLE]),
+        "vehicle": keys_json(&[crate::scenario::VEHICLE]),
         "controller": keys_json(&[registry::CONTROLLER]),
         "limits": keys_json(&[keys::LIMITS]),
         "metrics_table": keys_json(&[keys::METRICS]),

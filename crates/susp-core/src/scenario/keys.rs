@@ -20,7 +20,7 @@
 //! Tables that share keys are built from the shared keys with [`join`]; the kind list of the
 //! `kind` key and the known-key set of [`is_known`](super::registry::is_known) are derived from
 //! [`CONTROLLERS`](super::registry::CONTROLLERS) and
-//! [`model_params`], so adding a kind or a model adds its keys everywhere at once.
+//! [`model_params`](super::model_params), so adding a kind or a model adds its keys everywhere at once.
 
 // Each controller kind's keys live with its parser in `scenario/registry/`, which also derives
 // the `[controller]` table and the known-key set from them.
@@ -66,7 +66,7 @@ pub const fn named(table: &'static [Key], name: &str) -> &'static Key {
 }
 
 /// Byte-wise string equality (`==` on `str` is not `const`).
-const fn same(a: &[u8], b: &[u8]) -> bool {
+pub(crate) const fn same(a: &[u8], b: &[u8]) -> bool {
     if a.len() != b.len() {
         return false;
     }
@@ -518,78 +518,6 @@ pub const PLANT_ONLY: &[&[Key]] = &[
     mr_damper::MR,
 ];
 
-pub use super::model::{MODEL_NAMES, MULTI_CORNER_MODELS, model_params};
-
-/// Preset names: those of the quarter cars' [`PRESETS`](crate::plant::params::PRESETS) and
-/// of the multi-corner models' [`BODY_PRESETS`](super::BODY_PRESETS), in byte order (the
-/// order of the `preset` key's choices); two presets of one name are a build error.
-pub const PRESET_NAMES: &[&str] = &{
-    use super::multi_corner::BODY_PRESETS;
-    use crate::plant::params::PRESETS;
-    let mut out = [""; PRESETS.len() + BODY_PRESETS.len()];
-    let mut i = 0;
-    while i < out.len() {
-        out[i] = if i < PRESETS.len() {
-            PRESETS[i].name
-        } else {
-            BODY_PRESETS[i - PRESETS.len()].name
-        };
-        // Insertion sort: `out[..=i]` in byte order.
-        let mut j = i;
-        while j > 0 && before(out[j].as_bytes(), out[j - 1].as_bytes()) {
-            let t = out[j];
-            out[j] = out[j - 1];
-            out[j - 1] = t;
-            j -= 1;
-        }
-        i += 1;
-    }
-    let mut i = 1;
-    while i < out.len() {
-        assert!(
-            !same(out[i].as_bytes(), out[i - 1].as_bytes()),
-            "two presets share a name"
-        );
-        i += 1;
-    }
-    out
-};
-
-/// Whether `name` is a preset ([`PRESET_NAMES`]; `const`, for the checks of the model table).
-pub(crate) const fn is_preset(name: &str) -> bool {
-    let mut i = 0;
-    while i < PRESET_NAMES.len() {
-        if same(PRESET_NAMES[i].as_bytes(), name.as_bytes()) {
-            return true;
-        }
-        i += 1;
-    }
-    false
-}
-
-/// Byte-wise `a < b` (`Ord` on `str` is not `const`).
-const fn before(a: &[u8], b: &[u8]) -> bool {
-    let mut i = 0;
-    while i < a.len() && i < b.len() {
-        if a[i] != b[i] {
-            return a[i] < b[i];
-        }
-        i += 1;
-    }
-    a.len() < b.len()
-}
-
-/// `[vehicle]` keys common to all models.
-pub const VEHICLE: &[Key] = &[
-    choice("model", MODEL_NAMES, Default::Required, "plant model"),
-    choice(
-        "preset",
-        PRESET_NAMES,
-        Default::Optional,
-        "named parameter set of the model (default: alleyne-hedrick for quarter cars, ifac-2008 for full-car, ifac-2008-half for half-car; passenger-car, passenger-car-full and passenger-car-half are a generic passenger car); any parameter below overrides it",
-    ),
-];
-
 /// Mechanical parameters (every quarter-car model).
 pub const CAR_PARAMS: &[Key] = &[
     pos(
@@ -711,15 +639,6 @@ pub const HYD_PLANT: &[Key] = &[
     ),
 ];
 
-pub use super::road::ROAD_KINDS;
-
-/// `[road]` kind key.
-pub const ROAD: &[Key] = &[choice(
-    "kind",
-    ROAD_KINDS,
-    Default::Required,
-    "road profile",
-)];
 /// A controller kind: its name, meaning, the models it drives, its own keys, and whether it
 /// carries a nominal model (the `preset` and parameter keys of `[controller]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -736,15 +655,6 @@ pub struct ControllerInfo {
     pub nominal: bool,
 }
 
-/// `[controller]` keys of the nominal model of model-based controllers (the parameter keys of
-/// [`CAR_PARAMS`] and [`HYD_PARAMS`] follow them, defaulting to this preset's values, not to the
-/// simulated vehicle's overrides: a perturbed plant runs against a nominal controller).
-pub const NOMINAL: &[Key] = &[choice(
-    "preset",
-    PRESET_NAMES,
-    Default::Optional,
-    "preset of the controller's nominal model (default: the vehicle's preset, without its overrides)",
-)];
 /// `[limits]`.
 pub const LIMITS: &[Key] = &[pos(
     "travel",
@@ -916,7 +826,3 @@ pub const CORNER_ACTUATOR: &[Key] = &[
         "rate limit |f'| ≤ actuator_rate_max of each lagged corner force (needs actuator_tau > 0; absent: none)",
     ),
 ];
-
-/// The key groups of no controller kind, model or road kind (those come from the controller
-/// registry, [`model_params`] and the road list [`ROADS`](super::road::ROADS)).
-pub(crate) const FIXED_GROUPS: &[&[Key]] = &[TOP, SIM, VEHICLE, ROAD, LIMITS, METRICS];

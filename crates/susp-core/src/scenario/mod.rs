@@ -15,6 +15,7 @@ pub(crate) mod multi_corner;
 pub mod numerics;
 mod perturbation;
 mod physics;
+mod preset;
 mod reader;
 pub mod registry;
 mod road;
@@ -28,18 +29,19 @@ use toml::de::DeTable;
 pub use compose::{MAX_EXTENDS, Runs};
 pub use error::ScenarioError;
 use keys::key;
-pub use model::{MODELS, Model, ModelInfo};
+pub use model::{MODEL_NAMES, MODELS, MULTI_CORNER_MODELS, Model, ModelInfo, model_params};
 pub use multi_corner::{BODY_PRESETS, BodyParams, BodyPreset};
 pub use perturbation::{
     Choice, Dist, ParamRange, Perturbation, STUDY_TABLES, Sample, Sampling, Study, StudyValue,
 };
+pub use preset::{NOMINAL, PRESET_NAMES, VEHICLE};
 pub use reader::{MAX_SOURCE_BYTES, number_text};
 use reader::{Source, Table, nearest, quoted};
 pub use registry::{
     BacksteppingSpec, ControllerKind, ForceLoop, ForceTrackingSpec, HashemipourSpec, HinfSpec,
     LqDesign, LqProblem, LqSpec, OpenLoopSpec, OuterDesign, PassiveSpec, SkyhookSpec, TwoLoopSpec,
 };
-pub use road::{AxleBumps, IsoMethod, ROADS, RoadKind, RoadSpec, Tracks};
+pub use road::{AxleBumps, IsoMethod, ROAD, ROAD_KINDS, ROADS, RoadKind, RoadSpec, Tracks};
 pub use road_profile::ProfileSpec;
 
 use crate::engine::config::{ConfigError, MAX_STEPS, SimConfig};
@@ -51,6 +53,16 @@ use crate::plant::{
 };
 use crate::signal::SignalInfo;
 
+/// The key groups of no controller kind, model or road kind (those come from the controller
+/// registry, [`model_params`] and the road list [`ROADS`]).
+pub(crate) const FIXED_GROUPS: &[&[keys::Key]] = &[
+    keys::TOP,
+    keys::SIM,
+    VEHICLE,
+    ROAD,
+    keys::LIMITS,
+    keys::METRICS,
+];
 /// `[sim]`: time span, step and integrator.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sim {
@@ -389,10 +401,10 @@ pub(crate) fn parse_doc(
     let mut resolved = top.out;
     // Suggestions for an unknown key come from the keys valid for the chosen model or kind
     // only: a bump key on a sine road is not "did you mean `height`?".
-    let vehicle_keys: Vec<&[keys::Key]> = core::iter::once(keys::VEHICLE)
+    let vehicle_keys: Vec<&[keys::Key]> = core::iter::once(VEHICLE)
         .chain(vehicle.model.info().params.iter().copied())
         .collect();
-    let road_keys: &[&[keys::Key]] = &[keys::ROAD, road_kind.keys];
+    let road_keys: &[&[keys::Key]] = &[ROAD, road_kind.keys];
     let info = registry::CONTROLLERS
         .iter()
         .find(|c| c.name == controller.name())
@@ -406,7 +418,7 @@ pub(crate) fn parse_doc(
                 .copied()
                 .filter(|g| !keys::PLANT_ONLY.contains(g)),
         );
-        controller_keys.push(keys::NOMINAL);
+        controller_keys.push(NOMINAL);
     }
     let controller_keys = &controller_keys[..];
     for (t, keys) in [
@@ -591,13 +603,13 @@ fn parse_vehicle(t: &mut Table<'_, '_>) -> Result<Vehicle, ScenarioError> {
         ));
     }
     let model = t
-        .choice(key!(keys::VEHICLE, "model"))?
+        .choice(key!(VEHICLE, "model"))?
         .and_then(Model::from_name)
         .unwrap_or(Model::QuarterCar);
     let preset_name = t
-        .choice(key!(keys::VEHICLE, "preset"))?
+        .choice(key!(VEHICLE, "preset"))?
         .unwrap_or(model.info().default_preset);
-    multi_corner::check_preset(t, model, preset_name)?;
+    preset::check_preset(t, model, preset_name)?;
     t.out
         .insert("preset".into(), toml::Value::String(preset_name.into()));
     let mut v = read_params(t, model, preset_name)?;
@@ -746,9 +758,7 @@ fn parse_controller(
         ));
     }
     let nominal = if info.nominal {
-        let preset = t
-            .choice(key!(keys::NOMINAL, "preset"))?
-            .unwrap_or(vehicle.preset);
+        let preset = t.choice(key!(NOMINAL, "preset"))?.unwrap_or(vehicle.preset);
         t.out
             .insert("preset".into(), toml::Value::String(preset.into()));
         read_params(t, vehicle.model, preset)?

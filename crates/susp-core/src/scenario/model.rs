@@ -193,19 +193,6 @@ pub fn model_params(name: &str) -> &'static [&'static [Key]] {
         .map_or(&[], |m| m.params)
 }
 
-// The presets named as defaults are presets of their own model (`check_preset` would refuse a
-// default that is not, on every scenario that leaves `preset` out).
-const _: () = {
-    let mut i = 0;
-    while i < MODELS.len() {
-        assert!(
-            keys::is_preset(MODELS[i].default_preset),
-            "a model's default preset is no preset"
-        );
-        i += 1;
-    }
-};
-
 #[cfg(test)]
 mod tests {
     use super::{MODEL_NAMES, MODELS, MULTI_CORNER_MODELS, Model, model_params};

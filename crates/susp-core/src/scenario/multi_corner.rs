@@ -124,40 +124,6 @@ impl BodyParams {
     }
 }
 
-/// Whether `preset` is a parameter set of `model`: a body preset of its own model, or for a
-/// quarter car a preset of `plant::params` (the two tables [`keys::PRESET_NAMES`] joins).
-fn preset_fits(model: Model, preset: &str) -> bool {
-    match BODY_PRESETS.iter().find(|p| p.name == preset) {
-        Some(p) => p.params.model() == model,
-        None => !model.multi_corner(),
-    }
-}
-
-/// Whether `preset` belongs to `model`; otherwise the error names the presets that do.
-pub(super) fn check_preset(
-    t: &Table<'_, '_>,
-    model: Model,
-    preset: &str,
-) -> Result<(), ScenarioError> {
-    if preset_fits(model, preset) {
-        return Ok(());
-    }
-    let valid: Vec<&str> = keys::PRESET_NAMES
-        .iter()
-        .copied()
-        .filter(|n| preset_fits(model, n))
-        .collect();
-    Err(t.error(
-        "preset",
-        format!(
-            "preset \"{preset}\" is not a parameter set of model \"{}\" (its presets: {})",
-            model.name(),
-            super::reader::quoted(&valid)
-        ),
-        None,
-    ))
-}
-
 /// The preset `preset` of a multi-corner `model` with the parameter overrides of table `t`;
 /// the parameter keys of the other multi-corner model are rejected by the table's key check.
 pub(super) fn read_body(t: &mut Table<'_, '_>, preset: &str) -> Result<BodyParams, ScenarioError> {

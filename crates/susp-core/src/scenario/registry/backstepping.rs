@@ -7,10 +7,9 @@ use crate::control::{Backstepping, BacksteppingGains};
 use crate::engine::{CornerRun, Error, RoadValues};
 use crate::metrics::MetricSet;
 use crate::plant::{MultiCorner, RoadSample};
+use crate::scenario::MULTI_CORNER_MODELS;
 use crate::scenario::ScenarioError;
-use crate::scenario::keys::{
-    ControllerInfo, Default, Key, MULTI_CORNER_MODELS, choice, key, pos, real,
-};
+use crate::scenario::keys::{ControllerInfo, Default, Key, choice, key, pos, real};
 use crate::scenario::reader::Table;
 use crate::signal::InputVector;
 

@@ -35,7 +35,8 @@ pub use skyhook::SkyhookSpec;
 pub use state_feedback::StateFeedbackSpec;
 pub use two_loop::{OuterDesign, TwoLoopSpec};
 
-use super::keys::{ControllerInfo, Default, FIXED_GROUPS, Key, choice, pos};
+use super::FIXED_GROUPS;
+use super::keys::{ControllerInfo, Default, Key, choice, pos};
 use super::reader::Table;
 use super::{ScenarioError, Sim, Vehicle};
 use crate::control::{Controller, Passive};

@@ -7,7 +7,8 @@ use crate::engine::{CornerRun, Error, Hooks, OnQuarterPlant, QuarterRun, RoadVal
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
 use crate::metrics::MetricSet;
 use crate::plant::{MultiCorner, Plant, RoadSample};
-use crate::scenario::keys::{ControllerInfo, Default, Key, MODEL_NAMES, choice, key, pos, real};
+use crate::scenario::MODEL_NAMES;
+use crate::scenario::keys::{ControllerInfo, Default, Key, choice, key, pos, real};
 use crate::scenario::reader::Table;
 use crate::scenario::{Model, Scenario, ScenarioError};
 use crate::signal::InputVector;

@@ -7,7 +7,8 @@ use crate::engine::{CornerRun, Error, Hooks, OnQuarterCar, QuarterRun, RoadValue
 use crate::linear::{CornerLinear, LinearError, LinearModel, QuarterLinear};
 use crate::metrics::MetricSet;
 use crate::plant::{CornerActuator, CornerModel, MultiCorner, Plant, QuarterCar, RoadSample};
-use crate::scenario::keys::{ControllerInfo, MODEL_NAMES};
+use crate::scenario::MODEL_NAMES;
+use crate::scenario::keys::ControllerInfo;
 use crate::scenario::reader::Table;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::signal::InputVector;

@@ -17,7 +17,7 @@ mod sine;
 pub use axle_bumps::AxleBumps;
 pub use iso8608::{IsoMethod, Tracks};
 
-use super::keys::{self, Key, key};
+use super::keys::{self, Key, choice, key};
 use super::reader::{Table, quoted};
 use super::{Model, ProfileSpec, ScenarioError, Vehicle};
 use crate::road::iso8608::Iso8608;
@@ -49,6 +49,14 @@ pub const ROADS: &[RoadKind] = &[
 
 /// Road kinds: the names of [`ROADS`], as the `kind` key's choices.
 pub const ROAD_KINDS: &[&str] = &keys::names!(ROADS);
+
+/// `[road]` kind key.
+pub const ROAD: &[Key] = &[choice(
+    "kind",
+    ROAD_KINDS,
+    keys::Default::Required,
+    "road profile",
+)];
 
 /// `[road]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,7 +117,7 @@ pub(super) fn parse(
             None,
         ));
     }
-    let name = t.choice(key!(keys::ROAD, "kind"))?.unwrap_or("flat");
+    let name = t.choice(key!(ROAD, "kind"))?.unwrap_or("flat");
     let kind = ROADS
         .iter()
         .find(|r| r.name == name)
@@ -153,7 +161,7 @@ pub(super) fn check(t: &Table<'_, '_>, road: &RoadSpec, model: Model) -> Result<
     } else {
         format!(
             "road kind \"axle-bumps\" needs a multi-corner model ({}), not \"{}\"",
-            quoted(keys::MULTI_CORNER_MODELS),
+            quoted(super::model::MULTI_CORNER_MODELS),
             model.name()
         )
     };
