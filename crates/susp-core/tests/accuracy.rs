@@ -8,9 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
-mod common;
-
-use common::{parse, root};
+use crate::common::{parse, root};
 use susp_core::SimError;
 use susp_core::engine::{self, Hooks, Layout, Recorder};
 use susp_core::metrics::MetricSet;

@@ -2,9 +2,7 @@
 //! equivalent separate files bit for bit, and every error is located in the file and line that
 //! holds the key (a base file's errors in the base file).
 
-mod common;
-
-use common::metrics;
+use crate::common::metrics;
 use std::path::{Path, PathBuf};
 
 use susp_core::metrics::MetricSet;

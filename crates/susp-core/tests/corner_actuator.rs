@@ -2,9 +2,7 @@
 //! first-order step response, the rate-limited ramp-then-exponential response, exact
 //! saturation, the block-triangular spectrum, and the scenario keys and their errors.
 
-mod common;
-
-use common::column;
+use crate::common::column;
 use nalgebra::{SMatrix, SVector};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::integrate::rk4_step;

@@ -1,9 +1,7 @@
 //! The damper table against the linear damper it must reproduce, an asymmetric table against the
 //! energy it dissipates, and the located errors of bad tables.
 
-mod common;
-
-use common::parse;
+use crate::common::parse;
 use nalgebra::SVector;
 
 use susp_core::metrics::MetricSet;
@@ -36,7 +34,7 @@ kind = "passive"
 }
 
 fn metrics(text: &str) -> MetricSet {
-    common::metrics(&parse(text))
+    crate::common::metrics(&parse(text))
 }
 
 #[test]

@@ -2,9 +2,7 @@
 //! independent mass/stiffness eigenproblem, roll symmetry, energy balance, per-wheel roads, the
 //! backstepping error system, and the IFAC 2008 claims we reproduce.
 
-mod common;
-
-use common::{column, metrics, shipped};
+use crate::common::{column, metrics, shipped};
 use nalgebra::{DMatrix, SMatrix, SVector};
 use susp_core::control::{Backstepping, BacksteppingGains, Context, Controller};
 use susp_core::engine::multi_corner::{FULL_CAR_WHEELS, corner_road};
@@ -362,7 +360,7 @@ fn backstepping_errors_obey_the_lyapunov_decrease() {
 }
 
 fn metric(name: &str, scn: &str) -> f64 {
-    common::metric(&metrics(&shipped(&format!("ifac-2008/{scn}.toml"))), name)
+    crate::common::metric(&metrics(&shipped(&format!("ifac-2008/{scn}.toml"))), name)
 }
 
 /// The IFAC 2008 claims we reproduce (docs/reproductions/ifac-2008.md), on the shipped scenarios:

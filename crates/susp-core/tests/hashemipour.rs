@@ -4,9 +4,7 @@
 //! integrator is bounded, bad keys are rejected, and the paper's qualitative claims that we
 //! reproduce hold on the shipped scenarios.
 
-mod common;
-
-use common::{metrics, shipped};
+use crate::common::{metrics, shipped};
 use nalgebra::{SMatrix, SVector};
 use susp_core::control::hydraulic::inverse::AccelSource;
 use susp_core::control::hydraulic::pid_reference::Pid;
@@ -285,7 +283,7 @@ fn bad_keys_are_rejected_with_their_ranges() {
 }
 
 fn metric(file: &str, name: &str) -> f64 {
-    common::metric(
+    crate::common::metric(
         &metrics(&shipped(&format!("hashemipour-2014/{file}.toml"))),
         name,
     )

@@ -3,9 +3,7 @@
 //! closed loop, the soft ones up to the reported slack, a problem infeasible as hard constraints
 //! still yields a command, and the sparse and condensed QPs have the same minimiser.
 
-mod common;
-
-use common::column;
+use crate::common::column;
 use nalgebra::SVector;
 use susp_core::control::lq::mpc::{Formulation, QpSolver};
 use susp_core::control::lq::outer::LqLaw;

@@ -6,9 +6,7 @@
 //! A 520-variable Clarabel QP per 5 ms sample: these runs take minutes unoptimised, seconds with
 //! the numerics optimised, which the dev profile does (the workspace's Cargo.toml).
 
-mod common;
-
-use common::column;
+use crate::common::column;
 use nalgebra::SVector;
 use susp_core::control::lq::mpc::{Formulation, QpSolver};
 use susp_core::control::{LqModel, LqWeights, Mpc, MpcConfig};

@@ -4,9 +4,7 @@
 //! the run of the same law on the linear car (the independent truth: a plant with an ideal force
 //! actuator, which is what the law's prediction model assumes).
 
-mod common;
-
-use common::{column, run};
+use crate::common::{column, run};
 use susp_core::engine::Columns;
 use susp_core::metrics::{MetricSet, MetricValue};
 use susp_core::scenario::Scenario;

@@ -4,9 +4,7 @@
 //! scenario check refuses the default step naming dt, and at the step it allows, halving the step
 //! moves the metrics by less than 0.1 % (the run is converged); the parser's located errors.
 
-mod common;
-
-use common::{column, run};
+use crate::common::{column, run};
 use susp_core::engine::{self, Columns, Hooks};
 use susp_core::scenario::Scenario;
 use susp_core::scenario::registry::SEMI_ACTIVE_KINDS;

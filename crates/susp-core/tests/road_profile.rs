@@ -4,9 +4,7 @@
 //! metrics with the second-order convergence of linear interpolation; a speed-based bump is the
 //! hand-written axle bumps it stands for; malformed files are reported at their line and column.
 
-mod common;
-
-use common::metric;
+use crate::common::metric;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

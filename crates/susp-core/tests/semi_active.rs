@@ -3,9 +3,7 @@
 //! first-order lag's 1 − e⁻¹ at one time constant, a CDC damper pinned to one coefficient against
 //! the passive car with that b_s, and the parser's located errors.
 
-mod common;
-
-use common::{column, run};
+use crate::common::{column, run};
 use susp_core::control::{Context, Controller};
 use susp_core::engine::{Columns, Hooks, SimConfig, simulate};
 use susp_core::plant::params::ALLEYNE_HEDRICK;
